@@ -1,0 +1,1 @@
+"""sph2d package."""

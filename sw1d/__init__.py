@@ -1,0 +1,1 @@
+"""sw1d package."""
