@@ -1,0 +1,140 @@
+"""Gauges on SPH particles: bed-normal layer thickness at stations, front, deposit.
+
+Pure numpy functions of particle positions ``x`` (along the bed, m), ``y`` (normal to
+the bed, m, bed surface at ``bed_y``) and the particle spacing ``dp`` (m). They work in
+the bed-aligned frame of the sloping cases (x downstream, y normal to the bed).
+
+Layer thickness at a station (what an ultrasonic gauge above the flume sees)
+-----------------------------------------------------------------------------
+* **window**: the fluid particles with ``|x_i - x_station| <= window / 2``; the default
+  window width is ``2 dp`` (about two particle columns: one column alone flickers as
+  particles pass, wider windows smear the steep front).
+* **free-surface criterion**: sort the window's particles by ``y`` and walk up from the
+  bed; the layer is the contiguous stack that starts within ``gap_factor * dp`` of the
+  bed and has no vertical gap larger than ``gap_factor * dp`` (default 2.0) between
+  successive particles. Detached spray above such a gap is not part of the layer. The
+  free surface lies half a spacing above the centre of the top particle of the stack,
+  since each particle stands for a ``dp x dp`` cell::
+
+      thickness = y_top + dp/2 - bed_y          (0 when no particle is in the window)
+
+  A layer one particle thick therefore reads ``dp``: thickness is quantised at the
+  particle spacing; compare models with that resolution in mind.
+
+Front position
+--------------
+The downstream-most position of the continuous layer: bins of width ``dp`` along x are
+filled with the column thickness above; starting from the bin holding the most
+upstream particle, the layer continues while gaps of empty bins are at most
+``max_gap_bins`` long (default 2), and the front is the downstream edge
+(``x_top + dp/2``) of the last particle column reached with thickness >= ``threshold``.
+Isolated droplets ahead of a dry gap are ignored.
+
+Deposit
+-------
+:func:`thickness_profile` gives the column thickness on bins of width ``dp`` over the
+whole extent of the fluid: the final deposit when called on a run at rest.
+"""
+import numpy as np
+
+__all__ = ["layer_thickness", "thickness_profile", "front_position", "DEFAULT_GAP_FACTOR"]
+
+DEFAULT_GAP_FACTOR = 2.0
+"""A vertical gap larger than this many spacings separates the layer from spray."""
+
+
+def _check(x, y, dp):
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.shape != y.shape or x.ndim != 1:
+        raise ValueError(f"x and y must be 1D arrays of equal length, got {x.shape} and {y.shape}")
+    if not (np.isfinite(dp) and dp > 0):
+        raise ValueError(f"dp must be positive and finite, got {dp!r}")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ValueError("particle positions contain non-finite values")
+    return x, y, float(dp)
+
+
+def _stack_top(y_sorted, dp, bed_y, gap_factor):
+    """Top of the contiguous stack starting at the bed, or None if none touches the bed."""
+    max_gap = gap_factor * dp
+    if y_sorted.size == 0 or y_sorted[0] - bed_y > max_gap:
+        return None
+    gaps = np.diff(y_sorted)
+    breaks = np.nonzero(gaps > max_gap)[0]
+    return y_sorted[breaks[0]] if breaks.size else y_sorted[-1]
+
+
+def layer_thickness(x, y, dp, stations, *, window=None, bed_y=0.0,
+                    gap_factor=DEFAULT_GAP_FACTOR):
+    """Bed-normal thickness [m] of the particle layer below each station (see module doc).
+
+    ``stations`` are x positions [m]; ``window`` [m] defaults to ``2 dp``.
+    """
+    x, y, dp = _check(x, y, dp)
+    window = 2.0 * dp if window is None else float(window)
+    if not window > 0:
+        raise ValueError(f"window must be positive, got {window!r}")
+    stations = np.atleast_1d(np.asarray(stations, dtype=float))
+    thickness = np.zeros(stations.shape)
+    for k, station in enumerate(stations):
+        inside = np.abs(x - station) <= 0.5 * window
+        top = _stack_top(np.sort(y[inside]), dp, bed_y, gap_factor)
+        if top is not None:
+            thickness[k] = top + 0.5 * dp - bed_y
+    return thickness
+
+
+def thickness_profile(x, y, dp, *, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR, x_min=None,
+                      x_max=None):
+    """Column thickness on bins of width dp: returns (bin centres [m], thickness [m]).
+
+    Each bin holds the particles with x in [edge_k, edge_k + dp); its thickness follows
+    the free-surface criterion of :func:`layer_thickness`. Bins cover [x_min, x_max]
+    (default: the particles' extent).
+    """
+    x, y, dp = _check(x, y, dp)
+    if x.size == 0:
+        return np.zeros(0), np.zeros(0)
+    x_min = x.min() - 0.5 * dp if x_min is None else float(x_min)
+    x_max = x.max() + 0.5 * dp if x_max is None else float(x_max)
+    n_bins = max(int(np.ceil((x_max - x_min) / dp)), 1)
+    index = np.floor((x - x_min) / dp).astype(np.int64)
+    keep = (index >= 0) & (index < n_bins)
+    index, y_kept = index[keep], y[keep]
+    order = np.lexsort((y_kept, index))
+    index, y_kept = index[order], y_kept[order]
+    starts = np.searchsorted(index, np.arange(n_bins), side="left")
+    ends = np.searchsorted(index, np.arange(n_bins), side="right")
+    thickness = np.zeros(n_bins)
+    for k in range(n_bins):
+        if ends[k] > starts[k]:
+            top = _stack_top(y_kept[starts[k]:ends[k]], dp, bed_y, gap_factor)
+            if top is not None:
+                thickness[k] = top + 0.5 * dp - bed_y
+    centres = x_min + (np.arange(n_bins) + 0.5) * dp
+    return centres, thickness
+
+
+def front_position(x, y, dp, *, threshold=None, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR,
+                   max_gap_bins=2):
+    """Downstream-most x [m] of the continuous particle layer (see module doc).
+
+    ``threshold`` [m] is the least column thickness that counts as wet; default ``dp``
+    (one particle layer). Returns nan when there is no fluid.
+    """
+    x, y, dp = _check(x, y, dp)
+    if x.size == 0:
+        return float("nan")
+    threshold = dp if threshold is None else float(threshold)
+    centres, thickness = thickness_profile(x, y, dp, bed_y=bed_y, gap_factor=gap_factor)
+    wet = np.nonzero(thickness >= threshold - 1e-12 * dp)[0]
+    if wet.size == 0:
+        return float("nan")
+    last = wet[0]
+    for k in wet[1:]:
+        if k - last - 1 > max_gap_bins:
+            break
+        last = k
+    in_last_bin = (x >= centres[last] - 0.5 * dp) & (x < centres[last] + 0.5 * dp)
+    return float(x[in_last_bin].max() + 0.5 * dp)
