@@ -12,6 +12,15 @@ from .rheology import (
     stress_scalar,
     viscosity_scalar,
 )
+from .uniform_flow import (
+    COUSSOT_FLOW_INDEX,
+    arrest_depth,
+    bed_shear_stress,
+    bed_shear_stress_coussot_scalar,
+    bed_shear_stress_exact_scalar,
+    open_channel_discharge,
+    open_channel_velocity,
+)
 
 __all__ = [
     "HerschelBulkley",
@@ -22,4 +31,12 @@ __all__ = [
     "slope_from_percent",
     "stress_scalar",
     "viscosity_scalar",
+    # uniform_flow
+    "COUSSOT_FLOW_INDEX",
+    "arrest_depth",
+    "bed_shear_stress",
+    "bed_shear_stress_coussot_scalar",
+    "bed_shear_stress_exact_scalar",
+    "open_channel_discharge",
+    "open_channel_velocity",
 ]
