@@ -12,6 +12,28 @@ from .rheology import (
     stress_scalar,
     viscosity_scalar,
 )
+from .dambreak import (
+    ANCEY2008_RELATIVE_PATH,
+    AnceyProfile,
+    AnceyScales,
+    StokerSolution,
+    ancey_front_position,
+    ancey_scales,
+    load_ancey2008_profiles,
+    ritter_depth,
+    ritter_velocity,
+    stoker_depth,
+    stoker_solution,
+    stoker_velocity,
+)
+from .deposit import deposit_dimensionless_thickness, deposit_front_profile
+from .poiseuille import (
+    poiseuille_flux,
+    poiseuille_plug_half_width,
+    poiseuille_velocity,
+    poiseuille_wall_shear_rate,
+    poiseuille_wall_shear_stress,
+)
 from .uniform_flow import (
     COUSSOT_FLOW_INDEX,
     arrest_depth,
@@ -31,6 +53,28 @@ __all__ = [
     "slope_from_percent",
     "stress_scalar",
     "viscosity_scalar",
+    # dambreak
+    "ANCEY2008_RELATIVE_PATH",
+    "AnceyProfile",
+    "AnceyScales",
+    "StokerSolution",
+    "ancey_front_position",
+    "ancey_scales",
+    "load_ancey2008_profiles",
+    "ritter_depth",
+    "ritter_velocity",
+    "stoker_depth",
+    "stoker_solution",
+    "stoker_velocity",
+    # deposit
+    "deposit_dimensionless_thickness",
+    "deposit_front_profile",
+    # poiseuille
+    "poiseuille_flux",
+    "poiseuille_plug_half_width",
+    "poiseuille_velocity",
+    "poiseuille_wall_shear_rate",
+    "poiseuille_wall_shear_stress",
     # uniform_flow
     "COUSSOT_FLOW_INDEX",
     "arrest_depth",
