@@ -1,0 +1,110 @@
+"""Symplectic position Verlet (Kajtar & Monaghan 2008), time-step rule eq. (19),
+Monaghan (1994) damping, and the per-step health check.
+
+One step of size dt, ONE force evaluation (at the mid-point)::
+
+    x_half   = x_n + dt/2 v_n                      (drift)
+    rho_half = rho_n + dt/2 (drho/dt)_prev         (density predicted like a position)
+    v_pred   = v_n + dt/2 a_prev                   (velocity seen by the viscous terms)
+    a, drho/dt  <- forces at (x_half, v_pred, rho_half)
+    v_{n+1}  = v_n + dt a                          (kick)
+    rho_{n+1} = rho_n + dt drho/dt
+    x_{n+1}  = x_half + dt/2 v_{n+1}               (drift)
+
+Pair forces that are antisymmetric conserve linear momentum exactly; when they are also
+central (eq. 12), sum m x_{n+1} x v_{n+1} = sum m x_n x v_n exactly too, since the
+kick is torque-free about x_half.
+
+Damped start (Monaghan 1994): during relaxation the kicked velocity is multiplied by
+(1 - damping) each step, which removes the kinetic energy of the settling column
+(e-folding in 1/damping steps) while gravity and pressure build the hydrostatic state.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["half_drift", "kick", "health_and_summary", "stable_time_step"]
+
+
+@numba.njit(cache=True)
+def half_drift(x, v, half_dt, periodic_x, x0, length_x, periodic_y, y0, length_y, out):
+    """out = x + half_dt v, wrapped into the periodic intervals."""
+    for i in range(x.shape[0]):
+        px = x[i, 0] + half_dt * v[i, 0]
+        py = x[i, 1] + half_dt * v[i, 1]
+        if periodic_x:
+            px = x0 + (px - x0) - length_x * math.floor((px - x0) / length_x)
+        if periodic_y:
+            py = y0 + (py - y0) - length_y * math.floor((py - y0) / length_y)
+        out[i, 0] = px
+        out[i, 1] = py
+
+
+@numba.njit(cache=True)
+def kick(v, rho, acceleration, drho_dt, dt, keep, v_out, rho_out):
+    """v_out = keep (v + dt a), rho_out = rho + dt drho/dt (keep = 1 - damping)."""
+    for i in range(v.shape[0]):
+        v_out[i, 0] = keep * (v[i, 0] + dt * acceleration[i, 0])
+        v_out[i, 1] = keep * (v[i, 1] + dt * acceleration[i, 1])
+        rho_out[i] = rho[i] + dt * drho_dt[i]
+
+
+@numba.njit(cache=True)
+def predict(v, rho, acceleration, drho_dt, half_dt, v_out, rho_out):
+    """Mid-point predictions v + dt/2 a_prev and rho + dt/2 (drho/dt)_prev."""
+    for i in range(v.shape[0]):
+        v_out[i, 0] = v[i, 0] + half_dt * acceleration[i, 0]
+        v_out[i, 1] = v[i, 1] + half_dt * acceleration[i, 1]
+        rho_out[i] = rho[i] + half_dt * drho_dt[i]
+
+
+@numba.njit(cache=True)
+def health_and_summary(x, v, rho, mass, rho0, max_deviation, xmin, xmax, ymin, ymax):
+    """One pass: the first unhealthy particle and why, and the diagnostics.
+
+    Returns (bad_index, reason, kinetic_energy, total_mass, px, py, max_speed,
+    max_density_deviation); reason 0 = healthy, 1 = non-finite, 2 = density deviation
+    beyond ``max_deviation``, 3 = outside the domain.
+    """
+    bad = -1
+    reason = 0
+    kinetic = 0.0
+    total_mass = 0.0
+    px = 0.0
+    py = 0.0
+    max_speed2 = 0.0
+    max_dev = 0.0
+    for i in range(x.shape[0]):
+        speed2 = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]
+        dev = abs(rho[i] - rho0) / rho0
+        if bad < 0:
+            if not (math.isfinite(x[i, 0]) and math.isfinite(x[i, 1]) and math.isfinite(speed2)
+                    and math.isfinite(rho[i])):
+                bad, reason = i, 1
+            elif dev > max_deviation:
+                bad, reason = i, 2
+            elif x[i, 0] < xmin or x[i, 0] > xmax or x[i, 1] < ymin or x[i, 1] > ymax:
+                bad, reason = i, 3
+        kinetic += 0.5 * mass[i] * speed2
+        total_mass += mass[i]
+        px += mass[i] * v[i, 0]
+        py += mass[i] * v[i, 1]
+        max_speed2 = max(max_speed2, speed2)
+        max_dev = max(max_dev, dev)
+    return bad, reason, kinetic, total_mass, px, py, math.sqrt(max_speed2), max_dev
+
+
+def stable_time_step(cfl: float, h: float, sound_speed: float, dt_viscous: float,
+                     dt_boundary: float) -> float:
+    """Eq. (19): CFL * min(h_ij/c_ij, 0.1 rho_ij h_ij^2/eta_ij, boundary limit).
+
+    With one h and one c for all particles the acoustic term is h / c; the viscous and
+    boundary minima come from the force kernels (inf when no pair limits them).
+    """
+    dt = cfl * min(h / sound_speed, dt_viscous, dt_boundary)
+    if not (dt > 0.0 and math.isfinite(dt)):
+        raise ValueError(f"time step rule eq. (19) gave a non-positive or non-finite dt = {dt!r}")
+    return dt

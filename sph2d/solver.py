@@ -1,0 +1,353 @@
+"""The time loop, read like the paper's algorithm.
+
+Each step: find neighbours -> strain rate & viscosity -> forces -> time step -> advance
+(see :meth:`Simulation.step` and :mod:`sph2d.integrator` for the position-Verlet detail).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import boundaries, equations, integrator, neighbours
+from .boundaries import WallSet
+from .kernels import get_kernel
+from .state import FluidState, SPHParameters, Wall, validate_positions
+
+__all__ = ["Simulation", "SimulationUnstable"]
+
+_REASONS = {1: "a non-finite value", 2: "a density deviation beyond max_density_deviation",
+            3: "a particle leaving the domain"}
+
+
+class SimulationUnstable(RuntimeError):
+    """Raised when a step produces NaN, too large a density deviation or an escaped
+    particle. Attributes ``time``, ``step``, ``particle`` (original index), ``position``;
+    the simulation keeps the last good state."""
+
+    def __init__(self, message, time, step, particle, position):
+        super().__init__(message)
+        self.time, self.step, self.particle, self.position = time, step, particle, position
+
+
+class Simulation:
+    """A weakly-compressible SPH run of one fluid with walls.
+
+    ``Simulation(params, fluid_positions, walls=[...], fluid_velocities=None,
+    fluid_densities=None, fluid_masses=None)``; the fluid starts at rho0 (or the given
+    densities) with mass rho0 dp^2 (or the given masses).
+    """
+
+    def __init__(self, params: SPHParameters, fluid_positions, walls=(), fluid_velocities=None,
+                 fluid_densities=None, fluid_masses=None, record_diagnostics: bool = True):
+        if not isinstance(params, SPHParameters):
+            raise ValueError(f"params must be an SPHParameters, got {type(params).__name__}")
+        self.params = params
+        x = validate_positions("fluid_positions", fluid_positions)
+        n = x.shape[0]
+        v = np.zeros((n, 2)) if fluid_velocities is None else validate_positions("fluid_velocities", fluid_velocities)
+        if v.shape != x.shape:
+            raise ValueError(f"fluid_velocities must have shape {x.shape}, got {v.shape}")
+        rho = np.full(n, params.rho0) if fluid_densities is None else np.array(fluid_densities, dtype=float)
+        if rho.shape != (n,) or not np.isfinite(rho).all() or (rho <= 0.0).any():
+            raise ValueError("fluid_densities must be N finite positive values (kg/m^3)")
+        mass = np.full(n, params.particle_mass) if fluid_masses is None else np.array(fluid_masses, dtype=float)
+        if mass.shape != (n,) or not np.isfinite(mass).all() or (mass <= 0.0).any():
+            raise ValueError("fluid_masses must be N finite positive values (kg/m)")
+        walls = list(walls)
+        for wall in walls:
+            if not isinstance(wall, Wall):
+                raise ValueError(f"walls must be Wall objects, got {type(wall).__name__}")
+        self.walls = WallSet(walls, params.rho0, params.dp, params.beta)
+
+        self.kernel = get_kernel(params.kernel)
+        self.h = params.h
+        self.support = self.kernel.support_radius(self.h)
+        all_x = np.concatenate([x, self.walls.x])
+        if params.domain is None:
+            margin = 20.0 * self.h
+            self.domain = (all_x[:, 0].min() - margin, all_x[:, 0].max() + margin,
+                           all_x[:, 1].min() - margin, all_x[:, 1].max() + margin)
+        else:
+            self.domain = params.domain
+        xmin, xmax, ymin, ymax = self.domain
+        if params.periodic_x is not None:
+            xmin, xmax = params.periodic_x
+        if params.periodic_y is not None:
+            ymin, ymax = params.periodic_y
+        self.bounds = (xmin, xmax, ymin, ymax)
+        for label, pts in (("fluid particle", x), ("wall particle", self.walls.x)):
+            outside = np.flatnonzero((pts[:, 0] < xmin) | (pts[:, 0] > xmax) |
+                                     (pts[:, 1] < ymin) | (pts[:, 1] > ymax))
+            if outside.size:
+                k = outside[0]
+                raise ValueError(f"{label} {k} at {pts[k]} lies outside the domain "
+                                 f"(xmin, xmax, ymin, ymax) = {self.bounds}")
+        self.grid = neighbours.CellGrid.build(self.bounds, self.support, params.periodic_x, params.periodic_y)
+        g = self.grid
+        self._periodic = (g.periodic_x, g.x0, g.length_x, g.periodic_y, g.y0, g.length_y)
+
+        self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
+        self.fluid_pairs = neighbours.PairList(30 * n)
+        self.wall_pairs = neighbours.PairList(10 * n)
+        self.time = 0.0
+        self.step_count = 0
+        self.record_diagnostics = record_diagnostics
+        self._diagnostics = {k: [] for k in ("time", "dt", "kinetic_energy", "total_mass",
+                                             "momentum_x", "momentum_y", "max_speed",
+                                             "max_density_deviation")}
+        # First force evaluation at the initial state: rates for the first mid-point
+        # prediction, fields for output, and the first time step.
+        fluid = self._sorted(self.fluid.x, self.fluid)
+        self._evaluate(fluid, fluid.x, fluid.v, fluid.rho)
+        self.fluid = fluid
+        self._record(0.0)
+
+    # ------------------------------------------------------------------ physics
+    def _sorted(self, x_at, fluid):
+        """Counting sort by the cells of positions ``x_at``: a permuted copy of ``fluid``."""
+        g = self.grid
+        order, self._cell_start = neighbours.sort_by_cell(x_at, g.x0, g.y0, g.cell_x, g.cell_y, g.nx, g.ny)
+        self._order = order
+        return FluidState(x=fluid.x[order], v=fluid.v[order], rho=fluid.rho[order],
+                          mass=fluid.mass[order], ids=fluid.ids[order],
+                          drho_dt=None if fluid.drho_dt is None else fluid.drho_dt[order],
+                          acceleration=None if fluid.acceleration is None else fluid.acceleration[order])
+
+    def _wall_cells(self):
+        g = self.grid
+        walls = self.walls
+        if walls.sorted_for is not g:
+            order, walls.cell_start = neighbours.sort_by_cell(walls.x, g.x0, g.y0, g.cell_x, g.cell_y, g.nx, g.ny)
+            walls.sorted_x = np.ascontiguousarray(walls.x[order])
+            walls.sorted_v = np.ascontiguousarray(walls.v[order])
+            walls.sorted_mass = walls.mass[order]
+            walls.sorted_volume = walls.volume[order]
+            walls.sorted_for = g
+        return walls
+
+    def _evaluate(self, fluid, x, v, rho):
+        """Neighbours -> strain rate & viscosity -> forces -> time-step limits, at (x, v, rho)
+        (arrays in the sorted order of ``fluid``); stores rates and fields on ``fluid``."""
+        P, g = self.params, self.grid
+        n = x.shape[0]
+        h, code, support = self.h, self.kernel.code, self.support
+        # 1. neighbours
+        self.fluid_pairs.fill(neighbours.find_fluid_pairs, x, self._cell_start, g.nx, g.ny,
+                              g.periodic_x, g.length_x, g.periodic_y, g.length_y, h, code, support)
+        fp = self.fluid_pairs
+        walls = self._wall_cells()
+        wp = self.wall_pairs
+        if walls.n:
+            wp.fill(neighbours.find_wall_pairs, x, walls.sorted_x, walls.cell_start, g.x0, g.y0,
+                    g.cell_x, g.cell_y, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y,
+                    g.length_y, h, code, support)
+        else:
+            wp.count = 0
+        # 2. continuity (11) and the strain rate, then eq. (15) and (16) per particle
+        drho_dt = np.empty(n)
+        grad_v = np.empty((n, 4))
+        equations.continuity_and_velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f,
+                                                   v, rho, fluid.mass, drho_dt, grad_v)
+        if wp.count:
+            equations.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
+                                             walls.sorted_v, walls.sorted_volume, grad_v)
+        fluid.p, fluid.eta, fluid.shear_rate = np.empty(n), np.empty(n), np.empty(n)
+        fluid.strain_rate, fluid.div_v = np.empty((n, 3)), np.empty(n)
+        law = P.rheology
+        equations.particle_fields(grad_v, rho, P.rho0, P.sound_speed, law.tau_c, law.K, law.n, P.B,
+                                  fluid.p, fluid.eta, fluid.shear_rate, fluid.strain_rate, fluid.div_v)
+        # 3. forces: body force, momentum eq. (12) or (14), walls eq. (18) + no-slip
+        acceleration = np.empty((n, 2))
+        acceleration[:, 0] = P.gravity[0]
+        acceleration[:, 1] = P.gravity[1]
+        if P.momentum == "eq12":
+            dt_viscous = equations.momentum_eq12(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
+                                                 fluid.mass, fluid.p, fluid.eta, h, P.sound_speed,
+                                                 P.artificial_viscosity, P.viscous_dt_factor, acceleration)
+        else:
+            dt_viscous = equations.momentum_eq14(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
+                                                 fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
+                                                 fluid.div_v, h, P.sound_speed, P.artificial_viscosity,
+                                                 P.viscous_dt_factor, acceleration)
+        dt_boundary = math.inf
+        if wp.count:
+            dt_boundary, dt_wall_viscous = boundaries.wall_forces(
+                wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
+                walls.sorted_v, walls.sorted_mass, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
+                P.viscous_dt_factor, acceleration)
+            dt_viscous = min(dt_viscous, dt_wall_viscous)
+        fluid.drho_dt = drho_dt
+        fluid.acceleration = acceleration
+        # 4. time step eq. (19) for the next step
+        self.dt_limits = {"acoustic": h / P.sound_speed, "viscous": dt_viscous, "boundary": dt_boundary}
+        self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, dt_viscous, dt_boundary)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, dt: float | None = None) -> float:
+        """One position-Verlet step of ``dt`` (default: eq. 19's); advances the time,
+        records diagnostics and returns dt."""
+        dt = self._advance(dt)
+        self.time += dt
+        self.step_count += 1
+        self._record(dt)
+        return dt
+
+    def _advance(self, dt: float | None = None, damping: float = 0.0) -> float:
+        """The physics of one step (time not advanced). ``damping`` > 0 multiplies the
+        new velocities by (1 - damping) (relaxation)."""
+        dt = self.dt_next if dt is None else float(dt)
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError(f"dt must be finite and > 0, got {dt!r}")
+        old = self.fluid
+        n = old.n
+        # advance: drift to the mid-point, predict v and rho there
+        x_half = np.empty((n, 2))
+        integrator.half_drift(old.x, old.v, 0.5 * dt, *self._periodic, x_half)
+        v_pred, rho_half = np.empty((n, 2)), np.empty(n)
+        integrator.predict(old.v, old.rho, old.acceleration, old.drho_dt, 0.5 * dt, v_pred, rho_half)
+        self.walls.advance(0.5 * dt)
+        # neighbours (sorted by cell at the mid-point) -> strain rate & viscosity -> forces -> dt
+        new = self._sorted(x_half, old)
+        order = self._order
+        x_half, v_pred, rho_half = x_half[order], v_pred[order], rho_half[order]
+        self._evaluate(new, x_half, v_pred, rho_half)
+        # kick and second drift
+        v_new, rho_new = np.empty((n, 2)), np.empty(n)
+        integrator.kick(new.v, new.rho, new.acceleration, new.drho_dt, dt, 1.0 - damping, v_new, rho_new)
+        x_new = np.empty((n, 2))
+        integrator.half_drift(x_half, v_new, 0.5 * dt, *self._periodic, x_new)
+        self.walls.advance(0.5 * dt)
+        new.x, new.v, new.rho = x_new, v_new, rho_new
+        self._accept(new, dt, old)
+        return dt
+
+    def _accept(self, new, dt, old):
+        P = self.params
+        xmin, xmax, ymin, ymax = self.bounds
+        bad, reason, *summary = integrator.health_and_summary(new.x, new.v, new.rho, new.mass, P.rho0,
+                                                              P.max_density_deviation, xmin, xmax, ymin, ymax)
+        if bad >= 0:
+            when = self.time + dt
+            message = (f"SPH run unstable at t = {when:.6g} s (step {self.step_count + 1}): "
+                       f"{_REASONS[reason]} at fluid particle {new.ids[bad]} (position {new.x[bad]}, "
+                       f"velocity {new.v[bad]}, density {new.rho[bad]:.6g}); dt = {dt:.3g} s, "
+                       f"limits {self.dt_limits}. The last good state (t = {self.time:.6g} s) is kept.")
+            self.fluid = old
+            raise SimulationUnstable(message, when, self.step_count + 1, int(new.ids[bad]), new.x[bad].copy())
+        self.fluid = new
+        self._last_summary = summary
+        self._last_dt = dt
+
+    def _record(self, dt):
+        if not self.record_diagnostics:
+            return
+        f, P = self.fluid, self.params
+        if dt == 0.0:
+            xmin, xmax, ymin, ymax = self.bounds
+            _, _, *summary = integrator.health_and_summary(f.x, f.v, f.rho, f.mass, P.rho0, math.inf,
+                                                           -math.inf, math.inf, -math.inf, math.inf)
+        else:
+            summary = self._last_summary
+        d = self._diagnostics
+        d["time"].append(self.time)
+        d["dt"].append(dt)
+        for key, value in zip(("kinetic_energy", "total_mass", "momentum_x", "momentum_y",
+                               "max_speed", "max_density_deviation"), summary):
+            d[key].append(value)
+
+    def relax(self, n_steps: int = 3000, damping: float = 0.02) -> None:
+        """Damped start (Monaghan 1994): ``n_steps`` steps with velocity damping, walls
+        fixed, time not advanced, so that the hydrostatic pressure builds up. Velocities
+        are zero at the end."""
+        n_steps = int(n_steps)
+        if n_steps < 0:
+            raise ValueError(f"n_steps must be >= 0, got {n_steps}")
+        if not 0.0 < damping < 1.0:
+            raise ValueError(f"damping must lie in (0, 1), got {damping!r}")
+        moving = self.walls.moving
+        self.walls.moving = False
+        try:
+            for _ in range(n_steps):
+                self._advance(damping=damping)
+        finally:
+            self.walls.moving = moving
+        self.fluid.v[:] = 0.0
+        self.fluid.acceleration[:] = 0.0
+
+    def run(self, t_end: float, output_times=None, on_output=None, progress: bool = False):
+        """Advance to ``t_end`` [s]. At each of ``output_times`` (reached exactly, by
+        shortening the step) call ``on_output(sim)``; without a callback the snapshots
+        are collected and returned as a list of dicts."""
+        t_end = float(t_end)
+        if not (math.isfinite(t_end) and t_end >= self.time):
+            raise ValueError(f"t_end must be finite and >= the current time {self.time}, got {t_end!r}")
+        outputs = sorted(float(t) for t in (output_times or ()))
+        if any(not math.isfinite(t) for t in outputs):
+            raise ValueError("output_times must be finite")
+        outputs = [t for t in outputs if t >= self.time - 1e-12 and t <= t_end + 1e-12]
+        collected = []
+
+        def emit():
+            if on_output is not None:
+                on_output(self)
+            else:
+                collected.append(self.snapshot())
+
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=t_end - self.time, unit="s", desc="sph2d")
+        k = 0
+        while k < len(outputs) and outputs[k] <= self.time + 1e-12:
+            emit()
+            k += 1
+        tolerance = 1e-9 * max(t_end, 1.0)
+        while self.time < t_end - tolerance:
+            target = outputs[k] if k < len(outputs) else t_end
+            dt = min(self.dt_next, target - self.time)
+            if target - self.time - dt < 0.01 * self.dt_next:
+                dt = target - self.time       # do not leave a sliver before the target
+            self.step(dt)
+            if abs(self.time - target) <= tolerance:
+                self.time = target
+            if bar is not None:
+                bar.update(dt)
+            while k < len(outputs) and outputs[k] <= self.time + tolerance:
+                emit()
+                k += 1
+        if bar is not None:
+            bar.close()
+        return collected
+
+    def advance(self, n_steps: int) -> None:
+        """Take ``n_steps`` steps of eq. (19)'s dt (used by benchmarks and tests)."""
+        for _ in range(int(n_steps)):
+            self.step()
+
+    # ------------------------------------------------------------------ access
+    def remove_wall(self, name: str) -> None:
+        """Remove a wall (e.g. open the gate)."""
+        self.walls.remove(name)
+
+    def snapshot(self) -> dict:
+        """Current fields in ORIGINAL particle order (see :mod:`sph2d.io` for the layout)."""
+        f = self.fluid
+        back = np.argsort(f.ids)
+        return {
+            "time": np.float64(self.time),
+            "positions": f.x[back].copy(),
+            "velocities": f.v[back].copy(),
+            "density": f.rho[back].copy(),
+            "pressure": (self.params.sound_speed ** 2 * (f.rho - self.params.rho0))[back],
+            "viscosity": f.eta[back].copy(),
+            "shear_rate": f.shear_rate[back].copy(),
+            "mass": f.mass[back].copy(),
+            "wall_positions": self.walls.x.copy(),
+        }
+
+    @property
+    def diagnostics(self) -> dict:
+        """Time series as numpy arrays: time, dt, kinetic_energy, total_mass, momentum_x,
+        momentum_y, max_speed, max_density_deviation (one entry per step, plus t = 0)."""
+        return {k: np.asarray(v) for k, v in self._diagnostics.items()}

@@ -1,0 +1,239 @@
+"""Parameters (frozen, validated dataclasses) and particle state (structure of arrays).
+
+Units are SI throughout: lengths in m, velocities in m/s, densities in kg/m^3, a 2D
+"mass" in kg per metre of depth (``rho0 * dp^2``), pressures in Pa.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from analytic import HerschelBulkley
+
+from .kernels import get_kernel
+
+__all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "validate_positions"]
+
+MOMENTUM_FORMS = ("eq12", "eq14")
+
+
+def _real(name: str, value) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def _positive(name: str, value) -> float:
+    value = _real(name, value)
+    if value <= 0.0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return value
+
+
+def _pair(name: str, value) -> tuple[float, float]:
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair (x0, x1), got {value!r}") from None
+    a, b = _real(f"{name}[0]", a), _real(f"{name}[1]", b)
+    if not b > a:
+        raise ValueError(f"{name} must satisfy x0 < x1, got {value!r}")
+    return (a, b)
+
+
+@dataclass(frozen=True)
+class SPHParameters:
+    """Everything the solver needs, validated at construction (ValueError naming the field).
+
+    Fields
+    ------
+    dp : fluid particle spacing [m].
+    rho0 : reference density of eq. (15) [kg/m^3].
+    rheology : :class:`analytic.HerschelBulkley` law (Newtonian water: ``newtonian(1e-3)``).
+    B : Papanastasiou parameter of eq. (16) [s] (paper: 10 s).
+    sound_speed : artificial sound speed c of eq. (15) [m/s]; or give ``u_ref`` and
+        ``mach`` and c = u_ref / mach (paper: Ma = 0.2).
+    gravity : body force per unit mass (gx, gy) [m/s^2]; on a slope use the bed-aligned
+        frame, e.g. ``(g sin(theta), -g cos(theta))``.
+    momentum : ``"eq12"`` (symmetric pressure + Cleary/Monaghan viscous term with eq. 13)
+        or ``"eq14"`` (divergence of the full stress tensor).
+    kernel : name in :data:`sph2d.kernels.KERNELS` (default ``"wendland_c2"``).
+    h_factor : smoothing length h = h_factor * dp (default 1.3); support radius 2 h.
+    cfl : the CFL number of eq. (19), in (0, 1] (paper: 0.5).
+    beta : ratio of fluid to boundary-particle spacing (paper: 3).
+    boundary_stiffness : K_b of eq. (18) [m^2/s^2] (paper: g H_g).
+    periodic_x, periodic_y : ``None`` or the periodic interval (x0, x1) [m].
+    domain : (xmin, xmax, ymin, ymax) [m]; a particle leaving it stops the run. ``None``:
+        the bounding box of the initial particles grown by 20 h on each side.
+    viscous_dt_factor : the 0.1 of eq. (19)'s viscous limit (exposed so that a test can
+        run above the limit and see the instability; keep 0.1 otherwise).
+    artificial_viscosity : Monaghan's alpha (default 0 = the paper); only for
+        Newtonian benchmarks that need it.
+    max_density_deviation : a run stops when max |rho - rho0| / rho0 exceeds it.
+    """
+
+    dp: float
+    rho0: float
+    rheology: HerschelBulkley
+    B: float = 10.0
+    sound_speed: float | None = None
+    u_ref: float | None = None
+    mach: float = 0.2
+    gravity: tuple[float, float] = (0.0, -9.81)
+    momentum: str = "eq12"
+    kernel: str = "wendland_c2"
+    h_factor: float = 1.3
+    cfl: float = 0.5
+    beta: float = 3.0
+    boundary_stiffness: float = 0.0
+    periodic_x: tuple[float, float] | None = None
+    periodic_y: tuple[float, float] | None = None
+    domain: tuple[float, float, float, float] | None = None
+    viscous_dt_factor: float = 0.1
+    artificial_viscosity: float = 0.0
+    max_density_deviation: float = 0.2
+
+    def __post_init__(self) -> None:
+        s = object.__setattr__
+        s(self, "dp", _positive("dp (particle spacing, m)", self.dp))
+        s(self, "rho0", _positive("rho0 (reference density, kg/m^3)", self.rho0))
+        if not isinstance(self.rheology, HerschelBulkley):
+            raise ValueError(f"rheology must be an analytic.HerschelBulkley, got {self.rheology!r}")
+        s(self, "B", _positive("B (Papanastasiou parameter, s)", self.B))
+        if self.sound_speed is not None:
+            s(self, "sound_speed", _positive("sound_speed (m/s)", self.sound_speed))
+        else:
+            if self.u_ref is None:
+                raise ValueError("give sound_speed, or u_ref and mach (c = u_ref / mach)")
+            s(self, "u_ref", _positive("u_ref (reference velocity, m/s)", self.u_ref))
+            s(self, "mach", _positive("mach", self.mach))
+            s(self, "sound_speed", self.u_ref / self.mach)
+        try:
+            gx, gy = self.gravity
+        except (TypeError, ValueError):
+            raise ValueError(f"gravity must be a pair (gx, gy) in m/s^2, got {self.gravity!r}") from None
+        g = (_real("gravity[0] (m/s^2)", gx), _real("gravity[1] (m/s^2)", gy))
+        s(self, "gravity", g)
+        if self.momentum not in MOMENTUM_FORMS:
+            raise ValueError(f"momentum must be one of {MOMENTUM_FORMS}, got {self.momentum!r}")
+        get_kernel(self.kernel)
+        s(self, "h_factor", _positive("h_factor", self.h_factor))
+        cfl = _real("cfl", self.cfl)
+        if not 0.0 < cfl <= 1.0:
+            raise ValueError(f"cfl must lie in (0, 1], got {self.cfl!r}")
+        s(self, "cfl", cfl)
+        s(self, "beta", _positive("beta (fluid/boundary spacing ratio)", self.beta))
+        kb = _real("boundary_stiffness (K_b, m^2/s^2)", self.boundary_stiffness)
+        if kb < 0.0:
+            raise ValueError(f"boundary_stiffness (K_b, m^2/s^2) must be >= 0, got {kb!r}")
+        s(self, "boundary_stiffness", kb)
+        for name in ("periodic_x", "periodic_y"):
+            value = getattr(self, name)
+            if value is not None:
+                value = _pair(name, value)
+                if value[1] - value[0] < 3.0 * self.support_radius:
+                    raise ValueError(f"{name} length must be >= 3 support radii "
+                                     f"({3 * self.support_radius:g} m), got {value!r}")
+                s(self, name, value)
+        if self.domain is not None:
+            try:
+                x0, x1, y0, y1 = self.domain
+            except (TypeError, ValueError):
+                raise ValueError(f"domain must be (xmin, xmax, ymin, ymax), got {self.domain!r}") from None
+            _pair("domain x", (x0, x1))
+            _pair("domain y", (y0, y1))
+            s(self, "domain", tuple(float(c) for c in self.domain))
+        s(self, "viscous_dt_factor", _positive("viscous_dt_factor", self.viscous_dt_factor))
+        alpha = _real("artificial_viscosity", self.artificial_viscosity)
+        if alpha < 0.0:
+            raise ValueError(f"artificial_viscosity must be >= 0, got {alpha!r}")
+        s(self, "artificial_viscosity", alpha)
+        s(self, "max_density_deviation", _positive("max_density_deviation", self.max_density_deviation))
+
+    @property
+    def h(self) -> float:
+        """Smoothing length h = h_factor * dp [m]."""
+        return self.h_factor * self.dp
+
+    @property
+    def support_radius(self) -> float:
+        return get_kernel(self.kernel).support_radius(self.h)
+
+    @property
+    def particle_mass(self) -> float:
+        """Default fluid particle mass rho0 dp^2 [kg/m]."""
+        return self.rho0 * self.dp * self.dp
+
+
+def validate_positions(name: str, positions, allow_empty: bool = False) -> np.ndarray:
+    """(N, 2) float array, finite, or a ValueError naming ``name``."""
+    x = np.array(positions, dtype=float, copy=True)
+    if x.ndim != 2 or x.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (N, 2), got {x.shape}")
+    if x.shape[0] == 0 and not allow_empty:
+        raise ValueError(f"{name} is empty: at least one particle is needed")
+    bad = np.flatnonzero(~np.isfinite(x).all(axis=1))
+    if bad.size:
+        raise ValueError(f"{name} has non-finite values at particle {bad[0]}: {x[bad[0]]}")
+    return x
+
+
+@dataclass
+class Wall:
+    """A set of boundary particles with one rigid velocity (movable, removable: the gate).
+
+    ``positions`` (M, 2) [m], ``velocity`` (vx, vy) [m/s] (the particles move with it),
+    ``particle_volume`` [m^2] the area each wall particle stands for in the SPH sums
+    (mass = rho0 * volume, density rho0). ``None``: ``dp * dp / beta`` -- a single line
+    at spacing dp/beta representing one fluid layer of thickness dp.
+    """
+
+    name: str
+    positions: np.ndarray
+    velocity: tuple[float, float] = (0.0, 0.0)
+    particle_volume: float | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"Wall name must be a non-empty string, got {self.name!r}")
+        self.positions = validate_positions(f"Wall {self.name!r} positions", self.positions)
+        v = np.asarray(self.velocity, dtype=float)
+        if v.shape != (2,) or not np.isfinite(v).all():
+            raise ValueError(f"Wall {self.name!r} velocity must be a finite pair, got {self.velocity!r}")
+        self.velocity = (float(v[0]), float(v[1]))
+        if self.particle_volume is not None:
+            self.particle_volume = _positive(f"Wall {self.name!r} particle_volume (m^2)", self.particle_volume)
+
+
+@dataclass
+class FluidState:
+    """Fluid particles as a structure of arrays.
+
+    The arrays are kept sorted by cell (for memory locality) and so permuted each step;
+    ``ids`` holds each particle's original index (``Simulation.snapshot()`` returns the
+    arrays in original order). Derived fields (p, eta, shear_rate, div_v) are those of
+    the last force evaluation.
+    """
+
+    x: np.ndarray            # (N, 2) positions [m]
+    v: np.ndarray            # (N, 2) velocities [m/s]
+    rho: np.ndarray          # (N,) density [kg/m^3]
+    mass: np.ndarray         # (N,) mass [kg/m]
+    ids: np.ndarray          # (N,) original index
+    drho_dt: np.ndarray = field(default=None)       # (N,) last continuity rate [kg/m^3/s]
+    acceleration: np.ndarray = field(default=None)  # (N, 2) last acceleration [m/s^2]
+    p: np.ndarray = field(default=None)             # (N,) pressure eq. (15) [Pa]
+    eta: np.ndarray = field(default=None)           # (N,) viscosity eq. (16) [Pa s]
+    shear_rate: np.ndarray = field(default=None)    # (N,) gamma_dot [1/s]
+    strain_rate: np.ndarray = field(default=None)   # (N, 3) D_xx, D_xy, D_yy [1/s]
+    div_v: np.ndarray = field(default=None)         # (N,) velocity divergence [1/s]
+
+    @property
+    def n(self) -> int:
+        return self.x.shape[0]
