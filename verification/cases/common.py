@@ -4,7 +4,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["timed", "add_sw1d_run", "caption", "GRAVITY"]
+__all__ = ["timed", "add_sw1d_run", "resample", "caption", "GRAVITY"]
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2] used by every case and passed to every model."""
@@ -20,27 +20,38 @@ def timed(result, model: str):
         result.wall_time_s[model] = result.wall_time_s.get(model, 0.0) + time.perf_counter() - start
 
 
-def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, gauge_stride: int = 1) -> None:
+def resample(times, values, n_samples: int):
+    """Values (1D or [time, k]) linearly interpolated onto n_samples uniform times."""
+    times = np.asarray(times, float)
+    values = np.asarray(values, float)
+    uniform = np.linspace(times[0], times[-1], n_samples)
+    if values.ndim == 1:
+        return uniform, np.interp(uniform, times, values)
+    return uniform, np.stack([np.interp(uniform, times, values[:, k])
+                              for k in range(values.shape[1])], axis=1)
+
+
+def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, n_samples: int = 400) -> None:
     """Copy a ``sw1d.run`` result into the case's long-format tables.
 
-    Profiles at every output time (``model,t,x,h``), gauge series (``model,gauge,x,t,h``;
-    every ``gauge_stride``-th sample) and the front (``model,t,x_front``). ``x_offset`` is
-    added to positions (cases put the gate at x = 0).
+    Profiles at every output time (``model,t,x,h``), gauge series (``model,gauge,x,t,h``)
+    and the front (``model,t,x_front``), the time series resampled onto ``n_samples``
+    uniform times (sw1d samples every step). ``x_offset`` is added to positions.
     """
     profiles = result.table("profiles")
     for t, h in zip(run.times, run.h):
         profiles.extend(model, np.full(run.x.size, float(t)), run.x + x_offset, h)
     if len(run.gauge_positions):
         gauges = result.table("gauges")
-        times = np.asarray(run.gauge_times)[::gauge_stride]
-        depths = np.asarray(run.gauge_depths)[::gauge_stride]
+        times, depths = resample(run.gauge_times, run.gauge_depths, n_samples)
         for k, station in enumerate(run.gauge_positions):
             gauges.extend(model, np.full(times.size, k), np.full(times.size, station + x_offset),
                           times, depths[:, k])
-    front = result.table("front")
     positions = np.asarray(run.front_positions, float)
     keep = np.isfinite(positions)
-    front.extend(model, np.asarray(run.front_times, float)[keep], positions[keep] + x_offset)
+    if np.count_nonzero(keep) > 1:
+        times, fronts = resample(np.asarray(run.front_times, float)[keep], positions[keep], n_samples)
+        result.table("front").extend(model, times, fronts + x_offset)
 
 
 def caption(case_name: str, params, models) -> str:

@@ -125,10 +125,11 @@ def run(params: RitterParameters, models, progress=False) -> CaseResult:
         dx = total / n_cells
         result.derived.update(sw1d_dx_m=dx, sw1d_l1_errors=errors)
         result.add_metric(Metric(
-            "sw1d_l1_h_t_end", errors[0], 0.02, "-",
+            "sw1d_l1_h_t_end", errors[0], 0.005 * (dx / 0.0025), "-",
             f"relative L1 error of h at t_end = {params.t_end:g} s, dx = {1e3 * dx:.3g} mm",
-            "first-order convergence in L1 (kinks, dry front): the error is ~C dx/L with "
-            "C of order 1-5, i.e. under 2 % for dx <= L/200 (default dx = 2.5 mm, L = 1 m)"))
+            "L1 error ~ C dx / L at first order (kinks, dry front); MUSCL/HLL measured "
+            "C = 0.9 (0.23 % at dx = 2.5 mm, L = 1 m, h0 = 0.1 m); the tolerance is 2x that, "
+            "scaled linearly with dx (the order metric below guards the rate)"))
         order = observed_order([dx, 2 * dx], errors)
         result.add_metric(Metric(
             "sw1d_l1_order", order, 0.7, "-",
@@ -140,10 +141,11 @@ def run(params: RitterParameters, models, progress=False) -> CaseResult:
         exact_at_threshold = _ritter_threshold_position(params.t_end, h0, params.front_threshold)
         front_error = abs(x_front - exact_at_threshold) / exact_front
         result.add_metric(Metric(
-            "sw1d_front_t_end", front_error, 0.05, "-",
+            "sw1d_front_t_end", front_error, 0.02 * max(1.0, dx / 0.0025), "-",
             f"|x_front - exact| / exact front at t_end, threshold {1e3 * params.front_threshold:g} mm",
-            "the exact position of depth = threshold is compared; numerical diffusion of the "
-            "tip shifts it by a few cells (5 % of 1.6 m = 80 mm = 32 cells allows for that)"))
+            "compared with the exact position where h = threshold; numerical diffusion of the "
+            "tip shifts it by a few cells: measured 0.9 % (3 cells) at dx = 2.5 mm; 2 % "
+            "(6 cells, scaled with dx when coarser)"))
 
     if "sph" in models:
         _run_sph(params, result, x_exact, progress)

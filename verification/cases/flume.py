@@ -1,0 +1,94 @@
+"""The inclined flume with a wedge reservoir behind a gate, for sw1d and sph2d.
+
+Shared by ``laigle-a``, ``ideal-dambreak-slope`` and ``deposit-slope``. Bed-aligned frame:
+x along the bed (downstream positive, gate at x = 0), y normal to the bed (bed at y = 0),
+gravity (g sin(theta), -g cos(theta)).
+
+The reservoir is the flume behind the gate filled up to a horizontal free surface that
+lies ``vertical_depth`` = H_v above the gate's bed point (measured vertically). The
+gate is normal to the bed, so in the bed frame the reservoir is the wedge with vertices
+(-L, 0), (0, 0), (0, h_g), with L = H_v / sin(theta) along the bed and h_g = H_v / cos(theta)
+the bed-normal depth at the gate (Ancey et al. 2008's H = L tan(theta)); area L h_g / 2.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .common import GRAVITY
+
+__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume"]
+
+
+@dataclass(frozen=True)
+class WedgeReservoir:
+    theta: float            # bed angle [rad]
+    vertical_depth: float   # H_v [m]
+    normal_depth: float     # h_g = H_v / cos(theta) [m]
+    length: float           # L = H_v / sin(theta) [m], along the bed
+    area: float             # L h_g / 2 [m^2]
+
+    def hydrostatic_pressure(self, x, y, rho, g=GRAVITY):
+        """rho g (vertical depth below the horizontal free surface) [Pa] at bed-frame points."""
+        height = -np.asarray(x) * math.sin(self.theta) + np.asarray(y) * math.cos(self.theta)
+        return rho * g * np.maximum(self.vertical_depth - height, 0.0)
+
+
+def wedge_reservoir(slope_percent: float, vertical_depth: float) -> WedgeReservoir:
+    theta = math.atan(slope_percent / 100.0)
+    length = vertical_depth / math.sin(theta)
+    normal_depth = vertical_depth / math.cos(theta)
+    return WedgeReservoir(theta, vertical_depth, normal_depth, length, 0.5 * length * normal_depth)
+
+
+def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_method, t_end,
+                   output_times, gauges, front_threshold, progress=False, scheme="muscl"):
+    """sw1d on [-L - 4 dx, flume_length] with the wedge reservoir (wall upstream, outflow)."""
+    from sw1d import Friction, Grid, ShallowWaterParameters, run, sloping_reservoir
+
+    x_min = -reservoir.length - 4 * dx
+    n_cells = int(math.ceil((flume_length - x_min) / dx))
+    grid = Grid(x_min, x_min + n_cells * dx, n_cells)
+    friction = None if friction_law is None else Friction(friction_law, method=friction_method)
+    model = ShallowWaterParameters(g=GRAVITY, slope=reservoir.theta, rho=rho, friction=friction,
+                                   scheme=scheme, boundary_left="wall", boundary_right="outflow")
+    h0 = sloping_reservoir(model, grid, x_gate=0.0, gate_depth=reservoir.normal_depth)
+    return run(model, grid, h0, t_end=t_end, output_times=output_times, gauges=list(gauges),
+               front_threshold=front_threshold, progress=progress)
+
+
+def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
+                    boundary_stiffness, artificial_viscosity=0.0):
+    """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
+
+    Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
+    at rho0. Walls: single lines of boundary particles at dp/3: the bed from one dp behind
+    the wedge tip to ``flume_length``, an upstream end wall, and the gate ("gate") at x = 0,
+    1.25 h_g high. Sound speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_g), the
+    frictionless front-speed scale.
+    """
+    from sph2d import SPHParameters, Wall
+    from sph2d.cases import lattice_in_polygon, wall_segment
+
+    theta = reservoir.theta
+    spacing = dp / 3.0
+    wedge = np.array([[-reservoir.length, 0.0], [0.0, 0.0], [0.0, reservoir.normal_depth]])
+    fluid = lattice_in_polygon(wedge, dp)
+    x_back = -reservoir.length - dp
+    wall_height = 1.25 * reservoir.normal_depth
+    walls = [
+        Wall("bed", wall_segment((x_back, 0.0), (flume_length, 0.0), spacing)),
+        Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
+        Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
+    ]
+    u_ref = 2.0 * math.sqrt(GRAVITY * math.cos(theta) * reservoir.normal_depth)
+    margin = 10 * dp
+    sph = SPHParameters(
+        dp=dp, rho0=rho, rheology=law, B=B, u_ref=u_ref, mach=mach,
+        gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
+        momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
+        artificial_viscosity=artificial_viscosity,
+        domain=(x_back - margin, flume_length + margin, -margin,
+                reservoir.normal_depth + 0.5 + margin),
+    )
+    return sph, fluid, walls

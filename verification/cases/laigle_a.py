@@ -1,0 +1,369 @@
+"""``laigle-a``: the paper's mudflow dam break on a 21 % flume (Laigle & Coussot, material A).
+
+Geometry (our stated assumptions, NOTES.md section 1: the flume drawing is not published)
+-----------------------------------------------------------------------------------------
+Bed-aligned frame: x along the bed (downstream positive, gate at x = 0), y normal to the
+bed (bed at y = 0); gravity (g sin(theta), -g cos(theta)) with tan(theta) = 0.21.
+
+* The reservoir is the inclined flume itself behind the gate, filled with mud whose
+  free surface is horizontal at rest and lies ``gate_depth`` = H_v = 14 cm above the bed
+  point of the gate, measured *vertically* (the paper's "14 cm at the gate").
+* The gate is a wall across the flume, normal to the bed, at x = 0. In the bed frame
+  the reservoir is then the wedge with vertices (-L, 0), (0, 0), (0, h_g) where
+  L = H_v / sin(theta) = 0.681 m (along the bed) and h_g = H_v / cos(theta) = 0.143 m is
+  the bed-normal depth at the gate; its area is L h_g / 2 = 0.0487 m^2 per unit width
+  (a vertical gate would hold 0.0467 m^2, NOTES.md; the 4 % difference is this choice).
+* The flume runs ``flume_length`` downstream of the gate; the case checks that nothing
+  reaches its end before ``t_end``.
+
+Models
+------
+* ``sw1d`` with the exact HB bed stress (``sw1d-exact``) and with Coussot's (1994) fit
+  (``sw1d-coussot``), as Laigle & Coussot (1997): same grid, MUSCL/HLL, reservoir from
+  :func:`sw1d.sloping_reservoir` with the bed-normal gate depth h_g.
+* ``sph`` (sph2d), the paper's set-up: boundary particles at dp/3 on the bed, the
+  upstream end and the gate; fluid on a square lattice of spacing ``dp`` inside the
+  wedge at rho0; ``relax_steps`` damped steps (Monaghan 1994) with the gate closed to
+  build the hydrostatic pressure; then the gate is removed at once (t = 0).
+  Material A, Papanastasiou B = ``rheology.B`` = 10 s, Ma = ``mach`` = 0.2 with the
+  reference speed U_ref = 2 sqrt(g cos(theta) h_g) (the frictionless front-speed scale,
+  2.34 m/s: sound speed c = 11.7 m/s), K_b = g H_v (= g H_g of the paper, with the 14 cm
+  measured depth), CFL = 0.5. ``momentum`` chooses eq. (12), eq. (14) or both.
+
+Gauges: bed-normal layer thickness at ``gauges`` (m downstream of the gate), from
+:func:`sph2d.gauges.layer_thickness` (window 2 dp, free surface = top of the
+contiguous particle stack + dp/2) and from the sw1d cell depths; front position (sw1d:
+depth threshold ``front_threshold``; SPH: :func:`sph2d.gauges.front_position`, one
+particle layer).
+
+Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
+sets dt ~ 2e-5 s at dp = 6 mm and ~6e-6 s at the paper's dp = 3 mm. The default
+(dp = 8 mm, t_end = 1.5 s) is chosen to finish in a few minutes on 2 cores; the paper
+resolution is ``--full`` / ``--dp 0.003``.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..compare import Metric, arrival_time, relative_error
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
+from .base import Case, CaseResult
+from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
+
+__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry"]
+
+
+@dataclass(frozen=True)
+class LaigleParameters(ParameterSet):
+    rho: float = parameter(1410.0, unit="kg/m3", minimum=1.0, maximum=1e5,
+                           doc="density of material A (Laigle & Coussot)")
+    rheology: RheologyParameters = parameter(MATERIAL_A, unit="-", doc="material A, B = 10 s")
+    slope_percent: float = parameter(21.0, unit="%", minimum=0.0, maximum=100.0,
+                                     exclusive_minimum=True, doc="flume slope, tan(theta) * 100")
+    gate_depth: float = parameter(0.14, unit="m", minimum=0.0, maximum=10.0,
+                                  exclusive_minimum=True,
+                                  doc="vertical mud depth at the gate (horizontal free surface)")
+    flume_length: float = parameter(4.0, unit="m", minimum=0.0, maximum=1e3,
+                                    exclusive_minimum=True, doc="flume length downstream of the gate")
+    t_end: float = parameter(1.5, unit="s", minimum=0.0, maximum=1e3, exclusive_minimum=True,
+                             doc="simulated time after the gate opens")
+    gauges: tuple[float, ...] = parameter((0.5, 1.0, 2.0), unit="m", minimum=0.0,
+                                          exclusive_minimum=True,
+                                          doc="gauge stations downstream of the gate")
+    dp: float = parameter(0.008, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
+                          doc="SPH particle spacing (paper: 0.003)")
+    sw1d_refinement: int = parameter(4, unit="-", minimum=1, maximum=64,
+                                     doc="sw1d cells per dp (dx = dp / sw1d_refinement)")
+    front_threshold: float = parameter(1e-3, unit="m", minimum=0.0, exclusive_minimum=True,
+                                       doc="depth that defines the sw1d front")
+    momentum: str = parameter("eq12", unit="-", choices=("eq12", "eq14", "both"),
+                              doc="SPH momentum form: eq. (12), eq. (14) or both")
+    mach: float = parameter(0.2, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                            doc="Mach number U_ref / c (paper: 0.2)")
+    cfl: float = parameter(0.5, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                           doc="CFL number of eq. (19) (paper: 0.5)")
+    relax_steps: int = parameter(3000, unit="-", minimum=0, maximum=10**6,
+                                 doc="damped steps with the gate closed (paper: ~3000)")
+    sample_interval: float = parameter(0.01, unit="s", minimum=1e-5, maximum=1.0,
+                                       doc="SPH gauge/front sampling interval")
+    snapshot_times: tuple[float, ...] = parameter((0.15, 0.6), unit="s", minimum=0.0,
+                                                  doc="particle figures after opening (paper "
+                                                      "Figs. 3-4); later than t_end: skipped")
+
+    def check_consistency(self):
+        if max(self.gauges) >= self.flume_length:
+            raise ValueError(f"gauges {self.gauges} must lie inside the flume "
+                             f"(0 < x < flume_length = {self.flume_length:g} m)")
+
+
+def reservoir_geometry(params: LaigleParameters):
+    """The wedge reservoir of the case (see :mod:`verification.cases.flume`)."""
+    return wedge_reservoir(params.slope_percent, params.gate_depth)
+
+
+def _sph_forms(params):
+    return ("eq12", "eq14") if params.momentum == "both" else (params.momentum,)
+
+
+def run(params: LaigleParameters, models, progress=False) -> CaseResult:
+    from analytic import arrest_depth
+
+    result = CaseResult()
+    geometry = reservoir_geometry(params)
+    law = params.rheology.law()
+    result.derived.update(
+        theta_rad=geometry.theta, gate_normal_depth_m=geometry.normal_depth,
+        reservoir_length_along_bed_m=geometry.length, reservoir_area_m2=geometry.area,
+        arrest_depth_m=arrest_depth(slope=geometry.theta, rho=params.rho, rheology=law, g=GRAVITY),
+    )
+    runs = {}
+    if "sw1d" in models:
+        for method, label in (("exact", "sw1d-exact"), ("coussot1994", "sw1d-coussot")):
+            with timed(result, label):
+                runs[label] = _run_sw1d(params, geometry, method, progress)
+            add_sw1d_run(result, label, runs[label])
+        _sw1d_metrics(params, geometry, runs, result)
+    if "sph" in models:
+        for form in _sph_forms(params):
+            with timed(result, f"sph-{form}"):
+                runs[f"sph-{form}"] = _run_sph(params, geometry, form, result, progress)
+        _sph_metrics(params, runs, result)
+    _figures(params, models, result, runs)
+    return result
+
+
+# ----------------------------------------------------------------------------- sw1d
+def _run_sw1d(params, geometry, method, progress):
+    output_times = sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+    return run_sw1d_flume(geometry, dx=params.dp / params.sw1d_refinement,
+                          flume_length=params.flume_length, rho=params.rho,
+                          friction_law=params.rheology.law(), friction_method=method,
+                          t_end=params.t_end, output_times=output_times, gauges=params.gauges,
+                          front_threshold=params.front_threshold, progress=progress)
+
+
+def _gauge_series(result, model, gauge):
+    rows = result.table("gauges").select(model=model, gauge=gauge)
+    return np.array([r[3] for r in rows]), np.array([r[4] for r in rows])
+
+
+def _front_at(result, model, t):
+    rows = result.table("front").select(model=model)
+    times = np.array([r[1] for r in rows])
+    fronts = np.array([r[2] for r in rows])
+    return float(np.interp(t, times, fronts))
+
+
+def _sw1d_metrics(params, geometry, runs, result):
+    exact = runs["sw1d-exact"]
+    mass0 = float(exact.mass_history[0])
+    result.derived["sw1d_initial_volume_m2"] = mass0
+    for label, run_ in runs.items():
+        outflow = float(np.asarray(run_.boundary_outflow)[-1])  # cumulative
+        balance = abs(float(run_.mass_history[-1]) + outflow - mass0) / mass0
+        result.add_metric(Metric(
+            f"{label}_volume_balance", balance, 1e-10, "-",
+            "|volume(t_end) + outflow - volume(0)| / volume(0)",
+            "finite volumes with a wall upstream conserve volume to round-off"))
+        result.add_metric(Metric(
+            f"{label}_outflow", outflow / mass0, 1e-9, "-",
+            "volume that left the flume's downstream end / initial volume",
+            "the flume must be long enough that nothing leaves before t_end (issue 5)"))
+    peak_deviation, arrival_deviation = 0.0, 0.0
+    for gauge in range(len(params.gauges)):
+        t_e, h_e = _gauge_series(result, "sw1d-exact", gauge)
+        t_c, h_c = _gauge_series(result, "sw1d-coussot", gauge)
+        if h_e.max() <= params.front_threshold:
+            continue
+        peak_deviation = max(peak_deviation, relative_error(h_c.max(), h_e.max()))
+        arrival_e = arrival_time(t_e, h_e, params.front_threshold)
+        arrival_c = arrival_time(t_c, h_c, params.front_threshold)
+        arrival_deviation = max(arrival_deviation, abs(arrival_c - arrival_e) / arrival_e)
+    justification = ("the Coussot (1994) fit is within ~2 % of the exact uniform-flow bed stress "
+                     "for h <= 2 cm of material A and 4-12 % low at 5-14 cm (NOTES.md section 2); "
+                     "the gauges see h <= 3 cm, so the models should agree within 5 %")
+    result.add_metric(Metric("sw1d_coussot_vs_exact_peak_thickness", peak_deviation, 0.05, "-",
+                             "max over gauges of |peak h (Coussot) - peak h (exact)| / peak h (exact)",
+                             justification))
+    result.add_metric(Metric("sw1d_coussot_vs_exact_arrival", arrival_deviation, 0.05, "-",
+                             "max over gauges of the relative difference in arrival time",
+                             justification))
+    front_e = _front_at(result, "sw1d-exact", params.t_end)
+    front_c = _front_at(result, "sw1d-coussot", params.t_end)
+    result.derived.update(sw1d_exact_front_t_end_m=front_e, sw1d_coussot_front_t_end_m=front_c)
+    result.add_metric(Metric("sw1d_coussot_vs_exact_front", relative_error(front_c, front_e), 0.05,
+                             "-", "relative difference of the fronts at t_end", justification))
+
+
+# ----------------------------------------------------------------------------- sph
+def _build_sph(params, geometry, momentum):
+    return build_sph_flume(geometry, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
+                           law=params.rheology.law(), B=params.rheology.B, mach=params.mach,
+                           cfl=params.cfl, momentum=momentum,
+                           boundary_stiffness=GRAVITY * params.gate_depth)
+
+
+def _run_sph(params, geometry, momentum, result, progress):
+    from sph2d import Simulation
+    from sph2d.gauges import front_position, layer_thickness, thickness_profile
+
+    label = f"sph-{momentum}"
+    sph, fluid, walls = _build_sph(params, geometry, momentum)
+    sim = Simulation(sph, fluid, walls=walls)
+    result.derived[f"{label}_fluid_particles"] = int(fluid.shape[0])
+    result.derived[f"{label}_wall_particles"] = int(sum(len(w.positions) for w in walls))
+    result.derived[f"{label}_lattice_area_m2"] = float(fluid.shape[0] * params.dp ** 2)
+    result.derived["sph_sound_speed_m_s"] = sph.sound_speed
+    result.derived["sph_boundary_stiffness_m2_s2"] = sph.boundary_stiffness
+    sim.relax(n_steps=params.relax_steps)
+    relaxed = sim.snapshot()
+    result.derived[f"{label}_dt_limits_after_relaxation_s"] = dict(sim.dt_limits)
+    x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
+    hydrostatic = geometry.hydrostatic_pressure(x, y, params.rho)
+    result.derived[f"{label}_relaxed_pressure_error"] = float(
+        np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
+    sim.remove_wall("gate")
+    sim.time = 0.0
+
+    samples = {"t": [], "h": [], "front": []}
+    snapshots = {"relaxed": relaxed}
+    snapshot_times = [t for t in params.snapshot_times if t <= params.t_end]
+
+    def on_output(s):
+        snap_x = s.fluid.x
+        samples["t"].append(s.time)
+        samples["h"].append(layer_thickness(snap_x[:, 0], snap_x[:, 1], params.dp, params.gauges))
+        samples["front"].append(front_position(snap_x[:, 0], snap_x[:, 1], params.dp))
+        for t in snapshot_times + [params.t_end]:
+            if abs(s.time - t) < 1e-9 and t not in snapshots:
+                snapshots[t] = s.snapshot()
+
+    n_samples = int(round(params.t_end / params.sample_interval))
+    times = sorted(set(np.linspace(0.0, params.t_end, n_samples + 1).tolist()) | set(snapshot_times))
+    sim.run(params.t_end, output_times=times, on_output=on_output, progress=progress)
+    t = np.asarray(samples["t"])
+    h = np.asarray(samples["h"])
+    gauges = result.table("gauges")
+    for k, station in enumerate(params.gauges):
+        gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
+    result.table("front").extend(label, t, np.asarray(samples["front"]))
+    for time_ in sorted(k for k in snapshots if k != "relaxed"):
+        px = snapshots[time_]["positions"]
+        centres, thickness = thickness_profile(px[:, 0], px[:, 1], params.dp)
+        result.table("profiles").extend(label, np.full(centres.size, time_), centres, thickness)
+    diagnostics = sim.diagnostics
+    result.derived[f"{label}_steps"] = int(sim.step_count)
+    result.derived[f"{label}_mass_drift"] = float(
+        abs(diagnostics["total_mass"][-1] - diagnostics["total_mass"][0]) / diagnostics["total_mass"][0])
+    result.derived[f"{label}_max_x_m"] = float(sim.fluid.x[:, 0].max())
+    return {"snapshots": snapshots, "walls": relaxed["wall_positions"]}
+
+
+def _sph_metrics(params, runs, result):
+    for label in [k for k in runs if k.startswith("sph-")]:
+        result.add_metric(Metric(
+            f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
+            0.1, "-", "mean |p - rho g (depth below the free surface)| / max hydrostatic p, after "
+            "the damped start",
+            "informational, see the note: with B tau_c = 190 Pa s at rest the damped start does "
+            "not reach hydrostatic equilibrium in relax_steps steps", asserted=False))
+        result.notes.append(
+            f"{label}: after {params.relax_steps} damped steps the SPH pressure exceeds the "
+            f"hydrostatic rho g (depth) on average by {100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % "
+            "of its maximum. Measured at dp = 8 mm: 27/23/20/18 % after 500/1000/2000/3000 steps "
+            "for material A, but 4-5 % for a Newtonian 1 Pa s fluid in the same wedge; starting "
+            "from hydrostatic densities the error rises to 30 % in 500 steps and decays the same "
+            "way. The slow relaxation comes with the regularised HB viscosity (sph2d question, "
+            "reported).")
+        result.add_metric(Metric(
+            f"{label}_stays_in_flume", result.derived[f"{label}_max_x_m"], params.flume_length, "m",
+            "downstream-most fluid particle at t_end",
+            "the flume must be long enough that nothing leaves before t_end (issue 5)"))
+        if "sw1d-exact" not in runs:
+            continue
+        front_sph = _front_at(result, label, params.t_end)
+        front_sw = _front_at(result, "sw1d-exact", params.t_end)
+        result.derived[f"{label}_front_t_end_m"] = front_sph
+        result.add_metric(Metric(
+            f"{label}_vs_sw1d_front", relative_error(front_sph, front_sw), 0.15, "-",
+            "|x_front(SPH) - x_front(sw1d exact)| / x_front(sw1d) at t_end",
+            "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
+            "Papanastasiou B = 10 s, front = one particle layer) vs 1D shallow water with the "
+            "uniform-flow bed stress; the long-wave assumption fails near the gate in the first "
+            "~0.2 s and at the front. 15 % is the agreement the paper reports between its SPH and "
+            "the measurements/1D model (Fig. 5 shows ~10-20 %)", asserted=True))
+        for gauge, station in enumerate(params.gauges):
+            t_s, h_s = _gauge_series(result, label, gauge)
+            t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
+            if h_w.max() <= params.front_threshold or h_s.max() <= 0.0:
+                continue
+            result.add_metric(Metric(
+                f"{label}_vs_sw1d_peak_gauge{gauge + 1}", relative_error(h_s.max(), h_w.max()),
+                max(0.25, 1.5 * params.dp / h_w.max()), "-",
+                f"relative difference of the peak thickness at x = {station:g} m",
+                "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
+                "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)", asserted=False))
+            arrival_s = arrival_time(t_s, h_s, 0.5 * params.dp)
+            arrival_w = arrival_time(t_w, h_w, params.front_threshold)
+            result.add_metric(Metric(
+                f"{label}_vs_sw1d_arrival_gauge{gauge + 1}",
+                abs(arrival_s - arrival_w) / arrival_w, 0.2, "-",
+                f"relative difference of the arrival time at x = {station:g} m",
+                "front speeds of the two models agree to ~15 %, arrival within 20 %",
+                asserted=False))
+    forms = [k for k in runs if k.startswith("sph-")]
+    if len(forms) == 2:
+        a, b = (_front_at(result, f, params.t_end) for f in forms)
+        result.add_metric(Metric(
+            "sph_eq12_vs_eq14_front", relative_error(b, a), 0.05, "-",
+            "relative difference of the SPH fronts of the two momentum forms at t_end",
+            "eq. (12) and eq. (14) discretise the same stress divergence; they differ by the "
+            "(2/3) eta div v term and the discretisation error, O(few %) at these resolutions"))
+
+
+# ----------------------------------------------------------------------------- figures
+def _figures(params, models, result, runs):
+    from .. import plots
+
+    text = caption("laigle-a", params, models)
+
+    def draw_gauge(gauge):
+        return lambda path: plots.plot_gauge(path, result.table("gauges"), gauge, text)
+
+    for gauge in range(len(params.gauges)):
+        result.figures[f"gauge{gauge + 1}"] = draw_gauge(gauge)
+    result.figures["front"] = lambda path: plots.plot_front(path, result.table("front"), text,
+                                                            title="front position after gate opening")
+    result.figures["profiles"] = lambda path: plots.plot_profiles(
+        path, result.table("profiles"), text, x_label="x along the bed from the gate [m]",
+        h_label="bed-normal thickness h [m]")
+    for label in [k for k in runs if k.startswith("sph-")]:
+        snapshots, walls = runs[label]["snapshots"], runs[label]["walls"]
+        text_sph = caption("laigle-a", params, [label])
+
+        def draw_pressure(path, snap=snapshots["relaxed"], walls=walls, text_sph=text_sph):
+            plots.plot_particles(path, snap["positions"], snap["pressure"], text_sph, "pressure p [Pa]",
+                                 "before the gate opens: pressure after the damped start (paper Fig. 2)",
+                                 walls=walls)
+
+        result.figures[f"{label}_pressure_before_opening"] = draw_pressure
+        for time_ in [t for t in snapshots if t != "relaxed"]:
+            def draw_speed(path, snap=snapshots[time_], time_=time_, text_sph=text_sph):
+                speed = np.hypot(snap["velocities"][:, 0], snap["velocities"][:, 1])
+                plots.plot_particles(path, snap["positions"], speed, text_sph, "|v| [m/s]",
+                                     f"{time_:g} s after the gate opens (paper Figs. 3-4)",
+                                     walls=snap["wall_positions"])
+            result.figures[f"{label}_speed_t{time_:g}s"] = draw_speed
+
+
+CASE = Case(
+    name="laigle-a",
+    title="the paper's mudflow dam break, material A on 21 % (SPH, sw1d exact + Coussot)",
+    parameters=LaigleParameters(),
+    models=("sw1d", "sph"),
+    run=run,
+    ci_overrides=("dp=0.008", "t_end=0.6", "relax_steps=1000"),
+    full_overrides=("dp=0.003", "t_end=3.0", "flume_length=6.0"),
+)
