@@ -34,7 +34,7 @@ import math
 
 import numba
 
-from analytic.uniform_flow import bed_shear_stress_coussot_scalar, bed_shear_stress_exact_scalar
+from analytic import bed_shear_stress_coussot_scalar, bed_shear_stress_exact_scalar
 
 FRICTION_METHOD_CODES = {"exact": 0, "coussot1994": 1}
 _MAX_ITERATIONS = 200

@@ -160,14 +160,20 @@ class Friction:
 
 @dataclass(frozen=True)
 class Inflow:
-    """Boundary that feeds the domain with a prescribed ghost state: ``depth`` [m], ``discharge`` [m^2/s]."""
+    """Boundary that feeds the domain through a ghost state of depth ``depth`` [m].
+
+    ``discharge`` [m^2/s] is prescribed too when given; with ``discharge=None`` the ghost
+    takes the discharge of the nearest interior cell, so the flow itself decides how
+    much it carries (a channel fed at a given depth).
+    """
 
     depth: float
-    discharge: float
+    discharge: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "depth", _positive("Inflow.depth", self.depth))
-        object.__setattr__(self, "discharge", _real("Inflow.discharge", self.discharge))
+        if self.discharge is not None:
+            object.__setattr__(self, "discharge", _real("Inflow.discharge", self.discharge))
 
 
 def _check_boundary(name: str, value):

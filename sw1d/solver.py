@@ -27,7 +27,7 @@ an explicit flux update followed by the implicit friction step. dt = cfl dx / ma
 Ghost cells (two on each side): ``"wall"`` mirrors h and b and reverses q (reflective,
 zero mass flux); ``"outflow"`` copies h and q and extrapolates b linearly (free outflow:
 a uniform flow leaves undisturbed); an :class:`~sw1d.parameters.Inflow` sets the ghost
-state (h, q) it prescribes. Mass that crosses the two end faces is accumulated in
+state (h, q) it prescribes (q copied from the nearest cell when it prescribes only h). Mass that crosses the two end faces is accumulated in
 ``boundary_outflow`` so that mass_history + boundary_outflow is conserved.
 """
 from __future__ import annotations
@@ -68,7 +68,8 @@ def fill_ghosts(depth, discharge, left_code, left_depth, left_discharge,
         elif left_code == _OUTFLOW:
             depth[ghost], discharge[ghost] = depth[GHOSTS], discharge[GHOSTS]
         else:
-            depth[ghost], discharge[ghost] = left_depth, left_discharge
+            depth[ghost] = left_depth
+            discharge[ghost] = discharge[GHOSTS] if math.isnan(left_discharge) else left_discharge
         inner = n - 1 - GHOSTS - k
         ghost = n - GHOSTS + k
         if right_code == _WALL:
@@ -76,7 +77,8 @@ def fill_ghosts(depth, discharge, left_code, left_depth, left_discharge,
         elif right_code == _OUTFLOW:
             depth[ghost], discharge[ghost] = depth[n - 1 - GHOSTS], discharge[n - 1 - GHOSTS]
         else:
-            depth[ghost], discharge[ghost] = right_depth, right_discharge
+            depth[ghost] = right_depth
+            discharge[ghost] = discharge[n - 1 - GHOSTS] if math.isnan(right_discharge) else right_discharge
 
 
 @numba.njit(cache=True)
@@ -222,7 +224,7 @@ def _cell_array(name, value, grid, allow_negative):
 
 def _boundary_code(boundary):
     if isinstance(boundary, Inflow):
-        return _INFLOW, boundary.depth, boundary.discharge
+        return _INFLOW, boundary.depth, (math.nan if boundary.discharge is None else boundary.discharge)
     return (_WALL if boundary == "wall" else _OUTFLOW), 0.0, 0.0
 
 
