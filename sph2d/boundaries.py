@@ -37,7 +37,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["monaghan_kajtar_shape", "wall_forces", "WallSet"]
+__all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_forces", "WallSet"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -50,8 +50,53 @@ def monaghan_kajtar_shape(q):
     return (1.77 / 32.0) * (1.0 + 2.5 * q + 2.0 * q * q) * b2 * b2 * b
 
 
+NO_SLIP_FACTOR_CAP = 4.0
+
+
+@numba.njit(cache=True, inline="always")
+def no_slip_factor(rx, ry, normal_x, normal_y, depth):
+    """Morris et al. (1997) factor min(cap, 1 + d_w / d_i) on the relative velocity; 1 when
+    the wall has no surface (normal = 0) or the wall particle sits on it (d_w = 0).
+    d_i = r_iw . n - d_w is the fluid particle's distance in front of the surface.
+
+    Morris et al. cap the factor at 1.5; we cap at 4 (``NO_SLIP_FACTOR_CAP``): a first
+    fluid row at dp/2 sees mirrored wall rows at dp/2 and 3 dp/2 (factors 2 and 4) and
+    needs them uncapped to extend a linear velocity profile exactly through the wall
+    (with 1.5 the near-wall viscous force is measured 2.4x too large, see the tests);
+    the cap only guards against d_i -> 0."""
+    if depth <= 0.0:
+        return 1.0
+    d_fluid = rx * normal_x + ry * normal_y - depth
+    if d_fluid <= 0.0:
+        return NO_SLIP_FACTOR_CAP
+    return min(NO_SLIP_FACTOR_CAP, 1.0 + depth / d_fluid)
+
+
+@numba.njit(cache=True)
+def wall_velocity_gradient(count, first, wall, rx, ry, f, v, wall_v, wall_volume,
+                           wall_normal, wall_depth, grad_v):
+    """Wall particles in the velocity gradient (no-slip seen by the strain rate):
+    ``grad_v[i] += V_w (v_w - v_i) (x) grad_i W_iw``, the relative velocity scaled by the
+    Morris factor where the wall has a no-slip surface (see :mod:`sph2d.boundaries`).
+    Walls are not in eq. (11)."""
+    for k in range(count):
+        i = first[k]
+        w = wall[k]
+        gx = f[k] * rx[k]
+        gy = f[k] * ry[k]
+        factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+        dvx = factor * (v[i, 0] - wall_v[w, 0])
+        dvy = factor * (v[i, 1] - wall_v[w, 1])
+        vol = wall_volume[w]
+        grad_v[i, 0] -= vol * dvx * gx
+        grad_v[i, 1] -= vol * dvx * gy
+        grad_v[i, 2] -= vol * dvy * gx
+        grad_v[i, 3] -= vol * dvy * gy
+
+
 @numba.njit(cache=True)
 def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, wall_v, wall_mass,
+                wall_normal, wall_depth,
                 rho0, h, boundary_stiffness, beta, dp, viscous_dt_factor, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
 
@@ -70,7 +115,8 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, wall_v, wall_m
         r = math.sqrt(r2)
         mass_ratio = 2.0 * wall_mass[w] / (mass[i] + wall_mass[w])
         repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if r > 0.0 else 0.0
-        vdotr = (v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k]
+        factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+        vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
         viscous = wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
         acceleration[i, 0] += (repulsion + viscous) * rx[k]
         acceleration[i, 1] += (repulsion + viscous) * ry[k]
@@ -113,15 +159,25 @@ class WallSet:
     def rebuild(self) -> None:
         default_volume = self.dp * self.dp / self.beta
         xs, vs, ms = [np.empty((0, 2))], [np.empty((0, 2))], [np.empty(0)]
+        normals, depths = [np.empty((0, 2))], [np.empty(0)]
         for wall in self.walls.values():
             m = len(wall.positions)
             volume = wall.particle_volume if wall.particle_volume is not None else default_volume
             xs.append(wall.positions)
             vs.append(np.tile(np.asarray(wall.velocity, dtype=float), (m, 1)))
             ms.append(np.full(m, self.rho0 * volume))
+            if wall.no_slip_surface is None:
+                normals.append(np.zeros((m, 2)))
+                depths.append(np.zeros(m))
+            else:
+                point, normal = (np.asarray(a) for a in wall.no_slip_surface)
+                normals.append(np.tile(normal, (m, 1)))
+                depths.append(np.maximum(-(wall.positions - point) @ normal, 0.0))
         self.x = np.ascontiguousarray(np.concatenate(xs))
         self.v = np.ascontiguousarray(np.concatenate(vs))
         self.mass = np.concatenate(ms)
+        self.normal = np.ascontiguousarray(np.concatenate(normals))
+        self.depth = np.concatenate(depths)
         self.volume = self.mass / self.rho0
         self.moving = any(w.velocity != (0.0, 0.0) for w in self.walls.values())
         self.sorted_for = None      # grid the sorted copy was made for

@@ -81,7 +81,8 @@ def poiseuille_channel(n_across: int, half_width: float, length_cells: int = 10,
 
     Walls: ``wall_layers`` rows of wall particles at spacing dp behind each wall (at
     y = +-(b + dp/2 + k dp)), mass rho0 dp^2 each, so that the kernel support of the
-    near-wall fluid is full (Morris et al. 1997 style). This departs from the paper's single
+    near-wall fluid is full, with Morris et al. (1997)'s extrapolated wall velocity
+    (``no_slip_surface`` at y = +-b, see :class:`~sph2d.state.Wall`). This departs from the paper's single
     line at dp/beta, which under-resolves the wall shear stress; ``wall_layers=0`` gives
     the paper's single line at y = +-b with spacing dp/3 instead.
     """
@@ -97,7 +98,8 @@ def poiseuille_channel(n_across: int, half_width: float, length_cells: int = 10,
         for side, sign in (("bottom", -1.0), ("top", 1.0)):
             rows = [np.column_stack([xs, np.full_like(xs, sign * (b + dp * (k + 0.5)))])
                     for k in range(int(wall_layers))]
-            walls.append(Wall(side, np.concatenate(rows), particle_volume=dp * dp))
+            walls.append(Wall(side, np.concatenate(rows), particle_volume=dp * dp,
+                              no_slip_surface=((0.0, sign * b), (0.0, -sign))))
     else:
         spacing = dp / 3.0
         xs = spacing * np.arange(int(round(length / spacing)))

@@ -24,8 +24,8 @@ import numpy as np
 from analytic import viscosity_scalar
 
 __all__ = [
-    "continuity_and_velocity_gradient",
-    "wall_velocity_gradient",
+    "continuity",
+    "velocity_gradient",
     "particle_fields",
     "momentum_eq12",
     "momentum_eq14",
@@ -33,14 +33,23 @@ __all__ = [
 
 
 @numba.njit(cache=True)
-def continuity_and_velocity_gradient(count, first, second, rx, ry, f, v, rho, mass,
-                                     drho_dt, grad_v):
-    """Fluid-fluid pairs: eq. (11) ``drho_i/dt = sum_j m_j v_ij . grad_i W_ij`` and the
-    difference-form velocity gradient ``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``.
-
-    ``drho_dt`` and ``grad_v`` are zeroed here, then accumulated.
-    """
+def continuity(count, first, second, rx, ry, f, v, mass, drho_dt):
+    """Eq. (11), ``drho_i/dt = sum_j m_j v_ij . grad_i W_ij`` over fluid-fluid pairs
+    (zeroes ``drho_dt`` first). Walls take no part in it."""
     drho_dt[:] = 0.0
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        vdotg = ((v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]) * f[k]
+        drho_dt[i] += mass[j] * vdotg
+        drho_dt[j] += mass[i] * vdotg          # v_ji . grad_j W_ji = v_ij . grad_i W_ij
+
+
+@numba.njit(cache=True)
+def velocity_gradient(count, first, second, rx, ry, f, v, rho, mass, grad_v):
+    """Difference-form velocity gradient over fluid-fluid pairs,
+    ``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``, L_ab = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b
+    (zeroes ``grad_v`` first)."""
     grad_v[:, :] = 0.0
     for k in range(count):
         i = first[k]
@@ -49,12 +58,9 @@ def continuity_and_velocity_gradient(count, first, second, rx, ry, f, v, rho, ma
         gy = f[k] * ry[k]
         dvx = v[i, 0] - v[j, 0]
         dvy = v[i, 1] - v[j, 1]
-        vdotg = dvx * gx + dvy * gy
-        drho_dt[i] += mass[j] * vdotg
-        drho_dt[j] += mass[i] * vdotg          # v_ji . grad_j W_ji = v_ij . grad_i W_ij
         vol_j = mass[j] / rho[j]
         vol_i = mass[i] / rho[i]
-        # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = same for j
+        # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
         grad_v[i, 0] -= vol_j * dvx * gx
         grad_v[i, 1] -= vol_j * dvx * gy
         grad_v[i, 2] -= vol_j * dvy * gx
@@ -63,24 +69,6 @@ def continuity_and_velocity_gradient(count, first, second, rx, ry, f, v, rho, ma
         grad_v[j, 1] -= vol_i * dvx * gy
         grad_v[j, 2] -= vol_i * dvy * gx
         grad_v[j, 3] -= vol_i * dvy * gy
-
-
-@numba.njit(cache=True)
-def wall_velocity_gradient(count, first, wall, rx, ry, f, v, wall_v, wall_volume, grad_v):
-    """Wall particles in the velocity gradient (no-slip seen by the strain rate):
-    ``grad_v[i] += V_w (v_w - v_i) (x) grad_i W_iw``. Walls are not in eq. (11)."""
-    for k in range(count):
-        i = first[k]
-        w = wall[k]
-        gx = f[k] * rx[k]
-        gy = f[k] * ry[k]
-        dvx = v[i, 0] - wall_v[w, 0]
-        dvy = v[i, 1] - wall_v[w, 1]
-        vol = wall_volume[w]
-        grad_v[i, 0] -= vol * dvx * gx
-        grad_v[i, 1] -= vol * dvx * gy
-        grad_v[i, 2] -= vol * dvy * gx
-        grad_v[i, 3] -= vol * dvy * gy
 
 
 @numba.njit(cache=True)

@@ -1,15 +1,22 @@
 """Symplectic position Verlet (Kajtar & Monaghan 2008), time-step rule eq. (19),
 Monaghan (1994) damping, and the per-step health check.
 
-One step of size dt, ONE force evaluation (at the mid-point)::
+Density is treated as a coordinate: like x it is drifted by the velocities (eq. 11 is
+linear in v). One step of size dt, ONE force evaluation (at the mid-point)::
 
     x_half   = x_n + dt/2 v_n                      (drift)
-    rho_half = rho_n + dt/2 (drho/dt)_prev         (density predicted like a position)
+    rho_half = rho_n + dt/2 (drho/dt)(v_n)         (drift; rate from the end of the last step)
     v_pred   = v_n + dt/2 a_prev                   (velocity seen by the viscous terms)
-    a, drho/dt  <- forces at (x_half, v_pred, rho_half)
+    a        <- forces at (x_half, v_pred, rho_half)
     v_{n+1}  = v_n + dt a                          (kick)
-    rho_{n+1} = rho_n + dt drho/dt
     x_{n+1}  = x_half + dt/2 v_{n+1}               (drift)
+    rho_{n+1} = rho_half + dt/2 (drho/dt)(v_{n+1}) (drift; eq. 11 on the mid-point pairs)
+
+The last line is a cheap pass over the stored pair list, not a force evaluation. This
+keeps the (rho, v) acoustic pair a true leapfrog: stable for omega dt < 2. (A first
+version predicted rho_half from the previous step's rate, an Adams-Bashforth-like
+extrapolation that is unstable for undamped oscillations: the dam break blew up at
+CFL 0.5.)
 
 Pair forces that are antisymmetric conserve linear momentum exactly; when they are also
 central (eq. 12), sum m x_{n+1} x v_{n+1} = sum m x_n x v_n exactly too, since the
@@ -44,20 +51,26 @@ def half_drift(x, v, half_dt, periodic_x, x0, length_x, periodic_y, y0, length_y
 
 
 @numba.njit(cache=True)
-def kick(v, rho, acceleration, drho_dt, dt, keep, v_out, rho_out):
-    """v_out = keep (v + dt a), rho_out = rho + dt drho/dt (keep = 1 - damping)."""
+def kick(v, acceleration, dt, keep, v_out):
+    """v_out = keep (v + dt a) (keep = 1 - damping)."""
     for i in range(v.shape[0]):
         v_out[i, 0] = keep * (v[i, 0] + dt * acceleration[i, 0])
         v_out[i, 1] = keep * (v[i, 1] + dt * acceleration[i, 1])
-        rho_out[i] = rho[i] + dt * drho_dt[i]
 
 
 @numba.njit(cache=True)
 def predict(v, rho, acceleration, drho_dt, half_dt, v_out, rho_out):
-    """Mid-point predictions v + dt/2 a_prev and rho + dt/2 (drho/dt)_prev."""
+    """Mid-point values v + dt/2 a_prev (prediction) and rho + dt/2 drho/dt (drift)."""
     for i in range(v.shape[0]):
         v_out[i, 0] = v[i, 0] + half_dt * acceleration[i, 0]
         v_out[i, 1] = v[i, 1] + half_dt * acceleration[i, 1]
+        rho_out[i] = rho[i] + half_dt * drho_dt[i]
+
+
+@numba.njit(cache=True)
+def drift_density(rho, drho_dt, half_dt, rho_out):
+    """rho_out = rho + dt/2 drho/dt."""
+    for i in range(rho.shape[0]):
         rho_out[i] = rho[i] + half_dt * drho_dt[i]
 
 

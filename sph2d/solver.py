@@ -100,6 +100,7 @@ class Simulation:
         # prediction, fields for output, and the first time step.
         fluid = self._sorted(self.fluid.x, self.fluid)
         self._evaluate(fluid, fluid.x, fluid.v, fluid.rho)
+        fluid.drho_dt = self._continuity(fluid.v, fluid.mass)
         self.fluid = fluid
         self._record(0.0)
 
@@ -123,6 +124,8 @@ class Simulation:
             walls.sorted_v = np.ascontiguousarray(walls.v[order])
             walls.sorted_mass = walls.mass[order]
             walls.sorted_volume = walls.volume[order]
+            walls.sorted_normal = np.ascontiguousarray(walls.normal[order])
+            walls.sorted_depth = walls.depth[order]
             walls.sorted_for = g
         return walls
 
@@ -144,14 +147,14 @@ class Simulation:
                     g.length_y, h, code, support)
         else:
             wp.count = 0
-        # 2. continuity (11) and the strain rate, then eq. (15) and (16) per particle
-        drho_dt = np.empty(n)
+        # 2. the strain rate, then eq. (15) and (16) per particle
         grad_v = np.empty((n, 4))
-        equations.continuity_and_velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f,
-                                                   v, rho, fluid.mass, drho_dt, grad_v)
+        equations.velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f,
+                                    v, rho, fluid.mass, grad_v)
         if wp.count:
-            equations.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
-                                             walls.sorted_v, walls.sorted_volume, grad_v)
+            boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
+                                             walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
+                                             walls.sorted_depth, grad_v)
         fluid.p, fluid.eta, fluid.shear_rate = np.empty(n), np.empty(n), np.empty(n)
         fluid.strain_rate, fluid.div_v = np.empty((n, 3)), np.empty(n)
         law = P.rheology
@@ -174,14 +177,20 @@ class Simulation:
         if wp.count:
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
-                walls.sorted_v, walls.sorted_mass, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
+                walls.sorted_v, walls.sorted_mass, walls.sorted_normal, walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
                 P.viscous_dt_factor, acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)
-        fluid.drho_dt = drho_dt
         fluid.acceleration = acceleration
         # 4. time step eq. (19) for the next step
         self.dt_limits = {"acoustic": h / P.sound_speed, "viscous": dt_viscous, "boundary": dt_boundary}
         self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, dt_viscous, dt_boundary)
+
+    def _continuity(self, v, mass):
+        """Eq. (11) on the current pair list with velocities v."""
+        fp = self.fluid_pairs
+        drho_dt = np.empty(v.shape[0])
+        equations.continuity(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, mass, drho_dt)
+        return drho_dt
 
     # ------------------------------------------------------------------ stepping
     def step(self, dt: float | None = None) -> float:
@@ -212,11 +221,14 @@ class Simulation:
         order = self._order
         x_half, v_pred, rho_half = x_half[order], v_pred[order], rho_half[order]
         self._evaluate(new, x_half, v_pred, rho_half)
-        # kick and second drift
-        v_new, rho_new = np.empty((n, 2)), np.empty(n)
-        integrator.kick(new.v, new.rho, new.acceleration, new.drho_dt, dt, 1.0 - damping, v_new, rho_new)
+        # kick, second drift of positions and density
+        v_new = np.empty((n, 2))
+        integrator.kick(new.v, new.acceleration, dt, 1.0 - damping, v_new)
         x_new = np.empty((n, 2))
         integrator.half_drift(x_half, v_new, 0.5 * dt, *self._periodic, x_new)
+        new.drho_dt = self._continuity(v_new, new.mass)
+        rho_new = np.empty(n)
+        integrator.drift_density(rho_half, new.drho_dt, 0.5 * dt, rho_new)
         self.walls.advance(0.5 * dt)
         new.x, new.v, new.rho = x_new, v_new, rho_new
         self._accept(new, dt, old)
@@ -282,7 +294,7 @@ class Simulation:
         t_end = float(t_end)
         if not (math.isfinite(t_end) and t_end >= self.time):
             raise ValueError(f"t_end must be finite and >= the current time {self.time}, got {t_end!r}")
-        outputs = sorted(float(t) for t in (output_times or ()))
+        outputs = sorted(float(t) for t in (() if output_times is None else np.ravel(output_times)))
         if any(not math.isfinite(t) for t in outputs):
             raise ValueError("output_times must be finite")
         outputs = [t for t in outputs if t >= self.time - 1e-12 and t <= t_end + 1e-12]

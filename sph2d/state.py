@@ -192,12 +192,22 @@ class Wall:
     ``particle_volume`` [m^2] the area each wall particle stands for in the SPH sums
     (mass = rho0 * volume, density rho0). ``None``: ``dp * dp / beta`` -- a single line
     at spacing dp/beta representing one fluid layer of thickness dp.
+
+    ``no_slip_surface``: ``None`` (the paper: the wall particles' own velocity enters the
+    viscous sums), or ``(point, normal)`` of the straight wall surface, the normal
+    pointing into the fluid. Then, for a wall particle at distance d_w behind the surface
+    and a fluid particle at d_i in front of it, the relative velocity in the viscous
+    terms is multiplied by min(1.5, 1 + d_w / d_i) -- Morris, Fox & Zhu (1997)'s
+    extrapolated wall velocity, which puts the no-slip point on the surface. A departure
+    from the paper, useful with several layers of wall particles (it does nothing for a
+    single line on the surface, d_w = 0).
     """
 
     name: str
     positions: np.ndarray
     velocity: tuple[float, float] = (0.0, 0.0)
     particle_volume: float | None = None
+    no_slip_surface: tuple | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -209,6 +219,19 @@ class Wall:
         self.velocity = (float(v[0]), float(v[1]))
         if self.particle_volume is not None:
             self.particle_volume = _positive(f"Wall {self.name!r} particle_volume (m^2)", self.particle_volume)
+        if self.no_slip_surface is not None:
+            try:
+                point, normal = self.no_slip_surface
+                point = np.asarray(point, dtype=float).reshape(2)
+                normal = np.asarray(normal, dtype=float).reshape(2)
+            except (TypeError, ValueError):
+                raise ValueError(f"Wall {self.name!r} no_slip_surface must be (point, normal), "
+                                 f"got {self.no_slip_surface!r}") from None
+            length = float(np.hypot(*normal))
+            if not (np.isfinite(point).all() and np.isfinite(normal).all() and length > 0.0):
+                raise ValueError(f"Wall {self.name!r} no_slip_surface needs a finite point and a "
+                                 f"non-zero normal, got {self.no_slip_surface!r}")
+            self.no_slip_surface = (tuple(point), tuple(normal / length))
 
 
 @dataclass

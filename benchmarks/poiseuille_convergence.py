@@ -1,0 +1,84 @@
+"""Convergence study: steady plane Poiseuille flow of a Herschel-Bulkley fluid in SPH.
+
+Channel |y| < b = 1 m, periodic in x, body force G = 1 m/s^2 (rho = 1 kg/m^3, so the
+driving gradient is 1 Pa/m); HB law tau_c = 0.3 Pa, K = 0.5 Pa s^n, n = 0.5
+(plug half-width 0.3 m), Papanastasiou B = 10 s. Walls: 3 layers of wall particles with
+Morris extrapolation (see sph2d.cases.poiseuille_channel). The SPH run starts from the
+exact regularised profile and runs for ``--t-end`` (two viscous times of the sheared
+layer), so that any discrete departure has developed; it prints one JSON line per
+(resolution, form, kernel) with the L2 relative errors against the regularised exact
+profile (the model SPH solves) and against analytic.poiseuille_velocity (B -> inf).
+
+    .venv/bin/python benchmarks/poiseuille_convergence.py --n 20 30 40 --form eq14 --kernel cubic_spline
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from analytic import HerschelBulkley
+from analytic.poiseuille import poiseuille_velocity
+from sph2d import SPHParameters, Simulation
+from sph2d.cases import poiseuille_channel
+from sph2d.reference import regularised_poiseuille_velocity
+
+LAW = HerschelBulkley(tau_c=0.3, K=0.5, n=0.5)
+HALF_WIDTH = 1.0
+G = 1.0
+
+
+def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact"):
+    channel = poiseuille_channel(n_across, HALF_WIDTH, wall_layers=3)
+    dp = 2.0 * HALF_WIDTH / n_across
+    y0 = channel.fluid_positions[:, 1]
+    u_exact0 = regularised_poiseuille_velocity(y0, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)
+    u_ref = float(u_exact0.max())
+    params = SPHParameters(dp=dp, rho0=1.0, rheology=LAW, B=B, sound_speed=10.0 * u_ref,
+                           gravity=(G, 0.0), momentum=form, kernel=kernel,
+                           boundary_stiffness=u_ref ** 2, periodic_x=channel.periodic_x,
+                           domain=channel.domain)
+    v0 = np.zeros_like(channel.fluid_positions)
+    if start == "exact":
+        v0[:, 0] = u_exact0
+    sim = Simulation(params, channel.fluid_positions, walls=channel.walls, fluid_velocities=v0)
+    t0 = time.perf_counter()
+    sim.run(t_end)
+    wall = time.perf_counter() - t0
+    snap = sim.snapshot()
+    y, u = snap["positions"][:, 1], snap["velocities"][:, 0]
+    u_reg = regularised_poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)
+    u_hb = poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW)
+    return {
+        "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "B": B, "t_end": t_end,
+        "steps": sim.step_count, "wall_s": round(wall, 2),
+        "l2_rel_error_regularised": float(np.sqrt(np.mean((u - u_reg) ** 2) / np.mean(u_reg ** 2))),
+        "l2_rel_error_unregularised": float(np.sqrt(np.mean((u - u_hb) ** 2) / np.mean(u_hb ** 2))),
+        "max_u_sph": float(u.max()), "max_u_regularised": float(u_reg.max()),
+    }
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, nargs="+", default=[20, 30, 40])
+    parser.add_argument("--form", default="eq14", choices=["eq12", "eq14"])
+    parser.add_argument("--kernel", default="cubic_spline")
+    parser.add_argument("--B", type=float, default=10.0)
+    parser.add_argument("--t-end", type=float, default=2.0)
+    args = parser.parse_args(argv)
+    rows = []
+    for n in args.n:
+        row = run_case(n, args.form, args.kernel, args.B, args.t_end)
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    for a, b in zip(rows, rows[1:]):
+        e1, e2 = a["l2_rel_error_regularised"], b["l2_rel_error_regularised"]
+        order = math.log(e1 / e2) / math.log(b["n_across"] / a["n_across"])
+        print(json.dumps({"observed_order": order, "between": [a["n_across"], b["n_across"]]}))
+
+
+if __name__ == "__main__":
+    main()

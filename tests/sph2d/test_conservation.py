@@ -1,0 +1,93 @@
+"""Conservation on random particle clouds without gravity and walls.
+
+Mass: each particle's mass is constant by construction (checked exactly). Linear momentum: every pair force is antisymmetric, so sum_i m_i v_i changes only by
+round-off; we allow 1e-12 of the momentum scale sum_i m_i |v_i| per step (double
+precision on sums of O(1e4) terms), about 1e4 times below what a single asymmetric term
+would produce. Angular momentum:
+eq. (12)'s pair forces are central and the position Verlet kick is torque-free at the
+mid-point, so L = sum m x cross v is conserved to round-off in a free cluster.
+"""
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from analytic import HerschelBulkley
+from sph2d import SPHParameters, Simulation
+from sph2d.cases import lattice_in_box
+
+rheologies = st.builds(HerschelBulkley, tau_c=st.floats(0.0, 5.0), K=st.floats(0.01, 2.0),
+                       n=st.floats(0.3, 1.5))
+
+
+def random_cloud(seed, n_side, dp, jitter=0.2):
+    rng = np.random.default_rng(seed)
+    x = lattice_in_box(0.0, n_side * dp, 0.0, n_side * dp, dp)
+    x += jitter * dp * rng.uniform(-1, 1, size=x.shape)
+    v = rng.normal(0.0, 0.1, size=x.shape)
+    rho = 1000.0 * (1.0 + 0.01 * rng.uniform(-1, 1, size=len(x)))
+    mass = 1000.0 * dp * dp * (1.0 + 0.3 * rng.uniform(-1, 1, size=len(x)))
+    return x, v, rho, mass
+
+
+@pytest.mark.parametrize("momentum", ["eq12", "eq14"])
+@settings(max_examples=10)
+@given(seed=st.integers(0, 2**20), law=rheologies)
+def test_linear_momentum_and_mass_periodic_box(momentum, seed, law):
+    dp, n_side, steps = 0.01, 12, 40
+    x, v, rho, mass = random_cloud(seed, n_side, dp)
+    L = n_side * dp
+    params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
+                           momentum=momentum, periodic_x=(0.0, L), periodic_y=(0.0, L),
+                           max_density_deviation=1.0)
+    sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
+    sim.advance(steps)
+    d = sim.diagnostics
+    scale = np.sum(mass * np.hypot(v[:, 0], v[:, 1]))
+    for key in ("momentum_x", "momentum_y"):
+        assert np.max(np.abs(d[key] - d[key][0])) < 1e-12 * scale * steps
+    # mass: each particle keeps its mass exactly (arrays are permuted, so compare sorted);
+    # the total differs only by summation order (1e-15 relative)
+    assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
+    assert np.max(np.abs(d["total_mass"] - mass.sum())) < 1e-14 * mass.sum()
+    assert np.isfinite(d["kinetic_energy"]).all()
+
+
+@settings(max_examples=10)
+@given(seed=st.integers(0, 2**20), law=rheologies)
+def test_angular_momentum_free_cluster_eq12(seed, law):
+    dp, n_side, steps = 0.01, 10, 40
+    x, v, rho, mass = random_cloud(seed, n_side, dp)
+    centre = x.mean(axis=0)
+    v += 0.5 * np.column_stack([-(x[:, 1] - centre[1]), x[:, 0] - centre[0]]) / (n_side * dp)  # spin
+    params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
+                           momentum="eq12", max_density_deviation=1.0)
+    sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
+
+    def angular(s):
+        f = s.fluid
+        return np.sum(f.mass * (f.x[:, 0] * f.v[:, 1] - f.x[:, 1] * f.v[:, 0]))
+
+    L0 = angular(sim)
+    scale = np.sum(mass * np.hypot(x[:, 0], x[:, 1]) * np.hypot(v[:, 0], v[:, 1]))
+    sim.advance(steps)
+    assert abs(angular(sim) - L0) < 1e-12 * scale * steps
+    assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
+
+
+def test_eq14_does_not_conserve_angular_momentum_exactly():
+    """Control: the same check fails for eq. (14) (non-central viscous pair forces), which
+    shows the angular-momentum test can fail."""
+    dp, n_side = 0.01, 10
+    x, v, rho, mass = random_cloud(7, n_side, dp)
+    law = HerschelBulkley(1.0, 1.0, 1.0)
+    params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, sound_speed=5.0, gravity=(0.0, 0.0),
+                           momentum="eq14", max_density_deviation=1.0)
+    sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
+    f = sim.fluid
+    L0 = np.sum(f.mass * (f.x[:, 0] * f.v[:, 1] - f.x[:, 1] * f.v[:, 0]))
+    sim.advance(40)
+    f = sim.fluid
+    L1 = np.sum(f.mass * (f.x[:, 0] * f.v[:, 1] - f.x[:, 1] * f.v[:, 0]))
+    scale = np.sum(mass * np.hypot(x[:, 0], x[:, 1]) * np.hypot(v[:, 0], v[:, 1]))
+    assert abs(L1 - L0) > 1e-9 * scale
