@@ -58,3 +58,32 @@ def test_dam_break_converges_with_expected_order(case, h_right, scheme, riemann)
     assert np.all(orders > low) and np.all(orders < high), (errors, orders)
     bound = FINEST_ERROR_BOUND[scheme] * (1.5 if riemann == "rusanov" else 1.0)  # Rusanov: more diffusive
     assert errors[-1] < bound, errors
+
+
+def test_gauge_time_series_and_front_follow_ritter():
+    """Depth time series at two stations and the front position vs Ritter (MUSCL, HLL, dx = 3.75 mm).
+
+    Gauges sample every step by linear interpolation between cell centres. The time-L1
+    mean depth error over [0, 0.2 s] is measured 7.4e-4 m at x = 0.5 m (crossed by the
+    front) and 1.2e-3 m at x = -0.3 m (crossed by the rarefaction head), against a 1 m lock;
+    asserted < 3e-3 m, in line with the profile errors above (L1 3.8e-3 m^2 at
+    dx = 7.5 mm over a 1.9 m wave). Front (threshold 1e-3 m): it lags the exact
+    2 sqrt(g) t because the thin tip is smeared; measured lag 0.13 m (35 cells) at t = 0.2 s,
+    asserted < 0.15 m; it is never ahead by more than two cells (in the first steps the
+    front face jumps one cell while 2 sqrt(g) t is still a fraction of dx).
+    """
+    grid = Grid(-1.0, 2.0, 800)
+    params = ShallowWaterParameters(g=G, scheme="muscl", boundary_left="wall", boundary_right="wall")
+    stations = [-0.3, 0.5]
+    result = run(params, grid, rectangular_lock(grid, x_gate=0.0, depth=1.0), t_end=T_END, gauges=stations)
+    for k, station in enumerate(stations):
+        exact = np.array([analytic.ritter_depth(station, t, h0=1.0, g=G) if t > 0 else float(station < 0)
+                          for t in result.gauge_times])
+        weights = np.diff(result.gauge_times)
+        error = np.sum(np.abs(result.gauge_depths[1:, k] - exact[1:]) * weights) / T_END
+        print(f"gauge x = {station}: time-mean |h - h_Ritter| = {error:.3e} m")
+        assert error < 3e-3
+    exact_front = 2.0 * np.sqrt(G) * result.front_times
+    lag = exact_front - result.front_positions
+    print(f"front lag at t_end {lag[-1]:.4f} m")
+    assert np.all(lag > -2.0 * grid.dx) and lag[-1] < 0.15
