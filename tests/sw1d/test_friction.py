@@ -126,3 +126,41 @@ def test_coussot_friction_also_stops_the_mass():
     assert np.all(result.final_q == 0.0)
     assert result.final_h.max() <= ARREST_DEPTH
     assert np.max(np.abs(result.mass_history - result.mass_history[0])) < 1e-15
+
+
+# ------------------------------------------------------------------ yield criterion
+@pytest.mark.parametrize("scheme,scale", [("first", 0.9), ("muscl", 0.8)])
+def test_subcritical_deposit_stays_at_rest_and_steep_one_yields(scheme, scale):
+    """The yield criterion includes the pressure gradient, discretely.
+
+    A layer shaped like ``scale`` times the exact critical deposit profile (tip at 0.35 m,
+    wall upslope, dx = 1 mm) satisfies h (sin(theta) + cos(theta) dh/dx_up) < scale tau_c/(rho g):
+    it is below yield everywhere, so it must stay bit-for-bit at rest (q = 0 in every cell,
+    h unchanged after 2 s). The margin needed is 10 % at first order; MUSCL needs 20 %
+    because its limited slope at the tip cell, where h ~ sqrt(x), overestimates the surface
+    gradient (measured: at 0.9 one tip cell yields within 1 ms; at 0.8 none does).
+
+    Conversely, the same profile compressed 3x along the slope, with h <= 0.95 h_c
+    everywhere, would stay at rest under a gravity-only criterion rho g h sin(theta) < tau_c,
+    but its front is steeper than critical: the pressure gradient must make it yield
+    (measured 24-29 moving cells after 1 ms).
+    """
+    grid = Grid(0.0, 0.4, 400)
+    upslope = 0.35 - grid.centres
+    params = ShallowWaterParameters(slope=THETA, rho=RHO, friction=Friction(MATERIAL_A), scheme=scheme,
+                                    boundary_left="wall", boundary_right="outflow")
+
+    def profile(factor, stretch):
+        exact = analytic.deposit_front_profile(np.maximum(stretch * upslope, 0.0), slope=THETA, rho=RHO,
+                                               rheology=MATERIAL_A)
+        return np.where(upslope > 0.0, factor * exact, 0.0)
+
+    subcritical = profile(scale, 1.0)
+    result = run(params, grid, subcritical, t_end=2.0, output_times=[1e-3, 2.0])
+    assert np.all(result.q == 0.0)
+    assert np.array_equal(result.h[-1], subcritical)
+
+    steep = profile(0.95, 3.0)
+    assert np.all(RHO * 9.81 * np.sin(THETA) * steep < MATERIAL_A.tau_c)
+    result = run(params, grid, steep, t_end=1e-3)
+    assert np.count_nonzero(result.final_q) > 10
