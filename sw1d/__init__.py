@@ -47,6 +47,11 @@ Public API::
     result.gauge_positions, result.gauge_times, result.gauge_depths[step, gauge]
     result.front_times, result.front_positions, result.mass_history, result.boundary_outflow
 
+numba note: every kernel is ``@numba.njit(cache=True)``. numba's cache does not track
+dependencies between files: after editing ``riemann.py``, ``reconstruction.py``,
+``friction.py`` or ``analytic/uniform_flow.py``, delete ``sw1d/__pycache__`` (``*.nbi``,
+``*.nbc``) or the solver kernels keep running the old inlined code.
+
 Front position: the downstream face of the downstream-most cell whose depth exceeds
 ``front_threshold`` [m] (NaN when no cell does).
 """

@@ -91,6 +91,13 @@ def test_released_mass_stops_matches_deposit_profile_and_never_creeps():
       median 0.90 h_c (inertia lets the tail thin below h_c before it stops); asserted
       0.85 h_c < median, max <= 1.0 h_c.
     * mass: conserved to round-off (walls at both ends).
+
+    First order on purpose: the exact approach to arrest is slow (the tail drains like
+    U ~ (h - h_c)^(1+1/n), NOTES.md: deviations decay like t^-n). With MUSCL the same
+    release is still moving at 96 s (max|u| 1.4e-4 m/s, tail at 1.10 h_c, 135 cells with
+    q != 0; measured once, 48 s of CPU), so first order stops sooner partly through its
+    numerical diffusion, which spreads the tail below h_c. The front shape of the stopped
+    deposit is set by the static yield balance only, which is what is compared here.
     """
     grid = Grid(0.0, 1.2, 600)
     params = ShallowWaterParameters(slope=THETA, rho=RHO, friction=Friction(MATERIAL_A), scheme="first",
