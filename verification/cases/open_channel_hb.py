@@ -1,0 +1,212 @@
+"""``open-channel-hb``: uniform Herschel-Bulkley flow of a layer down a wide incline.
+
+Exact (``analytic``): ``open_channel_velocity`` (plug of thickness tau_c/(rho g sin(theta))
+at the top, sheared layer below) and ``open_channel_discharge``; the regularised steady
+profile SPH solves (``regularised_open_channel_velocity``) and its start-up from rest
+(``startup_open_channel``, FiPy).
+
+Defaults: a unit-scaled problem (SI), rho = 1 kg/m^3, ``depth`` = 1 m, slope
+10.25 % (g sin(theta) = 1.00 m/s^2), tau_c = 0.3 Pa, K = 0.5 Pa s^n, n = 0.5, B = 10 s:
+the driving stress profile is that of the ``poiseuille-hb`` case (a free surface is a
+symmetry plane of the channel), so both cases exercise the same rheology range with
+and without a free surface. (Material A itself is a poor choice for a steady SPH layer:
+2 cm of it flows at ~4 m/s while its viscous time step is below 1e-6 s.)
+
+* ``sw1d``: a long channel at uniform depth, started from rest with transmissive ends;
+  far from the ends the flow stays uniform and accelerates until the exact HB bed stress
+  balances the gravity drive, so the mid-channel discharge at t_end must equal
+  ``open_channel_discharge(depth)`` (no spatial error in a uniform state; only the
+  friction inversion's convergence and the approach to the terminal velocity).
+* ``sph``: a periodic layer ``depth`` thick (``depth / dp`` particles) on a bed of 3 rows of
+  wall particles (sph2d's Morris no-slip walls, as in ``sph2d.cases.poiseuille_channel``),
+  free surface on top, gravity (g sin(theta), -g cos(theta)), started from rest; row-mean
+  velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
+  discharge sum(u_row dp) vs the exact discharge.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..compare import Metric, relative_error, relative_l2_error
+from ..parameters import ParameterSet, RheologyParameters, parameter
+from .base import Case, CaseResult
+from .common import GRAVITY, timed
+from .poiseuille_hb import _row_profile
+
+__all__ = ["OpenChannelParameters", "CASE", "run"]
+
+
+@dataclass(frozen=True)
+class OpenChannelParameters(ParameterSet):
+    rho: float = parameter(1.0, unit="kg/m3", minimum=0.0, maximum=1e5, exclusive_minimum=True,
+                           doc="density")
+    rheology: RheologyParameters = parameter(RheologyParameters(tau_c=0.3, K=0.5, n=0.5, B=10.0),
+                                             unit="-", doc="HB law and Papanastasiou B")
+    slope_percent: float = parameter(10.25, unit="%", minimum=0.0, maximum=100.0,
+                                     exclusive_minimum=True, doc="bed slope, tan(theta) * 100")
+    depth: float = parameter(1.0, unit="m", minimum=0.0, maximum=1e3, exclusive_minimum=True,
+                             doc="layer depth (bed-normal)")
+    dp: float = parameter(0.1, unit="m", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                          doc="SPH particle spacing (depth / dp particles across)")
+    t_end: float = parameter(8.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                             doc="end time of the SPH run (steady by then)")
+    sample_times: tuple[float, ...] = parameter((0.5, 1.0, 2.0), unit="s", minimum=0.0,
+                                                exclusive_minimum=True,
+                                                doc="start-up comparison times (later ones dropped)")
+    momentum: str = parameter("eq12", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    sph_wall_layers: int = parameter(0, unit="-", minimum=0, maximum=5,
+                                     doc="bed: rows of wall particles at dp (Morris), 0 = the "
+                                         "paper's single line at dp/3")
+    relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
+                                 doc="SPH damped steps before the start (hydrostatic pressure)")
+    sw1d_cells: int = parameter(500, unit="-", minimum=10, maximum=10**6,
+                                doc="sw1d cells along the channel")
+    sw1d_length: float = parameter(250.0, unit="m", minimum=0.0, exclusive_minimum=True,
+                                   doc="sw1d channel length")
+    sw1d_t_end: float = parameter(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                  doc="sw1d end time (waves from the ends must not reach the middle)")
+
+    def check_consistency(self):
+        theta = math.atan(self.slope_percent / 100.0)
+        drive = self.rho * GRAVITY * math.sin(theta) * self.depth
+        if drive <= self.rheology.tau_c:
+            raise ValueError(f"no flow: rho g sin(theta) depth = {drive:g} Pa <= tau_c = "
+                             f"{self.rheology.tau_c:g} Pa")
+        n_across = self.depth / self.dp
+        if abs(n_across - round(n_across)) > 1e-9 or round(n_across) < 4:
+            raise ValueError(f"dp = {self.dp:g} m must divide depth = {self.depth:g} m into >= 4 layers")
+        wave = math.sqrt(GRAVITY * math.cos(theta) * self.depth)
+        if 2.0 * wave * self.sw1d_t_end > 0.5 * self.sw1d_length:
+            raise ValueError(f"sw1d_length = {self.sw1d_length:g} m is too short: waves from the ends "
+                             f"reach the middle before sw1d_t_end = {self.sw1d_t_end:g} s")
+
+
+def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
+    from analytic import (open_channel_discharge, open_channel_velocity,
+                          regularised_open_channel_velocity, startup_open_channel)
+
+    result = CaseResult()
+    law, B, h = params.rheology.law(), params.rheology.B, params.depth
+    theta = math.atan(params.slope_percent / 100.0)
+    q_exact = float(open_channel_discharge(h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
+    z_ref = np.linspace(0.0, h, 101)
+    exact = open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY)
+    regularised = regularised_open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho,
+                                                    rheology=law, B=B, g=GRAVITY)
+    result.derived.update(theta_rad=theta, exact_discharge_m2_s=q_exact,
+                          regularised_discharge_m2_s=float(np.trapezoid(regularised, z_ref)),
+                          plug_thickness_m=law.tau_c / (params.rho * GRAVITY * math.sin(theta)))
+    times = sorted({t for t in params.sample_times if t < params.t_end})
+    table = result.table("velocity_profile")
+    if "analytic" in models:
+        table.extend("analytic", np.full(z_ref.size, params.t_end), z_ref, exact)
+        table.extend("analytic-regularised", np.full(z_ref.size, params.t_end), z_ref, regularised)
+        if times:
+            with timed(result, "fipy"):
+                startup = startup_open_channel(z_ref, times, depth=h, slope=theta, rho=params.rho,
+                                               rheology=law, B=B, g=GRAVITY, n_cells=200)
+            for k, t in enumerate(times):
+                table.extend("fipy", np.full(z_ref.size, t), z_ref, startup[k])
+    if "sw1d" in models:
+        with timed(result, "sw1d"):
+            q_mid = _run_sw1d(params, theta, law, progress)
+        result.derived["sw1d_mid_discharge_m2_s"] = q_mid
+        result.add_metric(Metric(
+            "sw1d_uniform_discharge", relative_error(q_mid, q_exact), 1e-6, "-",
+            "|q(mid-channel, sw1d_t_end) - open_channel_discharge(depth)| / exact",
+            "a uniform state has no spatial discretisation error and the bed-stress inversion "
+            "converges to ~1e-12 relative; the terminal velocity is approached exponentially, "
+            "measured 2.8 % / 0.11 % short at 4 / 8 s (rate ~0.8 1/s), so ~1e-7 at 20 s: 1e-6"))
+    if "sph" in models:
+        with timed(result, "sph"):
+            profiles = _run_sph(params, theta, law, B, times, progress)
+        for t, (z, u) in profiles.items():
+            table.extend("sph", np.full(z.size, t), z, u)
+        z_end, u_end = profiles[params.t_end]
+        reg_rows = regularised_open_channel_velocity(z_end, depth=h, slope=theta, rho=params.rho,
+                                                     rheology=law, B=B, g=GRAVITY)
+        n_layers = int(round(h / params.dp))
+        result.add_metric(Metric(
+            "sph_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
+            f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
+            "the same discretisation as poiseuille-hb at the same dp (measured ~10 % at 10 rows per "
+            "half-width there; sph2d's convergence study) plus a free surface, where the kernel "
+            "is truncated: 12 %"))
+        q_sph = float(np.sum(u_end) * params.dp)
+        result.derived["sph_discharge_m2_s"] = q_sph
+        result.add_metric(Metric(
+            "sph_discharge_vs_exact", relative_error(q_sph, q_exact), 0.15, "-",
+            "|sum(u_row dp) - open_channel_discharge| / exact",
+            "velocity error (<= 12 %) plus the regularisation's own discharge change "
+            f"({100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %): 15 %"))
+        if "analytic" in models and times:
+            worst = max(relative_l2_error(profiles[t][1], np.interp(profiles[t][0], z_ref, startup[k]))
+                        for k, t in enumerate(times))
+            result.add_metric(Metric(
+                "sph_startup_vs_fipy_l2", worst, 0.15, "-",
+                f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
+                "same regularised model, early profiles are thin bed boundary layers: 15 %"))
+    text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(models)}"
+
+    def draw(path):
+        from ..plots import plot_velocity_profiles
+        plot_velocity_profiles(path, result.table("velocity_profile"), text, y_label="z above the bed [m]",
+                               title="HB open-channel layer: SPH vs FiPy start-up and steady profiles")
+
+    result.figures["velocity_profiles"] = draw
+    return result
+
+
+def _run_sw1d(params, theta, law, progress):
+    from sw1d import Friction, Grid, ShallowWaterParameters, run as run_sw1d
+
+    grid = Grid(0.0, params.sw1d_length, params.sw1d_cells)
+    model = ShallowWaterParameters(g=GRAVITY, slope=theta, rho=params.rho,
+                                   friction=Friction(law, method="exact"), scheme="muscl",
+                                   boundary_left="outflow", boundary_right="outflow")
+    run_ = run_sw1d(model, grid, params.depth, t_end=params.sw1d_t_end, progress=progress)
+    return float(run_.q[-1][params.sw1d_cells // 2])
+
+
+def _run_sph(params, theta, law, B, times, progress):
+    from sph2d import SPHParameters, Simulation, Wall
+    from sph2d.cases import poiseuille_channel
+
+    h, dp = params.depth, params.dp
+    n_layers = int(round(h / dp))
+    # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
+    channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
+    fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
+    bottom = next(w for w in channel.walls if w.name == "bottom")
+    bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume)
+    g_along, g_normal = GRAVITY * math.sin(theta), GRAVITY * math.cos(theta)
+    from analytic import open_channel_velocity
+    u_max = float(open_channel_velocity(h, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
+    speed = max(u_max, math.sqrt(g_normal * h))
+    x0, x1 = channel.periodic_x
+    sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
+                        gravity=(g_along, -g_normal), momentum=params.momentum, kernel="cubic_spline",
+                        boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
+                        periodic_x=(x0, x1),
+                        domain=(x0, x1, -6 * dp, 2.0 * h))
+    sim = Simulation(sph, fluid, walls=[bed])
+    sim.relax(n_steps=params.relax_steps)  # hydrostatic pressure first; velocities zeroed after
+    profiles = {}
+
+    def on_output(s):
+        snap = s.snapshot()
+        profiles[s.time] = _row_profile(snap["positions"][:, 1], snap["velocities"][:, 0], dp)
+
+    sim.run(params.t_end, output_times=times + [params.t_end], on_output=on_output, progress=progress)
+    return {t: profiles[min(profiles, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
+
+
+CASE = Case(
+    name="open-channel-hb",
+    title="uniform HB layer down an incline: sw1d discharge and SPH periodic layer vs exact",
+    parameters=OpenChannelParameters(),
+    models=("analytic", "sw1d", "sph"),
+    run=run,
+    full_overrides=("dp=0.05",),
+)

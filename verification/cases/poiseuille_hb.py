@@ -1,0 +1,179 @@
+"""``poiseuille-hb``: plane Poiseuille flow of a Herschel-Bulkley fluid started from rest.
+
+Channel |y| < ``half_width`` = b, periodic along x, driven by a body force
+``body_force`` (m/s^2, so the pressure-gradient equivalent is G = rho * body_force);
+flow only if G b > tau_c. Defaults (those sph2d's convergence study uses, all SI):
+rho = 1 kg/m^3, b = 1 m, body force 1 m/s^2 (G = 1 Pa/m), tau_c = 0.3 Pa (plug
+half-width 0.3 m), K = 0.5 Pa s^n, n = 0.5, Papanastasiou B = 10 s.
+
+References (``analytic``):
+
+* the exact steady HB profile ``analytic.poiseuille_velocity`` (B -> infinity);
+* the steady profile of the regularised law that SPH actually solves
+  (``analytic.regularised_poiseuille_velocity``, eq. 16 with the same B): the two differ
+  by the slow creep of the plug, a few % for B = 10 s;
+* the start-up transient from rest (``analytic.startup_poiseuille``, FiPy, regularised).
+
+``sph``: sph2d's channel builder (``sph2d.cases.poiseuille_channel``: 3 rows of wall
+particles per wall, Morris no-slip), started from rest; velocity profile = mean u_x of
+the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
+with both steady profiles (relative L2 over the rows).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..compare import Metric, relative_l2_error
+from ..parameters import ParameterSet, RheologyParameters, parameter
+from .base import Case, CaseResult
+from .common import timed
+
+__all__ = ["PoiseuilleParameters", "CASE", "run"]
+
+
+@dataclass(frozen=True)
+class PoiseuilleParameters(ParameterSet):
+    rho: float = parameter(1.0, unit="kg/m3", minimum=0.0, maximum=1e5, exclusive_minimum=True,
+                           doc="density")
+    rheology: RheologyParameters = parameter(RheologyParameters(tau_c=0.3, K=0.5, n=0.5, B=10.0),
+                                             unit="-", doc="HB law and Papanastasiou B")
+    half_width: float = parameter(1.0, unit="m", minimum=0.0, maximum=1e3, exclusive_minimum=True,
+                                  doc="channel half-width b")
+    body_force: float = parameter(1.0, unit="m/s2", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                                  doc="driving body force along x (G = rho * body_force)")
+    dp: float = parameter(0.1, unit="m", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                          doc="SPH particle spacing (2 b / dp particles across)")
+    t_end: float = parameter(8.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                             doc="end time (steady by then)")
+    sample_times: tuple[float, ...] = parameter((0.25, 0.5, 1.0, 2.0), unit="s", minimum=0.0,
+                                                exclusive_minimum=True,
+                                                doc="start-up comparison times (later ones dropped)")
+    momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    kernel: str = parameter("cubic_spline", unit="-", choices=("wendland_c2", "cubic_spline"),
+                            doc="SPH kernel")
+    fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
+                                doc="FiPy cells across the half gap")
+
+    def check_consistency(self):
+        G = self.rho * self.body_force
+        if G * self.half_width <= self.rheology.tau_c:
+            raise ValueError(f"no flow: G b = {G * self.half_width:g} Pa <= tau_c = "
+                             f"{self.rheology.tau_c:g} Pa (increase body_force or half_width)")
+        n_across = 2.0 * self.half_width / self.dp
+        if abs(n_across - round(n_across)) > 1e-9 or round(n_across) < 6:
+            raise ValueError(f"dp = {self.dp:g} m must divide 2 half_width = {2 * self.half_width:g} m "
+                             "into at least 6 particles")
+
+
+def _row_profile(y, u, dp):
+    """Mean u of the particles of each lattice row (rows dp apart): (row y, row u)."""
+    rows = np.round((y - y.min()) / dp).astype(int)
+    counts = np.bincount(rows)
+    keep = counts > 0
+    y_rows = np.bincount(rows, weights=y)[keep] / counts[keep]
+    u_rows = np.bincount(rows, weights=u)[keep] / counts[keep]
+    return y_rows, u_rows
+
+
+def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
+    from analytic import poiseuille_velocity, regularised_poiseuille_velocity, startup_poiseuille
+
+    result = CaseResult()
+    law, B, b = params.rheology.law(), params.rheology.B, params.half_width
+    G = params.rho * params.body_force
+    times = sorted({t for t in params.sample_times if t < params.t_end})
+    y_ref = np.linspace(-b, b, 201)
+    table = result.table("velocity_profile")
+    exact = poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law)
+    regularised = regularised_poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law, B=B)
+    if "analytic" in models:
+        table.extend("analytic", np.full(y_ref.size, params.t_end), y_ref, exact)
+        table.extend("analytic-regularised", np.full(y_ref.size, params.t_end), y_ref, regularised)
+        with timed(result, "fipy"):
+            startup = startup_poiseuille(y_ref, times, G=G, half_width=b, rho=params.rho, rheology=law,
+                                         B=B, n_cells=params.fipy_cells)
+        for k, t in enumerate(times):
+            table.extend("fipy", np.full(y_ref.size, t), y_ref, startup[k])
+    result.derived.update(regularised_vs_exact_l2=relative_l2_error(regularised, exact),
+                          G_Pa_per_m=G, plug_half_width_m=law.tau_c / G)
+    if "sph" in models:
+        with timed(result, "sph"):
+            snapshots = _run_sph(params, law, B, times, progress)
+        for t, (y, u) in snapshots.items():
+            table.extend("sph", np.full(y.size, t), y, u)
+        y_end, u_end = snapshots[params.t_end]
+        reg_rows = regularised_poiseuille_velocity(y_end, G=G, half_width=b, rheology=law, B=B)
+        hb_rows = poiseuille_velocity(y_end, G=G, half_width=b, rheology=law)
+        n_across = int(round(2 * b / params.dp))
+        error_reg = relative_l2_error(u_end, reg_rows)
+        result.add_metric(Metric(
+            "sph_steady_vs_regularised_l2", error_reg, 0.05 if n_across >= 40 else 0.12, "-",
+            f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
+            f"{n_across} particles across",
+            "issue 3 targets a few % at >= 40 particles across: 5 % there. Below 40, sph2d's "
+            "convergence study (benchmarks/poiseuille_convergence.py, started from the exact "
+            "profile) measured 10.0 % at 20 across, 6.9 % at 30, 6.4 % at 40 (the error stalls: "
+            "order 0.3 between 30 and 40, reported to sph2d): 12 % below 40 across"))
+        result.add_metric(Metric(
+            "sph_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
+            (0.05 if n_across >= 40 else 0.12) + result.derived["regularised_vs_exact_l2"], "-",
+            "relative L2 of the SPH steady profile vs exact (unregularised) HB",
+            f"the SPH tolerance above plus the regularisation's own departure, "
+            f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"))
+        if "analytic" in models and times:
+            worst = 0.0
+            for k, t in enumerate(times):
+                y, u = snapshots[t]
+                fipy = np.interp(y, y_ref, startup[k])
+                worst = max(worst, relative_l2_error(u, fipy))
+            result.add_metric(Metric(
+                "sph_startup_vs_fipy_l2", worst, 0.12, "-",
+                f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
+                "same regularised model; the early profiles are thin boundary layers near the walls "
+                "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most; as the "
+                "steady tolerance below 40 across: 12 %"))
+    text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
+        + ", ".join(models)
+
+    def draw(path):
+        from ..plots import plot_velocity_profiles
+        plot_velocity_profiles(path, result.table("velocity_profile"), text,
+                               title="HB Poiseuille start-up: SPH vs FiPy, steady vs exact")
+
+    result.figures["velocity_profiles"] = draw
+    return result
+
+
+def _run_sph(params, law, B, times, progress):
+    from analytic import poiseuille_velocity
+    from sph2d import SPHParameters, Simulation
+    from sph2d.cases import poiseuille_channel
+
+    b = params.half_width
+    n_across = int(round(2 * b / params.dp))
+    channel = poiseuille_channel(n_across, b, wall_layers=3)
+    u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=b, rheology=law))
+    sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
+                        gravity=(params.body_force, 0.0), momentum=params.momentum,
+                        kernel=params.kernel, boundary_stiffness=u_max ** 2,
+                        periodic_x=channel.periodic_x, domain=channel.domain)
+    sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
+    snapshots = {}
+
+    def on_output(s):
+        snap = s.snapshot()
+        snapshots[s.time] = _row_profile(snap["positions"][:, 1], snap["velocities"][:, 0], params.dp)
+
+    sim.run(params.t_end, output_times=times + [params.t_end], on_output=on_output, progress=progress)
+    # key the profiles by the requested times (the run reaches them to round-off)
+    return {t: snapshots[min(snapshots, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
+
+
+CASE = Case(
+    name="poiseuille-hb",
+    title="HB plane Poiseuille start-up: SPH vs exact steady profile and FiPy transient",
+    parameters=PoiseuilleParameters(),
+    models=("analytic", "sph"),
+    run=run,
+    full_overrides=("dp=0.05",),
+)

@@ -1,0 +1,224 @@
+"""``viscous-lock``: the laboratory lock release of Birnbaum et al. (MVI_4776), horizontal bed.
+
+Data: ``shared/data/birnbaum2021_dambreak_MVI4776/front_position_MVI4776_enkf.csv`` (see
+its SOURCE.md; cite the repository JanineBirnbaum18/3-phase-flow @ a53ea95 and the
+paper): front distance downstream of the gate over 25 s of a 0.20 m x 0.084 m lock of
+particle-laden corn syrup (rho 1391 kg/m^3) on a horizontal bed. Material: the authors'
+EnKF fit of a Herschel-Bulkley law to this same curve, K = 15.61 Pa s^n, tau_y = 0.100
+Pa, n = 1.041: *effective* values of an inertia-free lubrication model, which absorb
+side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the start.
+
+* ``sw1d``: MUSCL/HLL (``sw1d_scheme``; second order in smooth regions, first order at the
+  front), exact HB bed stress, cell size dx = dp / sw1d_refinement; front = downstream
+  face of the last cell deeper than ``front_threshold`` (0.1 mm by default).
+  Compared: max over data times in [1 s, t_end] of |x_front - data| / data. NOTES.md
+  records what a first-order HLL solver with the exact bed stress achieved: the front
+  overshoots the data by 5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards
+  the data, and the threshold (0.1 vs 1 mm) moves it by a few percent.
+* ``sph``: the lock released in a tank (bed and back wall, gate removed after the damped
+  start), regularised HB with B = ``rheology.B``; its viscous time step is ~2e-5 s at
+  dp = 5 mm, so SPH runs only to ``sph_t_end`` (default 1 s; the full 25 s is ~1e6 steps)
+  and is compared with the data over [``sph_compare_from``, sph_t_end].
+"""
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..compare import Metric, max_relative_deviation
+from ..parameters import ParameterSet, RheologyParameters, parameter
+from .base import Case, CaseResult
+from .common import GRAVITY, add_sw1d_run, caption, timed
+
+__all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data"]
+
+DATA_FILE = Path("data") / "birnbaum2021_dambreak_MVI4776" / "front_position_MVI4776_enkf.csv"
+
+BIRNBAUM_FIT = RheologyParameters(tau_c=0.100, K=15.61, n=1.041, B=10.0)
+"""EnKF posterior modes of Birnbaum et al. for MVI_4776 (SOURCE.md)."""
+
+
+def load_front_data(path=None):
+    """(time [s], front downstream of the gate [m]) of the measured MVI_4776 front.
+
+    ``path`` defaults to ``<shared>/`` + DATA_FILE with ``<shared>`` the ``shared/`` folder
+    next to the repository checkout, or ``$MUDDY_SHARED_DIR``.
+    """
+    if path is None:
+        override = os.environ.get("MUDDY_SHARED_DIR")
+        shared = Path(override) if override else Path(__file__).resolve().parents[2].parent / "shared"
+        path = shared / DATA_FILE
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"Birnbaum front data not found at {path}; set MUDDY_SHARED_DIR to "
+                                f"the folder holding {DATA_FILE}")
+    import csv
+
+    with path.open(newline="") as stream:
+        rows = list(csv.DictReader(line for line in stream if not line.startswith("#")))
+    return (np.array([float(r["time_s"]) for r in rows]),
+            np.array([float(r["x_front_from_gate_m"]) for r in rows]))
+
+
+@dataclass(frozen=True)
+class ViscousLockParameters(ParameterSet):
+    rho: float = parameter(1391.0, unit="kg/m3", minimum=1.0, maximum=1e5,
+                           doc="suspension density (Birnbaum et al.)")
+    rheology: RheologyParameters = parameter(BIRNBAUM_FIT, unit="-",
+                                             doc="EnKF HB fit of Birnbaum et al.")
+    reservoir_length: float = parameter(0.20, unit="m", minimum=0.0, maximum=100.0,
+                                        exclusive_minimum=True, doc="lock length (rectangle)")
+    gate_depth: float = parameter(0.084, unit="m", minimum=0.0, maximum=100.0,
+                                  exclusive_minimum=True, doc="lock fill height")
+    flume_length: float = parameter(0.8, unit="m", minimum=0.0, maximum=1e3, exclusive_minimum=True,
+                                    doc="channel length downstream of the gate")
+    t_end: float = parameter(25.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                             doc="end time of the sw1d run (data: 25 s)")
+    dp: float = parameter(0.002, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
+                          doc="resolution: sw1d cell size x sw1d_refinement, SPH spacing x sph_coarsening")
+    sw1d_refinement: int = parameter(1, unit="-", minimum=1, maximum=64,
+                                     doc="sw1d cells per dp")
+    sw1d_scheme: str = parameter("muscl", unit="-", choices=("first", "muscl"),
+                                 doc="sw1d reconstruction")
+    front_threshold: float = parameter(1e-4, unit="m", minimum=0.0, exclusive_minimum=True,
+                                       doc="depth that defines the sw1d front")
+    compare_from: float = parameter(1.0, unit="s", minimum=0.0, doc="start of the compared window")
+    sph_coarsening: int = parameter(3, unit="-", minimum=1, maximum=20,
+                                    doc="SPH spacing = dp * sph_coarsening")
+    sph_t_end: float = parameter(1.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                                 doc="end time of the SPH run (viscous dt ~2e-5 s)")
+    sph_compare_from: float = parameter(0.3, unit="s", minimum=0.0,
+                                        doc="start of the SPH compared window")
+    relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
+                                 doc="SPH damped steps with the gate closed")
+
+    def check_consistency(self):
+        if self.compare_from >= self.t_end:
+            raise ValueError(f"compare_from = {self.compare_from:g} s must be before t_end = {self.t_end:g} s")
+        if self.sph_compare_from >= self.sph_t_end:
+            raise ValueError(f"sph_compare_from = {self.sph_compare_from:g} s must be before "
+                             f"sph_t_end = {self.sph_t_end:g} s")
+
+
+def run(params: ViscousLockParameters, models, progress=False) -> CaseResult:
+    result = CaseResult()
+    t_data, x_data = load_front_data()
+    if "analytic" in models:  # the measurement is the reference of this case
+        keep = t_data <= params.t_end
+        result.table("front").extend("data", t_data[keep], x_data[keep])
+    if "sw1d" in models:
+        dx = params.dp / params.sw1d_refinement
+        with timed(result, "sw1d"):
+            sw = _run_sw1d(params, dx, progress)
+        add_sw1d_run(result, "sw1d", sw, n_samples=500)
+        deviation = max_relative_deviation(sw.front_times, sw.front_positions, t_data, x_data,
+                                           t_min=params.compare_from, t_max=params.t_end)
+        result.derived["sw1d_front_t_end_m"] = float(sw.front_positions[-1])
+        result.add_metric(Metric(
+            "sw1d_front_vs_data", deviation, _sw1d_tolerance(params.sw1d_scheme, dx), "-",
+            f"max |x_front - data| / data over t in [{params.compare_from:g}, {params.t_end:g}] s, "
+            f"dx = {1e3 * dx:g} mm, {params.sw1d_scheme}, threshold {1e3 * params.front_threshold:g} mm",
+            "NOTES.md: first-order HLL with the exact HB bed stress overshoots the data by "
+            "5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards it; the rheology "
+            "is the authors' fit to this curve with a lubrication model. First order: 15 % at "
+            "dx >= 1.5 mm, 8 % finer; MUSCL (measured 2.2 % at dx = 2 mm): 5 %"))
+    if "sph" in models:
+        with timed(result, "sph"):
+            _run_sph(params, result, progress)
+        rows = result.table("front").select(model="sph")
+        t_sph = np.array([r[1] for r in rows])
+        x_sph = np.array([r[2] for r in rows])
+        deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
+                                           t_min=params.sph_compare_from, t_max=params.sph_t_end)
+        result.add_metric(Metric(
+            "sph_front_vs_data", deviation, 0.2, "-",
+            f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
+            f"{params.sph_t_end:g}] s, dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
+            "2D SPH resolves the lock (0.084 m) with ~17 particles at dp = 6 mm; the front is "
+            "one particle layer, the fit's effective K includes side-wall drag that a 2D model "
+            "sees only through K; early times (inertial slumping) are where lubrication theory "
+            "and the fit are least accurate: 20 %"))
+
+    text = caption("viscous-lock", params, models)
+
+    def draw_front(path):
+        from ..plots import plot_front
+        plot_front(path, result.table("front"), text,
+                   title="viscous lock release (Birnbaum MVI_4776): front downstream of the gate")
+
+    def draw_profiles(path):
+        from ..plots import plot_profiles
+        plot_profiles(path, result.table("profiles"), text, x_label="x from the gate [m]")
+
+    result.figures.update(front=draw_front, profiles=draw_profiles)
+    return result
+
+
+def _sw1d_tolerance(scheme, dx):
+    if scheme == "muscl":
+        return 0.05
+    return 0.15 if dx > 1.5e-3 else 0.08
+
+
+def _run_sw1d(params, dx, progress):
+    from sw1d import Friction, Grid, ShallowWaterParameters, rectangular_lock, run as run_sw1d
+
+    x_min = -params.reservoir_length
+    n_cells = int(round((params.flume_length - x_min) / dx))
+    grid = Grid(x_min, params.flume_length, n_cells)
+    model = ShallowWaterParameters(g=GRAVITY, slope=0.0, rho=params.rho,
+                                   friction=Friction(params.rheology.law(), method="exact"),
+                                   scheme=params.sw1d_scheme, boundary_left="wall",
+                                   boundary_right="outflow")
+    h0 = rectangular_lock(grid, x_gate=0.0, depth=params.gate_depth)
+    times = [t for t in (1.0, 5.0, 10.0, params.t_end) if t <= params.t_end]
+    return run_sw1d(model, grid, h0, t_end=params.t_end, output_times=sorted(set(times)),
+                    front_threshold=params.front_threshold, progress=progress)
+
+
+def _run_sph(params, result, progress):
+    from sph2d import SPHParameters, Simulation, Wall
+    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d.gauges import front_position
+
+    dp = params.dp * params.sph_coarsening
+    spacing = dp / 3.0
+    length, depth = params.reservoir_length, params.gate_depth
+    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
+    walls = [
+        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
+        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * depth), spacing)),
+        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * depth), spacing)),
+    ]
+    margin = 10 * dp
+    sph = SPHParameters(dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
+                        u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=0.2, gravity=(0.0, -GRAVITY),
+                        cfl=0.5, boundary_stiffness=GRAVITY * depth,
+                        domain=(-length - margin, params.flume_length + margin, -margin,
+                                2 * depth + margin))
+    sim = Simulation(sph, fluid, walls=walls)
+    sim.relax(n_steps=params.relax_steps)
+    sim.remove_wall("gate")
+    sim.time = 0.0
+
+    def on_output(s):
+        x = s.fluid.x
+        result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
+
+    sim.run(params.sph_t_end, output_times=np.linspace(0.0, params.sph_t_end, 51).tolist(),
+            on_output=on_output, progress=progress)
+    result.derived.update(sph_dp_m=dp, sph_fluid_particles=int(fluid.shape[0]),
+                          sph_steps=int(sim.step_count))
+
+
+CASE = Case(
+    name="viscous-lock",
+    title="laboratory lock release of particle-laden syrup (Birnbaum MVI_4776) vs sw1d and SPH",
+    parameters=ViscousLockParameters(),
+    models=("analytic", "sw1d", "sph"),
+    run=run,
+    ci_overrides=("sph_t_end=0.6",),
+    full_overrides=("dp=0.001", "sph_coarsening=3", "sph_t_end=3.0"),
+)
