@@ -18,7 +18,8 @@ magnitude s = |q_new| with sign(q_new) = sign(q*)::
   pressure-gradient terms of the discretisation, so a deposit whose surface slope
   balances gravity to within tau_c/(rho h) stays at rest.
 * Otherwise the unique root lies in (0, |q*|): friction reduces |q| but can never
-  change its sign. It is found by the Illinois variant of regula falsi to 1e-12.
+  change its sign. It is found by the Illinois variant of regula falsi to 1e-12
+  relative, starting from the bracket [max(0, explicit-friction guess), |q*|].
 
 A deposit must also not creep through the *mass* numerical diffusion of the Riemann
 solver, which would move mass between two cells at rest whose depths differ: with
@@ -69,6 +70,15 @@ def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, t
     residual_high = _residual(high, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
     if residual_high <= 0.0:
         return predicted_discharge  # no measurable friction (tau_b underflows)
+    # Explicit-friction guess s1 = |q*| - dt tau_b(|q*|/h)/rho: since tau_b increases with U,
+    # phi(s1) = dt (tau_b(s1/h) - tau_b(|q*|/h))/rho <= 0, so s1 > 0 is a valid lower end and
+    # the bracket shrinks to width dt tau_b/rho, where phi is nearly linear.
+    explicit_guess = magnitude - residual_high
+    if explicit_guess > 0.0:
+        residual_guess = _residual(explicit_guess, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
+        if residual_guess == 0.0:
+            return math.copysign(explicit_guess, predicted_discharge)
+        low, residual_low = explicit_guess, residual_guess
     side = 0
     root = high
     for _ in range(_MAX_ITERATIONS):
