@@ -34,6 +34,13 @@ from .poiseuille import (
     poiseuille_wall_shear_rate,
     poiseuille_wall_shear_stress,
 )
+from .startup import (
+    regularised_open_channel_velocity,
+    regularised_poiseuille_velocity,
+    regularised_shear_rate,
+    startup_open_channel,
+    startup_poiseuille,
+)
 from .uniform_flow import (
     COUSSOT_FLOW_INDEX,
     arrest_depth,
@@ -75,6 +82,12 @@ __all__ = [
     "poiseuille_velocity",
     "poiseuille_wall_shear_rate",
     "poiseuille_wall_shear_stress",
+    # startup (FiPy references)
+    "regularised_open_channel_velocity",
+    "regularised_poiseuille_velocity",
+    "regularised_shear_rate",
+    "startup_open_channel",
+    "startup_poiseuille",
     # uniform_flow
     "COUSSOT_FLOW_INDEX",
     "arrest_depth",

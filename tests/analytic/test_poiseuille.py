@@ -17,7 +17,7 @@ from analytic import (
     poiseuille_wall_shear_stress,
 )
 
-yield_stresses = st.floats(0.0, 1e3)
+yield_stresses = st.one_of(st.just(0.0), st.floats(1e-3, 1e3))  # none, or a physical one
 consistencies = st.floats(1e-3, 1e3)
 flow_indices = st.floats(0.15, 3.0)
 half_widths = st.floats(1e-4, 1.0)

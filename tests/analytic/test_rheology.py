@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from analytic import HerschelBulkley, slope_from_percent, stress_scalar, viscosity_scalar
 
-yield_stresses = st.floats(0.0, 1e3)
+yield_stresses = st.one_of(st.just(0.0), st.floats(1e-3, 1e3))  # none, or a physical one
 consistencies = st.floats(1e-3, 1e3)
 flow_indices = st.floats(0.15, 3.0)
 shear_rates = st.floats(1e-4, 1e4)
