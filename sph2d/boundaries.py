@@ -20,8 +20,8 @@ its own; eq. 13 with eta_w = eta_i gives eta_i),
 
     a_i += m_w 8 eta_i / (rho_i rho0) (v_iw . r_iw) / (|r_iw|^2 + 0.01 h^2) grad_i W_iw,
 
-for both momentum forms (with eq. 14 the walls have no stress tensor of their own; this
-choice is ours). Walls take no part in continuity eq. (11) and feel no reaction (their
+with eq. (12); with eq. (14) the wall particle carries the fluid particle's deviatoric
+stress instead (see :func:`wall_forces`; our choice). Walls take no part in continuity eq. (11) and feel no reaction (their
 motion is prescribed).
 
 Time step, eq. (19)'s boundary term: (|r_iw| - dp/beta) / max(|v_i|, sqrt(K_b)). The paper
@@ -36,6 +36,8 @@ import math
 
 import numba
 import numpy as np
+
+from analytic import viscosity_scalar
 
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_forces", "WallSet"]
 
@@ -95,10 +97,79 @@ def wall_velocity_gradient(count, first, wall, rx, ry, f, v, wall_v, wall_volume
 
 
 @numba.njit(cache=True)
-def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, wall_v, wall_mass,
-                wall_normal, wall_depth,
-                rho0, h, boundary_stiffness, beta, dp, viscous_dt_factor, acceleration):
+def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth,
+                tau_c, K, n, B, n_walls, wall_tau):
+    """Deviatoric stress carried by each wall particle (used with eq. 14).
+
+    The wall particle's velocity gradient is a one-sided SPH sum over its fluid
+    neighbours, with the Morris factor beta_iw on the relative velocity, renormalised
+    by the one-sided moment matrix (so a linear velocity field through the wall surface
+    is differentiated exactly):
+
+        L_w = [sum_i V_i beta_iw (v_i - v_w) (x) grad_w W_wi] M_w^-1,
+        M_w = sum_i V_i (x_i - x_w) (x) grad_w W_wi,
+
+    then D_w = sym(L_w), gamma_dot_w, eta_w from eq. (16) and
+    tau_w = 2 eta_w D_w - (2/3) eta_w (div v)_w I, stored as (xx, xy, yy); zero for a wall
+    particle without fluid neighbours.
+    """
+    grad = np.zeros((n_walls, 4))
+    moment = np.zeros((n_walls, 4))
+    for k in range(count):
+        i = first[k]
+        w = wall[k]
+        gx = -f[k] * rx[k]          # grad_w W_wi = -grad_i W_iw
+        gy = -f[k] * ry[k]
+        beta = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+        vol = mass[i] / rho[i]
+        dvx = beta * (v[i, 0] - wall_v[w, 0])
+        dvy = beta * (v[i, 1] - wall_v[w, 1])
+        grad[w, 0] += vol * dvx * gx
+        grad[w, 1] += vol * dvx * gy
+        grad[w, 2] += vol * dvy * gx
+        grad[w, 3] += vol * dvy * gy
+        moment[w, 0] += vol * rx[k] * gx
+        moment[w, 1] += vol * rx[k] * gy
+        moment[w, 2] += vol * ry[k] * gx
+        moment[w, 3] += vol * ry[k] * gy
+    for w in range(n_walls):
+        det = moment[w, 0] * moment[w, 3] - moment[w, 1] * moment[w, 2]
+        if det <= 1e-12 * (moment[w, 0] * moment[w, 0] + moment[w, 3] * moment[w, 3]) or det == 0.0:
+            wall_tau[w, 0] = 0.0
+            wall_tau[w, 1] = 0.0
+            wall_tau[w, 2] = 0.0
+            continue
+        # inverse of M = [[m0, m1], [m2, m3]]
+        i0 = moment[w, 3] / det
+        i1 = -moment[w, 1] / det
+        i2 = -moment[w, 2] / det
+        i3 = moment[w, 0] / det
+        lxx = grad[w, 0] * i0 + grad[w, 1] * i2
+        lxy = grad[w, 0] * i1 + grad[w, 1] * i3
+        lyx = grad[w, 2] * i0 + grad[w, 3] * i2
+        lyy = grad[w, 2] * i1 + grad[w, 3] * i3
+        dxy = 0.5 * (lxy + lyx)
+        rate = math.sqrt(2.0 * (lxx * lxx + 2.0 * dxy * dxy + lyy * lyy))
+        eta = viscosity_scalar(rate, tau_c, K, n, B)
+        iso = -(2.0 / 3.0) * eta * (lxx + lyy)
+        wall_tau[w, 0] = 2.0 * eta * lxx + iso
+        wall_tau[w, 1] = 2.0 * eta * dxy
+        wall_tau[w, 2] = 2.0 * eta * lyy + iso
+
+
+@numba.njit(cache=True)
+def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v,
+                wall_tau, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
+                viscous_dt_factor, stress_form, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
+
+    ``stress_form`` False (with eq. 12): the Cleary/Monaghan pair term with eta_iw = eta_i.
+    ``stress_form`` True (with eq. 14): eq. (14)'s stress form up to the wall,
+    a_i += m_w (tau_i/rho_i^2 + tau_w/rho0^2) . grad_i W_iw, with the wall particle's own
+    deviatoric stress tau_w from :func:`wall_stress` (no pressure: the normal wall force
+    is eq. 18's). Mixing eq. (14) in the fluid with the Cleary term at the wall gave a
+    wrong force on the second fluid row (measured +0.75 instead of 0 in a steady HB
+    channel). Our choice, not the paper's (which does not say).
 
     Adds to ``acceleration``; returns (boundary dt limit, viscous dt limit) of eq. (19).
     """
@@ -115,11 +186,22 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, wall_v, wall_m
         r = math.sqrt(r2)
         mass_ratio = 2.0 * wall_mass[w] / (mass[i] + wall_mass[w])
         repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if r > 0.0 else 0.0
-        factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-        vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
-        viscous = wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
-        acceleration[i, 0] += (repulsion + viscous) * rx[k]
-        acceleration[i, 1] += (repulsion + viscous) * ry[k]
+        if stress_form:
+            ai = 1.0 / (rho[i] * rho[i])
+            aw = 1.0 / (rho0 * rho0)
+            iso = -(2.0 / 3.0) * eta[i] * div_v[i]
+            txx = (2.0 * eta[i] * strain_rate[i, 0] + iso) * ai + wall_tau[w, 0] * aw
+            tyy = (2.0 * eta[i] * strain_rate[i, 2] + iso) * ai + wall_tau[w, 2] * aw
+            txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + wall_tau[w, 1] * aw
+            scale = wall_mass[w] * f[k]
+            acceleration[i, 0] += repulsion * rx[k] + scale * (txx * rx[k] + txy * ry[k])
+            acceleration[i, 1] += repulsion * ry[k] + scale * (txy * rx[k] + tyy * ry[k])
+        else:
+            factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+            vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
+            viscous = wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
+            acceleration[i, 0] += (repulsion + viscous) * rx[k]
+            acceleration[i, 1] += (repulsion + viscous) * ry[k]
         speed = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
         denominator = max(speed, v_floor)
         if denominator > 0.0:

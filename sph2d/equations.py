@@ -109,32 +109,41 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
     limit of eq. (19) over the pairs, ``viscous_dt_factor * rho_ij h^2 / eta_ij``.
     """
     eps2 = 0.01 * h * h
-    dt_viscous = math.inf
+    n_particles = rho.shape[0]
+    inv_rho = np.empty(n_particles)
+    p_over_rho2 = np.empty(n_particles)
+    for i in range(n_particles):
+        inv_rho[i] = 1.0 / rho[i]
+        p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i]
+    min_ratio = math.inf            # min over pairs of rho_ij / eta_ij
     for k in range(count):
         i = first[k]
         j = second[k]
-        gx = f[k] * rx[k]
-        gy = f[k] * ry[k]
-        rho_i = rho[i]
-        rho_j = rho[j]
-        pressure = p[i] / (rho_i * rho_i) + p[j] / (rho_j * rho_j)
+        rxk = rx[k]
+        ryk = ry[k]
+        r2 = rxk * rxk + ryk * ryk
+        vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
         eta_sum = eta[i] + eta[j]
-        eta_ij = 2.0 * eta[i] * eta[j] / eta_sum if eta_sum > 0.0 else 0.0
-        vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
-        r2 = rx[k] * rx[k] + ry[k] * ry[k]
-        viscous = 8.0 * eta_ij / (rho_i * rho_j) * vdotr / (r2 + eps2)
-        coef = viscous - pressure
+        # eta_ij = 2 eta_i eta_j / (eta_i + eta_j), eq. (13); half_eta_ij = eta_ij / 2
+        half_eta_ij = eta[i] * eta[j] / eta_sum if eta_sum > 0.0 else 0.0
+        viscous = 16.0 * half_eta_ij * inv_rho[i] * inv_rho[j] * vdotr / (r2 + eps2)
+        coef = viscous - (p_over_rho2[i] + p_over_rho2[j])
         if alpha > 0.0 and vdotr < 0.0:
             mu = h * vdotr / (r2 + eps2)
-            coef += 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
-        acceleration[i, 0] += mass[j] * coef * gx
-        acceleration[i, 1] += mass[j] * coef * gy
-        acceleration[j, 0] -= mass[i] * coef * gx
-        acceleration[j, 1] -= mass[i] * coef * gy
-        if eta_ij > 0.0:
-            limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
-            if limit < dt_viscous:
-                dt_viscous = limit
+            coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
+        coef *= f[k]
+        mj = mass[j] * coef
+        mi = mass[i] * coef
+        acceleration[i, 0] += mj * rxk
+        acceleration[i, 1] += mj * ryk
+        acceleration[j, 0] -= mi * rxk
+        acceleration[j, 1] -= mi * ryk
+        if half_eta_ij > 0.0:
+            # rho_ij / eta_ij = (rho_i + rho_j) / 2 / (2 half_eta_ij)
+            ratio = 0.25 * (rho[i] + rho[j]) / half_eta_ij
+            if ratio < min_ratio:
+                min_ratio = ratio
+    dt_viscous = viscous_dt_factor * h * h * min_ratio
     return dt_viscous
 
 

@@ -102,6 +102,26 @@ def sort_by_cell(x, x0, y0, cell_x, cell_y, nx, ny):
     return order, cell_start
 
 
+@numba.njit(cache=True)
+def permute_fluid(order, x, v, rho, mass, ids, acceleration, drho_dt, x_at, v_at, rho_at):
+    """All per-particle arrays gathered in cell order, in one pass (new[k] = old[order[k]])."""
+    n = order.shape[0]
+    xo = np.empty((n, 2)); vo = np.empty((n, 2)); ao = np.empty((n, 2))
+    xa = np.empty((n, 2)); va = np.empty((n, 2))
+    ro = np.empty(n); mo = np.empty(n); do = np.empty(n); ra = np.empty(n)
+    io = np.empty(n, ids.dtype)
+    for k in range(n):
+        i = order[k]
+        xo[k, 0] = x[i, 0]; xo[k, 1] = x[i, 1]
+        vo[k, 0] = v[i, 0]; vo[k, 1] = v[i, 1]
+        ao[k, 0] = acceleration[i, 0]; ao[k, 1] = acceleration[i, 1]
+        xa[k, 0] = x_at[i, 0]; xa[k, 1] = x_at[i, 1]
+        va[k, 0] = v_at[i, 0]; va[k, 1] = v_at[i, 1]
+        ro[k] = rho[i]; mo[k] = mass[i]; do[k] = drho_dt[i]; ra[k] = rho_at[i]
+        io[k] = ids[i]
+    return xo, vo, ro, mo, io, ao, do, xa, va, ra
+
+
 @numba.njit(cache=True, inline="always")
 def minimum_image(d, periodic, length):
     if periodic:

@@ -175,10 +175,16 @@ class Simulation:
                                                  P.viscous_dt_factor, acceleration)
         dt_boundary = math.inf
         if wp.count:
+            wall_tau = np.zeros((walls.n, 3))
+            if P.momentum == "eq14":
+                boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
+                                       walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+                                       law.tau_c, law.K, law.n, P.B, walls.n, wall_tau)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
-                walls.sorted_v, walls.sorted_mass, walls.sorted_normal, walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
-                P.viscous_dt_factor, acceleration)
+                fluid.strain_rate, fluid.div_v, wall_tau, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
+                walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
+                P.viscous_dt_factor, P.momentum == "eq14", acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)
         fluid.acceleration = acceleration
         # 4. time step eq. (19) for the next step
@@ -217,9 +223,12 @@ class Simulation:
         integrator.predict(old.v, old.rho, old.acceleration, old.drho_dt, 0.5 * dt, v_pred, rho_half)
         self.walls.advance(0.5 * dt)
         # neighbours (sorted by cell at the mid-point) -> strain rate & viscosity -> forces -> dt
-        new = self._sorted(x_half, old)
-        order = self._order
-        x_half, v_pred, rho_half = x_half[order], v_pred[order], rho_half[order]
+        g = self.grid
+        order, self._cell_start = neighbours.sort_by_cell(x_half, g.x0, g.y0, g.cell_x, g.cell_y, g.nx, g.ny)
+        x, v, rho, mass, ids, acc, drho, x_half, v_pred, rho_half = neighbours.permute_fluid(
+            order, old.x, old.v, old.rho, old.mass, old.ids, old.acceleration, old.drho_dt,
+            x_half, v_pred, rho_half)
+        new = FluidState(x=x, v=v, rho=rho, mass=mass, ids=ids, drho_dt=drho, acceleration=acc)
         self._evaluate(new, x_half, v_pred, rho_half)
         # kick, second drift of positions and density
         v_new = np.empty((n, 2))
