@@ -19,7 +19,7 @@ magnitude s = |q_new| with sign(q_new) = sign(q*)::
   balances gravity to within tau_c/(rho h) stays at rest.
 * Otherwise the unique root lies in (0, |q*|): friction reduces |q| but can never
   change its sign. It is found by the Illinois variant of regula falsi to 1e-12
-  relative, starting from the bracket [max(0, explicit-friction guess), |q*|].
+  relative, starting from the bracket [max(0, explicit-friction guess), |q*| - dt tau_c/rho].
 
 A deposit must also not creep through the *mass* numerical diffusion of the Riemann
 solver, which would move mass between two cells at rest whose depths differ: with
@@ -63,17 +63,19 @@ def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, t
     if magnitude == 0.0 or depth <= 0.0:
         return 0.0
     dt_over_rho = dt / rho
-    low, high = 0.0, magnitude
+    low = 0.0
     residual_low = _residual(low, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
     if residual_low >= 0.0:
         return 0.0  # below the yield criterion: the cell stops (or stays) at rest
+    # tau_b >= tau_c, so the root is at most |q*| - dt tau_c/rho = -phi(0) > 0: the upper end.
+    high = -residual_low
     residual_high = _residual(high, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
     if residual_high <= 0.0:
-        return predicted_discharge  # no measurable friction (tau_b underflows)
-    # Explicit-friction guess s1 = |q*| - dt tau_b(|q*|/h)/rho: since tau_b increases with U,
-    # phi(s1) = dt (tau_b(s1/h) - tau_b(|q*|/h))/rho <= 0, so s1 > 0 is a valid lower end and
-    # the bracket shrinks to width dt tau_b/rho, where phi is nearly linear.
-    explicit_guess = magnitude - residual_high
+        return math.copysign(high, predicted_discharge)  # tau_b = tau_c to round-off
+    # Explicit-friction guess s1 = |q*| - dt tau_b(high/h)/rho: since tau_b increases with U,
+    # phi(s1) = dt (tau_b(s1/h) - tau_b(high/h))/rho <= 0, so s1 > 0 is a valid lower end and
+    # the bracket shrinks to width dt (tau_b - tau_c)/rho, where phi is nearly linear.
+    explicit_guess = high - residual_high
     if explicit_guess > 0.0:
         residual_guess = _residual(explicit_guess, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
         if residual_guess == 0.0:
