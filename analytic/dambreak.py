@@ -34,6 +34,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize
@@ -171,14 +172,13 @@ def stoker_velocity(x, t, *, h_left, h_right, g=9.81):
 
 
 # ----------------------------------------------------------- Ancey et al. (2008)
-@dataclass(frozen=True)
-class AnceyScales:
-    """Scales of the Ancey et al. (2008) problem: length L, depth H, time T, velocity U (SI)."""
+class AnceyScales(NamedTuple):
+    """Scales of the Ancey et al. (2008) problem (SI); unpacks as ``L, H, T, U``."""
 
-    length: float
-    depth: float
-    time: float
-    velocity: float
+    length: float  # L [m], along-slope reservoir length
+    depth: float  # H = L tan(theta) [m]
+    time: float  # T = sqrt(L / (g sin(theta))) [s]
+    velocity: float  # U = L / T [m/s]
 
 
 def ancey_scales(reservoir_length, slope, g=9.81) -> AnceyScales:

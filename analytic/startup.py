@@ -34,10 +34,25 @@ Discretisation (FiPy 4, cell-centred finite volumes on a uniform 1D grid):
   ``LinearLUSolver(tolerance=1e-12)``: FiPy's default tolerance silently stalls
   transient runs (NOTES.md section 4).
 
-Accuracy (measured, see tests/analytic/test_startup.py and the module's report): against
-the Newtonian Fourier series, second order in space and time; late-time profiles reach
-the regularised steady profile (:func:`regularised_poiseuille_velocity`, computed
-independently by integrating the steady stress balance) to discretisation accuracy.
+Accuracy, measured by tests/analytic/startup_convergence_study.py (errors are max|u - ref|
+over the profile divided by the steady maximum velocity):
+
+* Newtonian layer (h = 1 cm, rho h^2/mu = 1 s) against its exact Fourier series: in
+  space, dt = 1e-3 s, n_cells 12/25/50/100 give 1.6e-3/3.8e-4/9.8e-5/2.5e-5 at t = 1 s
+  (order 2.0); in time, 400 cells, dt 0.04/0.02/0.01/0.005 s give 6.9e-4/1.7e-4/4.3e-5/
+  1.1e-5 at t = 1 s (order 2.0); at t = 0.05 s the impulsive start lowers the time order
+  to 1.2-1.7 (8.4e-5 at dt = 0.005 s).
+* Material A Poiseuille (b = 2 cm, G b = 3 tau_c, B = 10 s; viscous time T = 12.7 s with
+  the wall's secant viscosity) at t = 30 T against the independent regularised steady
+  profile: n_cells 25/50/100/200 give 4.9e-3/1.3e-3/3.3e-4/5.6e-5 (order 1.9-2.5). The
+  transient at t = T: in time (100 cells) dt = T/10 ... T/80 give 8.0e-3/2.8e-3/9.4e-4/
+  3.1e-4 against dt = T/320 (order 1.5-1.6: the regularised law's stiff creeping core
+  costs BDF2 part of its order); in space (dt = T/40) 25/50/100 cells give 3.8e-3/1.1e-3/
+  2.8e-4 against 400 cells (order 1.8-1.9).
+
+So the defaults (100 cells, 100 steps to the last time) are good to ~1e-3 of the steady
+velocity. One call takes ~2-10 s here: FiPy rebuilds its matrices in Python at every
+solve (~10-20 ms each, about 2 solves per step for HB).
 
 The regularised steady profile differs from the exact HB one: inside the nominal plug the
 material creeps with shear rate ~ tau/(B tau_c), and near the yield surface the rate is

@@ -116,6 +116,8 @@ def test_ancey_front_law_and_scales():
     # SOURCE.md example: L = 0.681 m -> H = 0.143 m, T = 0.581 s, U = 1.172 m/s
     assert (scales.depth, scales.time, scales.velocity) == pytest.approx((0.143, 0.581, 1.172), abs=1e-3)
     assert scales.velocity == pytest.approx(math.sqrt(G * scales.depth * math.cos(slope)), rel=1e-14)
+    L, H, T, U = scales
+    assert (L, H / L, U * T) == pytest.approx((0.681, 0.21, 0.681), rel=1e-14)
     seconds = 0.3
     dimensional = ancey_front_position(seconds, scales=scales)
     # x_f = 2 U t + g sin(theta) t^2 / 2: the frictionless front accelerates freely
