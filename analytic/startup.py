@@ -50,8 +50,10 @@ over the profile divided by the steady maximum velocity):
   costs BDF2 part of its order); in space (dt = T/40) 25/50/100 cells give 3.8e-3/1.1e-3/
   2.8e-4 against 400 cells (order 1.8-1.9).
 
-So the defaults (100 cells, 100 steps to the last time) are good to ~1e-3 of the steady
-velocity. One call takes ~2-10 s here: FiPy rebuilds its matrices in Python at every
+So 100 cells (the default) resolve the profile to ~3e-4 of the steady velocity, and the
+transient needs dt <= T/40 for ~1e-3: the default dt, the last output time / 100, meets
+that only when the last output is within ~2.5 T; pass ``dt`` when asking for early and
+very late times in one call. One call takes ~2-10 s here: FiPy rebuilds its matrices in Python at every
 solve (~10-20 ms each, about 2 solves per step for HB).
 
 The regularised steady profile differs from the exact HB one: inside the nominal plug the
