@@ -46,6 +46,7 @@ Public API::
     result.x, result.times, result.h[k], result.q[k], result.u[k]
     result.gauge_positions, result.gauge_times, result.gauge_depths[step, gauge]
     result.front_times, result.front_positions, result.mass_history, result.boundary_outflow
+    result.final_h, result.final_q, result.deposit()   # rear, front, max_thickness, volume
 
 numba note: every kernel is ``@numba.njit(cache=True)``. numba's cache does not track
 dependencies between files: after editing ``riemann.py``, ``reconstruction.py``,

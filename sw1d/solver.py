@@ -39,7 +39,7 @@ import numba
 import numpy as np
 
 from .friction import FRICTION_METHOD_CODES, apply_friction
-from .gauges import depth_at_stations, front_position
+from .gauges import deposit_summary, depth_at_stations, front_position
 from .parameters import Grid, Inflow, ShallowWaterParameters, _positive, _real
 from .reconstruction import LIMITERS, hydrostatic_face_depths, reconstruct_cells
 from .riemann import RIEMANN_SOLVERS, numerical_flux
@@ -201,6 +201,10 @@ class SimulationResult:
     @property
     def dx(self) -> float:
         return float(self.faces[1] - self.faces[0])
+
+    def deposit(self, threshold: float | None = None):
+        """:class:`~sw1d.gauges.Deposit` of the final profile (rear, front, max thickness, volume)."""
+        return deposit_summary(self.faces, self.final_h, self.front_threshold if threshold is None else threshold)
 
 
 # ------------------------------------------------------------------ input checks

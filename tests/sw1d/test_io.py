@@ -31,5 +31,6 @@ def test_outputs_round_trip(tmp_path):
     assert len(rows) == result.step_times.size
 
     deposit = deposit_summary(result.faces, result.final_h, result.front_threshold)
+    assert deposit == result.deposit()
     assert abs(deposit.volume - 0.03) < 1e-14  # wall left, nothing reached the outflow yet
     assert deposit.rear == 0.0 and deposit.front == result.front_positions[-1]
