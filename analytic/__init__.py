@@ -1,6 +1,19 @@
 """Exact Herschel-Bulkley physics: rheology, steady flows, deposits, dam-break references.
 
 Everything is SI; ``slope`` is the bed angle in radians (see :func:`slope_from_percent`).
+
+Modules, one concept each:
+
+* :mod:`analytic.rheology` -- the HB law, eq. (5), and its Papanastasiou regularisation, eq. (16);
+* :mod:`analytic.uniform_flow` -- uniform flow down an incline: profile, discharge, arrest
+  depth, and the bed shear stress of a depth-averaged model (exact inversion and the
+  Coussot 1994 fit), with numba scalars for solvers;
+* :mod:`analytic.poiseuille` -- steady plane Poiseuille flow;
+* :mod:`analytic.deposit` -- static deposit front (Coussot, Proust & Ancey 1996);
+* :mod:`analytic.dambreak` -- Ritter, Stoker and Ancey et al. (2008) dam breaks, and the
+  loader of the Ancey profiles;
+* :mod:`analytic.startup` -- FiPy start-up from rest of the regularised flows (imports
+  FiPy only when called) and the regularised steady profiles.
 """
 from .rheology import (
     HerschelBulkley,
