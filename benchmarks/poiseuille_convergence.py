@@ -31,14 +31,14 @@ HALF_WIDTH = 1.0
 G = 1.0
 
 
-def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact"):
+def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=1.3):
     channel = poiseuille_channel(n_across, HALF_WIDTH, wall_layers=3)
     dp = 2.0 * HALF_WIDTH / n_across
     y0 = channel.fluid_positions[:, 1]
     u_exact0 = regularised_poiseuille_velocity(y0, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)
     u_ref = float(u_exact0.max())
     params = SPHParameters(dp=dp, rho0=1.0, rheology=LAW, B=B, sound_speed=10.0 * u_ref,
-                           gravity=(G, 0.0), momentum=form, kernel=kernel,
+                           gravity=(G, 0.0), momentum=form, kernel=kernel, h_factor=h_factor,
                            boundary_stiffness=u_ref ** 2, periodic_x=channel.periodic_x,
                            domain=channel.domain)
     v0 = np.zeros_like(channel.fluid_positions)
@@ -53,7 +53,7 @@ def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact"):
     u_reg = regularised_poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)
     u_hb = poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW)
     return {
-        "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "B": B, "t_end": t_end,
+        "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "h_factor": h_factor, "B": B, "t_end": t_end,
         "steps": sim.step_count, "wall_s": round(wall, 2),
         "l2_rel_error_regularised": float(np.sqrt(np.mean((u - u_reg) ** 2) / np.mean(u_reg ** 2))),
         "l2_rel_error_unregularised": float(np.sqrt(np.mean((u - u_hb) ** 2) / np.mean(u_hb ** 2))),
@@ -68,10 +68,11 @@ def main(argv=None):
     parser.add_argument("--kernel", default="cubic_spline")
     parser.add_argument("--B", type=float, default=10.0)
     parser.add_argument("--t-end", type=float, default=2.0)
+    parser.add_argument("--h-factor", type=float, default=1.3)
     args = parser.parse_args(argv)
     rows = []
     for n in args.n:
-        row = run_case(n, args.form, args.kernel, args.B, args.t_end)
+        row = run_case(n, args.form, args.kernel, args.B, args.t_end, h_factor=args.h_factor)
         rows.append(row)
         print(json.dumps(row), flush=True)
     for a, b in zip(rows, rows[1:]):

@@ -131,12 +131,21 @@ def minimum_image(d, periodic, length):
 
 @numba.njit(cache=True)
 def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
-                     h, kernel_code, support, pair_i, pair_j, pair_rx, pair_ry, pair_f):
+                     h, kernel_code, support, v, rho, mass, grad_v,
+                     pair_i, pair_j, pair_rx, pair_ry, pair_f):
     """Fluid-fluid pairs within the support, each once; returns how many were found.
 
     ``x`` must be sorted by cell (see :func:`sort_by_cell`). Writes at most
     ``len(pair_i)`` pairs; a larger return value means: grow the arrays, call again.
+
+    While a pair is at hand, it also accumulates the difference-form velocity gradient
+    into ``grad_v`` (N, 4) (zeroed here; same formula as
+    :func:`sph2d.equations.velocity_gradient`, fused to save a pass over the pairs);
+    pass ``grad_v`` with 0 rows to skip it.
     """
+    with_gradient = grad_v.shape[0] > 0
+    if with_gradient:
+        grad_v[:, :] = 0.0
     capacity = pair_i.shape[0]
     support2 = support * support
     count = 0
@@ -176,13 +185,30 @@ def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                         dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
                         r2 = dx * dx + dy * dy
                         if r2 < support2:
+                            fk = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
                             if count < capacity:
                                 pair_i[count] = i
                                 pair_j[count] = j
                                 pair_rx[count] = dx
                                 pair_ry[count] = dy
-                                pair_f[count] = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
+                                pair_f[count] = fk
                             count += 1
+                            if with_gradient:
+                                # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets the same
+                                gx = fk * dx
+                                gy = fk * dy
+                                dvx = v[i, 0] - v[j, 0]
+                                dvy = v[i, 1] - v[j, 1]
+                                vol_j = mass[j] / rho[j]
+                                vol_i = mass[i] / rho[i]
+                                grad_v[i, 0] -= vol_j * dvx * gx
+                                grad_v[i, 1] -= vol_j * dvx * gy
+                                grad_v[i, 2] -= vol_j * dvy * gx
+                                grad_v[i, 3] -= vol_j * dvy * gy
+                                grad_v[j, 0] -= vol_i * dvx * gx
+                                grad_v[j, 1] -= vol_i * dvx * gy
+                                grad_v[j, 2] -= vol_i * dvy * gx
+                                grad_v[j, 3] -= vol_i * dvy * gy
     return count
 
 

@@ -135,9 +135,11 @@ class Simulation:
         P, g = self.params, self.grid
         n = x.shape[0]
         h, code, support = self.h, self.kernel.code, self.support
-        # 1. neighbours
+        # 1. neighbours, and (fused into the same pass) the fluid part of the velocity gradient
+        grad_v = np.empty((n, 4))
         self.fluid_pairs.fill(neighbours.find_fluid_pairs, x, self._cell_start, g.nx, g.ny,
-                              g.periodic_x, g.length_x, g.periodic_y, g.length_y, h, code, support)
+                              g.periodic_x, g.length_x, g.periodic_y, g.length_y, h, code, support,
+                              v, rho, fluid.mass, grad_v)
         fp = self.fluid_pairs
         walls = self._wall_cells()
         wp = self.wall_pairs
@@ -147,10 +149,7 @@ class Simulation:
                     g.length_y, h, code, support)
         else:
             wp.count = 0
-        # 2. the strain rate, then eq. (15) and (16) per particle
-        grad_v = np.empty((n, 4))
-        equations.velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f,
-                                    v, rho, fluid.mass, grad_v)
+        # 2. the strain rate (walls added), then eq. (15) and (16) per particle
         if wp.count:
             boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
                                              walls.sorted_v, walls.sorted_volume, walls.sorted_normal,

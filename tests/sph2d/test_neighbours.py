@@ -34,7 +34,8 @@ def test_pairs_match_brute_force(seed, n, px, py, cells):
     xs = x[order]
     pairs = neighbours.PairList(4)   # too small on purpose: exercises the regrowth
     pairs.fill(neighbours.find_fluid_pairs, xs, start, grid.nx, grid.ny, grid.periodic_x, grid.length_x,
-               grid.periodic_y, grid.length_y, h, KERNELS["wendland_c2"].code, support)
+               grid.periodic_y, grid.length_y, h, KERNELS["wendland_c2"].code, support,
+               np.empty((0, 2)), np.empty(0), np.empty(0), np.empty((0, 4)))
     found = {(min(order[a], order[b]), max(order[a], order[b]))
              for a, b in zip(pairs.first[:pairs.count], pairs.second[:pairs.count])}
     assert len(found) == pairs.count              # each pair once
@@ -43,3 +44,25 @@ def test_pairs_match_brute_force(seed, n, px, py, cells):
     for k in range(pairs.count):                  # stored offsets are the minimum image
         a, b = order[pairs.first[k]], order[pairs.second[k]]
         assert np.allclose([pairs.rx[k], pairs.ry[k]], d[a, b], atol=1e-12)
+
+
+@given(seed=st.integers(0, 2**20))
+def test_fused_velocity_gradient_equals_pair_pass(seed):
+    """The velocity gradient accumulated during the search equals the separate pair pass."""
+    from sph2d.equations import velocity_gradient
+    rng = np.random.default_rng(seed)
+    h, n, L = 0.1, 80, 1.0
+    x = rng.uniform(0.0, L, size=(n, 2))
+    v = rng.normal(size=(n, 2))
+    rho = rng.uniform(900, 1100, n)
+    mass = rng.uniform(5, 15, n)
+    grid = neighbours.CellGrid.build((0.0, L, 0.0, L), 2 * h, (0.0, L), None)
+    order, start = neighbours.sort_by_cell(x, grid.x0, grid.y0, grid.cell_x, grid.cell_y, grid.nx, grid.ny)
+    x, v, rho, mass = x[order], v[order], rho[order], mass[order]
+    fused = np.empty((n, 4))
+    pairs = neighbours.PairList(10)
+    pairs.fill(neighbours.find_fluid_pairs, x, start, grid.nx, grid.ny, grid.periodic_x, grid.length_x,
+               grid.periodic_y, grid.length_y, h, 0, 2 * h, v, rho, mass, fused)
+    separate = np.empty((n, 4))
+    velocity_gradient(pairs.count, pairs.first, pairs.second, pairs.rx, pairs.ry, pairs.f, v, rho, mass, separate)
+    np.testing.assert_allclose(fused, separate, rtol=1e-12, atol=1e-12 * np.abs(separate).max())
