@@ -58,14 +58,14 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
-                    boundary_stiffness, artificial_viscosity=0.0):
+                    boundary_stiffness, artificial_viscosity=0.0, u_ref=None):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
     at rho0. Walls: single lines of boundary particles at dp/3: the bed from one dp behind
     the wedge tip to ``flume_length``, an upstream end wall, and the gate ("gate") at x = 0,
     1.25 h_g high. Sound speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_g), the
-    frictionless front-speed scale.
+    frictionless front-speed scale (or ``u_ref`` [m/s] when given).
     """
     from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_polygon, wall_segment
@@ -81,7 +81,8 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
         Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
     ]
-    u_ref = 2.0 * math.sqrt(GRAVITY * math.cos(theta) * reservoir.normal_depth)
+    if u_ref is None:
+        u_ref = 2.0 * math.sqrt(GRAVITY * math.cos(theta) * reservoir.normal_depth)
     margin = 10 * dp
     sph = SPHParameters(
         dp=dp, rho0=rho, rheology=law, B=B, u_ref=u_ref, mach=mach,

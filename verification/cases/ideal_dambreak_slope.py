@@ -14,7 +14,9 @@ exactly Ancey's initial state h = H (1 + x/L) on -L <= x <= 0.
   t <= t_end (the model interpolated onto the 41 unequally spaced reference points), and
   the front at t_end against 2t + t^2/2 (depth threshold ``front_threshold``).
 * ``sph`` "loosely" (issue 5): water (``sph_viscosity``, no artificial viscosity) released
-  from behind the gate after the damped start; SPH column thickness against the same
+  from behind the gate after the damped start; the frictionless front accelerates to
+  U (2 + t/T), so the sound speed is set from the front speed at t_end (Ma = ``mach``
+  there, c = 23 m/s by default) rather than from 2 U; SPH column thickness against the same
   profiles and the front. SPH is 2D (no long-wave assumption: near the gate in the first
   instants the flow is not shallow), its layer is quantised at dp, and its front is one
   particle layer: tolerances are loose and stated.
@@ -203,7 +205,8 @@ def _run_sph(params, reservoir, scales, times, result, progress):
     sph, fluid, walls = build_sph_flume(
         reservoir, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
         law=newtonian(params.sph_viscosity), B=10.0, mach=params.mach, cfl=0.5, momentum="eq12",
-        boundary_stiffness=GRAVITY * params.gate_depth)
+        boundary_stiffness=GRAVITY * params.gate_depth,
+        u_ref=scales.velocity * (2.0 + params.t_end / scales.time))
     sim = Simulation(sph, fluid, walls=walls)
     result.derived["sph_fluid_particles"] = int(fluid.shape[0])
     sim.relax(n_steps=params.relax_steps)

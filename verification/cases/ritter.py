@@ -175,14 +175,71 @@ def _ritter_threshold_position(t, h0, threshold):
 
 
 def _run_sph(params, result, x_exact, progress):
-    raise NotImplementedError("sph model of ritter: sph2d has not landed yet")
+    """Water lock in a tank (bed + back wall, gate removed after the damped start)."""
+    from analytic import newtonian, ritter_depth
+    from sph2d import SPHParameters, Simulation, Wall
+    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d.gauges import front_position, thickness_profile
+
+    dp, h0, length = params.dp, params.gate_depth, params.reservoir_length
+    spacing = dp / 3.0
+    fluid = lattice_in_box(-length, 0.0, 0.0, h0, dp)
+    walls = [
+        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
+        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * h0), spacing)),
+        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * h0), spacing)),
+    ]
+    wave_speed = math.sqrt(GRAVITY * h0)
+    margin = 10 * dp
+    sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
+                        u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
+                        boundary_stiffness=GRAVITY * h0,
+                        domain=(-length - margin, params.flume_length + margin, -margin,
+                                2 * h0 + margin))
+    with timed(result, "sph"):
+        sim = Simulation(sph, fluid, walls=walls)
+        sim.relax(n_steps=1000)
+        sim.remove_wall("gate")
+        sim.time = 0.0
+        times = _output_times(params)
+
+        def on_output(s):
+            x = s.fluid.x
+            if any(abs(s.time - t) < 1e-9 for t in times):
+                centres, thickness = thickness_profile(x[:, 0], x[:, 1], dp)
+                result.table("profiles").extend("sph", np.full(centres.size, s.time), centres, thickness)
+            result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
+
+        sim.run(params.t_end, output_times=sorted(set(times) | set(np.linspace(0, params.t_end, 21))),
+                on_output=on_output, progress=progress)
+    result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count))
+    rows = [r for r in result.table("profiles").select(model="sph") if abs(r[1] - params.t_end) < 1e-9]
+    x_sph, h_sph = np.array([r[2] for r in rows]), np.array([r[3] for r in rows])
+    body = x_exact <= params.sph_compare_front_fraction * 2.0 * wave_speed * params.t_end
+    error = relative_l1_error(x_sph, h_sph, x_exact[body],
+                              ritter_depth(x_exact[body], params.t_end, h0=h0, g=GRAVITY))
+    result.add_metric(Metric(
+        "sph_l1_h_body", error, 0.1, "-",
+        f"relative L1 of the SPH column thickness vs Ritter at t_end over x <= "
+        f"{params.sph_compare_front_fraction:g} x_front, {int(round(h0 / dp))} particles deep",
+        "2D SPH vs the shallow-water exact solution: thickness quantised at dp (<= dp/2 per column, "
+        "~5 % of the mean depth at h0/dp = 20), non-hydrostatic flow at the gate at early times, "
+        "no artificial viscosity: 10 %"))
+    front = [r for r in result.table("front").select(model="sph") if abs(r[1] - params.t_end) < 1e-9][0][2]
+    exact_at_dp = _ritter_threshold_position(params.t_end, h0, dp)
+    result.derived.update(sph_front_m=front, ritter_position_of_depth_dp_m=exact_at_dp)
+    result.add_metric(Metric(
+        "sph_front", abs(front - exact_at_dp) / exact_at_dp, 0.15, "-",
+        "|x_front(SPH) - x(Ritter h = dp)| / x at t_end",
+        "SPH front = edge of the continuous layer one particle thick; the exact tip is infinitely "
+        "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp; 15 %"))
 
 
 CASE = Case(
     name="ritter",
     title="frictionless dam break on a dry horizontal bed vs Ritter's exact solution",
     parameters=RitterParameters(),
-    models=("analytic", "sw1d"),
+    models=("analytic", "sw1d", "sph"),
     run=run,
-    ci_overrides=(),
+    ci_overrides=("dp=0.01",),
 )

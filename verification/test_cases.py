@@ -1,0 +1,82 @@
+"""Every shared case at its CI resolution: all asserted metrics must pass.
+
+Each case runs exactly as ``python -m verification run CASE --ci`` does (the same
+``CASE.run`` with the case's ``ci_overrides``), so what is tested is what users run. The
+tolerances live with the metrics in the case modules, each with its justification
+(resolution, expected order, known model differences); this file never loosens them.
+
+Known disagreements are kept visible as strict xfails: if a model improves and the
+comparison starts to pass, the xfail fails and the marker must be removed.
+
+Wall time (2 shared cores, warm numba cache): about 2-3 minutes for the whole file;
+cold compile of the sph2d/sw1d kernels adds ~1 minute.
+"""
+import pytest
+
+from verification.cases import CASES
+from verification.overrides import apply_overrides
+
+
+def run_ci(name, models=None):
+    case = CASES[name]
+    params = apply_overrides(case.parameters, case.ci_overrides)
+    result = case.run(params, models or case.models, progress=False)
+    for metric in result.metrics:
+        print(metric.line())
+    for note in result.notes:
+        print("note:", note)
+    return result
+
+
+def assert_passed(result):
+    failures = result.failures()
+    assert not failures, "\n".join(m.line() + "\n    why: " + m.justification for m in failures)
+
+
+@pytest.mark.parametrize("name", ["ritter", "viscous-lock", "deposit-slope", "laigle-a",
+                                  "poiseuille-hb"])
+def test_case_agrees_at_ci_resolution(name):
+    result = run_ci(name)
+    assert result.metrics, f"{name} produced no metric"
+    assert_passed(result)
+
+
+def test_ideal_dambreak_slope_sw1d_vs_ancey():
+    result = run_ci("ideal-dambreak-slope", models=("analytic", "sw1d"))
+    assert_passed(result)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "SPH water wedge on 21 % (dp = 5 mm, no artificial viscosity) lags the Ancey et al. (2008) "
+    "frictionless solution: profile L1 18-26 % for t <= T (stated tolerance 25 %), front 17 % "
+    "behind where the exact h = dp (tolerance 20 %, passes); the SPH layer thins to a few "
+    "particles and its tip is held back; reported"))
+def test_ideal_dambreak_slope_sph_vs_ancey():
+    result = run_ci("ideal-dambreak-slope", models=("analytic", "sph"))
+    assert_passed(result)
+
+
+def test_open_channel_sw1d_uniform_discharge():
+    result = run_ci("open-channel-hb", models=("analytic", "sw1d"))
+    assert_passed(result)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "sph2d's periodic free-surface HB layer at 10 particles deep: row-mean velocities "
+    "zig-zag between rows and the bed row lags (measured: steady L2 13-31 %, start-up "
+    "18-41 % vs FiPy across eq12/eq14 and single-line/Morris walls), outside the stated "
+    "12 %/15 % tolerances; reported to sph2d"))
+def test_open_channel_sph_layer():
+    result = run_ci("open-channel-hb", models=("analytic", "sph"))
+    assert_passed(result)
+
+
+def test_laigle_sph_eq14_runs_and_agrees_with_sw1d():
+    """The other momentum form (eq. 14) on the paper's case, sw1d as the reference."""
+    case = CASES["laigle-a"]
+    params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq14"])
+    result = case.run(params, ("sw1d", "sph"), progress=False)
+    for metric in result.metrics:
+        print(metric.line())
+    assert any(m.name.startswith("sph-eq14") for m in result.metrics)
+    assert_passed(result)
