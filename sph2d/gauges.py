@@ -23,12 +23,14 @@ Layer thickness at a station (what an ultrasonic gauge above the flume sees)
 
 Front position
 --------------
-The downstream-most position of the continuous layer: bins of width ``dp`` along x are
-filled with the column thickness above; starting from the bin holding the most
-upstream particle, the layer continues while gaps of empty bins are at most
-``max_gap_bins`` long (default 2), and the front is the downstream edge
-(``x_top + dp/2``) of the last particle column reached with thickness >= ``threshold``.
-Isolated droplets ahead of a dry gap are ignored.
+The downstream end of the main body of fluid: bins of width ``dp`` along x are filled
+with the column thickness above; bins with thickness >= ``threshold`` (default one
+particle layer) are wet, and wet bins separated by at most ``max_gap_bins`` (default
+2) dry bins form one segment. The front is the downstream edge (``x + dp/2`` of its most
+downstream particle) of the downstream-most segment that holds at least
+``min_fraction`` (default 5 %) of the wet columns' particles and at least
+``min_particles`` (default 4): droplets ahead of a dry gap are ignored, and so is a thin residue left behind (e.g. upstream in a reservoir)
+when the layer breaks.
 
 Deposit
 -------
@@ -117,8 +119,8 @@ def thickness_profile(x, y, dp, *, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR, x_m
 
 
 def front_position(x, y, dp, *, threshold=None, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR,
-                   max_gap_bins=2):
-    """Downstream-most x [m] of the continuous particle layer (see module doc).
+                   max_gap_bins=2, min_fraction=0.05, min_particles=4):
+    """Downstream end x [m] of the main body of the particle layer (see module doc).
 
     ``threshold`` [m] is the least column thickness that counts as wet; default ``dp``
     (one particle layer). Returns nan when there is no fluid.
@@ -127,14 +129,19 @@ def front_position(x, y, dp, *, threshold=None, bed_y=0.0, gap_factor=DEFAULT_GA
     if x.size == 0:
         return float("nan")
     threshold = dp if threshold is None else float(threshold)
-    centres, thickness = thickness_profile(x, y, dp, bed_y=bed_y, gap_factor=gap_factor)
+    x_min = x.min() - 0.5 * dp
+    centres, thickness = thickness_profile(x, y, dp, bed_y=bed_y, gap_factor=gap_factor, x_min=x_min)
     wet = np.nonzero(thickness >= threshold - 1e-12 * dp)[0]
     if wet.size == 0:
         return float("nan")
-    last = wet[0]
-    for k in wet[1:]:
-        if k - last - 1 > max_gap_bins:
-            break
-        last = k
-    in_last_bin = (x >= centres[last] - 0.5 * dp) & (x < centres[last] + 0.5 * dp)
-    return float(x[in_last_bin].max() + 0.5 * dp)
+    index = np.clip(np.floor((x - x_min) / dp).astype(np.int64), 0, centres.size - 1)
+    counts = np.bincount(index, minlength=centres.size)
+    breaks = np.nonzero(np.diff(wet) - 1 > max_gap_bins)[0]
+    segments = np.split(wet, breaks + 1)
+    weights = np.array([counts[segment].sum() for segment in segments], dtype=float)
+    main = [k for k, w in enumerate(weights)
+            if w >= min_fraction * weights.sum() and w >= min_particles]
+    if not main:
+        main = [int(np.argmax(weights))]
+    last = segments[main[-1]][-1]
+    return float(x[index == last].max() + 0.5 * dp)

@@ -44,10 +44,10 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None)
                   f"Models: {', '.join(case.models)}; dp = {params.dp:g} m; wall time {wall:.1f} s "
                   f"({', '.join(f'{k} {v:.1f} s' for k, v in result.wall_time_s.items())}); "
                   f"{'all metrics passed' if result.passed else 'FAILED'}.", "",
-                  "| metric | value | tolerance | unit | passed | what |",
+                  "| metric | value | must be | unit | passed | what |",
                   "|---|---|---|---|---|---|"]
         for m in result.metrics:
-            lines.append(f"| {m.name} | {m.value:.4g} | {m.tolerance:.3g} | {m.unit} | "
+            lines.append(f"| {m.name} | {m.value:.4g} | {m.comparison} {m.tolerance:.3g} | {m.unit} | "
                          f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | "
                          f"{m.description} |")
         lines.append("")

@@ -140,3 +140,13 @@ def test_run_writes_case_metrics_and_csv(tmp_path, capsys):
     assert header == "model,t,x,h"
     assert (out / "front.csv").read_text().startswith("model,t,x_front")
     assert (out / "profiles.png").stat().st_size > 0
+
+
+def test_report_writes_markdown_with_every_metric(tmp_path):
+    """``report`` machinery on one fast case: a folder per case and report.md listing metrics."""
+    from verification.report import write_report
+
+    ok = write_report(tmp_path, progress=False, log=lambda *a, **k: None, case_names=["deposit-slope"])
+    text = (tmp_path / "report.md").read_text()
+    assert ok and "## deposit-slope" in text and "sw1d_front_shape" in text
+    assert (tmp_path / "deposit-slope" / "metrics.json").is_file()

@@ -50,6 +50,24 @@ def test_front_is_block_edge_and_ignores_droplets_ahead(dp, columns, droplet_gap
     assert front_position(x, y, dp) == pytest.approx(columns * dp, rel=1e-9)
 
 
+def test_front_ignores_a_thin_residue_left_behind():
+    """A reservoir residue (one layer, upstream) cut off by a dry gap from the main body."""
+    dp = 0.01
+    residue_x, residue_y = block(-0.5, 0.1, dp, dp)          # 10 particles
+    body_x, body_y = block(0.2, 0.5, 0.05, dp)               # 250 particles, ends at 0.7 m
+    x = np.concatenate([residue_x, body_x])
+    y = np.concatenate([residue_y, body_y])
+    assert front_position(x, y, dp) == pytest.approx(0.7, rel=1e-9)
+
+
+def test_front_of_two_large_parts_is_the_downstream_one():
+    dp = 0.01
+    a_x, a_y = block(0.0, 0.3, 0.03, dp)
+    b_x, b_y = block(0.5, 0.3, 0.03, dp)
+    assert front_position(np.concatenate([a_x, b_x]), np.concatenate([a_y, b_y]), dp) == \
+        pytest.approx(0.8, rel=1e-9)
+
+
 def test_deposit_profile_of_a_staircase():
     dp = 0.005
     xs, ys = [], []
