@@ -32,7 +32,9 @@ G = 1.0
 
 
 def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=1.3):
-    channel = poiseuille_channel(n_across, HALF_WIDTH, wall_layers=3)
+    # the period must span >= 3 support radii (6 h); walls must fill the support (2 h)
+    channel = poiseuille_channel(n_across, HALF_WIDTH, length_cells=max(10, math.ceil(6 * h_factor) + 1),
+                                 wall_layers=max(3, math.ceil(2 * h_factor)))
     dp = 2.0 * HALF_WIDTH / n_across
     y0 = channel.fluid_positions[:, 1]
     u_exact0 = regularised_poiseuille_velocity(y0, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)

@@ -37,7 +37,22 @@ dp)``, ``wall_segment(p0, p1, spacing)``, ``poiseuille_channel``, ``dam_break_ta
 An unstable run raises :class:`SimulationUnstable` (time, step, particle, position) and
 keeps the last good state. Bad parameters raise ValueError before any kernel runs.
 
-Modules: kernels, neighbours, equations, boundaries, integrator, state, solver, io, cases.
+Modules: kernels, neighbours, equations, boundaries, integrator, state, solver, io, cases,
+reference (exact steady Poiseuille profile of the regularised law, for verification).
+
+Choices beyond the paper (each documented where it lives): the density is drifted like
+a position in the Verlet step (:mod:`sph2d.integrator`); eq. (18) uses Monaghan &
+Kajtar's normalised shape and sqrt(K_b) in eq. (19) (:mod:`sph2d.boundaries`); walls may
+carry a no-slip surface for Morris et al. (1997) extrapolation, and with eq. (14) the wall
+particles carry their own deviatoric stress; eq. (14) uses -(2/3) eta div(v) I (paper
+eq. 6 drops the eta).
+
+Known accuracy limits (measured, see benchmarks/poiseuille_convergence.py): on a square
+lattice at h = 1.3 dp the Cleary/Monaghan viscous term of eq. (12) under-estimates a
+shear Laplacian by 20 % (Wendland C2) / 13 % (cubic spline), an error that does not
+shrink with dp at fixed h/dp; eq. (14) with the cubic spline is within 4-6 % of the
+exact HB channel profile at 20-40 particles across, limited by an odd-even mode that the
+two-pass (gradient, then divergence) operator does not damp.
 """
 from . import cases, io, kernels
 from .kernels import KERNELS

@@ -180,6 +180,13 @@ def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                     t0 = i + 1 if k == 0 else cell_start[nc]
                     xi = x[i, 0]
                     yi = x[i, 1]
+                    if with_gradient:
+                        vxi = v[i, 0]
+                        vyi = v[i, 1]
+                        vol_i = mass[i] / rho[i]
+                    else:
+                        vxi = vyi = vol_i = 0.0
+                    l0 = l1 = l2 = l3 = 0.0        # this particle's gradient, summed locally
                     for j in range(t0, t1):
                         dx = minimum_image(xi - x[j, 0], periodic_x, length_x)
                         dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
@@ -194,21 +201,25 @@ def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                                 pair_f[count] = fk
                             count += 1
                             if with_gradient:
-                                # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets the same
+                                # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets V_i times the same
                                 gx = fk * dx
                                 gy = fk * dy
-                                dvx = v[i, 0] - v[j, 0]
-                                dvy = v[i, 1] - v[j, 1]
+                                dvx = vxi - v[j, 0]
+                                dvy = vyi - v[j, 1]
                                 vol_j = mass[j] / rho[j]
-                                vol_i = mass[i] / rho[i]
-                                grad_v[i, 0] -= vol_j * dvx * gx
-                                grad_v[i, 1] -= vol_j * dvx * gy
-                                grad_v[i, 2] -= vol_j * dvy * gx
-                                grad_v[i, 3] -= vol_j * dvy * gy
+                                l0 += vol_j * dvx * gx
+                                l1 += vol_j * dvx * gy
+                                l2 += vol_j * dvy * gx
+                                l3 += vol_j * dvy * gy
                                 grad_v[j, 0] -= vol_i * dvx * gx
                                 grad_v[j, 1] -= vol_i * dvx * gy
                                 grad_v[j, 2] -= vol_i * dvy * gx
                                 grad_v[j, 3] -= vol_i * dvy * gy
+                    if with_gradient:
+                        grad_v[i, 0] -= l0
+                        grad_v[i, 1] -= l1
+                        grad_v[i, 2] -= l2
+                        grad_v[i, 3] -= l3
     return count
 
 

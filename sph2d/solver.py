@@ -92,6 +92,7 @@ class Simulation:
         self.wall_pairs = neighbours.PairList(10 * n)
         self.time = 0.0
         self.step_count = 0
+        self._relax_step = 0
         self.record_diagnostics = record_diagnostics
         self._diagnostics = {k: [] for k in ("time", "dt", "kinetic_energy", "total_mass",
                                              "momentum_x", "momentum_y", "max_speed",
@@ -249,7 +250,8 @@ class Simulation:
                                                               P.max_density_deviation, xmin, xmax, ymin, ymax)
         if bad >= 0:
             when = self.time + dt
-            message = (f"SPH run unstable at t = {when:.6g} s (step {self.step_count + 1}): "
+            phase = f" (relaxation step {self._relax_step})" if self._relax_step else ""
+            message = (f"SPH run unstable at t = {when:.6g} s (step {self.step_count + 1}){phase}: "
                        f"{_REASONS[reason]} at fluid particle {new.ids[bad]} (position {new.x[bad]}, "
                        f"velocity {new.v[bad]}, density {new.rho[bad]:.6g}); dt = {dt:.3g} s, "
                        f"limits {self.dt_limits}. The last good state (t = {self.time:.6g} s) is kept.")
@@ -288,10 +290,12 @@ class Simulation:
         moving = self.walls.moving
         self.walls.moving = False
         try:
-            for _ in range(n_steps):
+            for k in range(n_steps):
+                self._relax_step = k + 1
                 self._advance(damping=damping)
         finally:
             self.walls.moving = moving
+            self._relax_step = 0
         self.fluid.v[:] = 0.0
         self.fluid.acceleration[:] = 0.0
 
