@@ -143,10 +143,16 @@ def plot_particles(path, positions, values, caption: str, colour_label: str, tit
     points = ax.scatter(positions[:, 0], positions[:, 1], c=values, s=size, cmap="viridis",
                         label="fluid particles")
     fig.colorbar(points, ax=ax, label=colour_label, shrink=0.9)
-    ax.set_aspect("equal", adjustable="datalim")
+    x_lo, x_hi = positions[:, 0].min(), positions[:, 0].max()
+    y_hi = positions[:, 1].max()
+    pad = 0.05 * (x_hi - x_lo)
+    ax.set_xlim(x_lo - pad, x_hi + pad)
+    ax.set_ylim(-0.1 * y_hi, 1.3 * y_hi)
+    exaggeration = ((x_hi - x_lo + 2 * pad) / (1.4 * y_hi)) / (6.5 / 2.2)
     ax.set_xlabel("x along the bed [m]")
     ax.set_ylabel("y normal to the bed [m]")
-    ax.set_title(title, fontsize=9)
+    suffix = f" (vertical scale x{exaggeration:.0f})" if exaggeration > 1.5 else ""
+    ax.set_title(title + suffix, fontsize=9)
     _finish(fig, ax, path, caption)
 
 

@@ -160,6 +160,14 @@ def run(params: RitterParameters, models, progress=False) -> CaseResult:
         plot_front(path, result.table("front"), caption("ritter", params, models))
 
     result.figures.update(profiles=draw_profiles, front=draw_front)
+    if "sw1d" in models:
+        def draw_convergence(path):
+            from ..plots import plot_convergence
+            dx = result.derived["sw1d_dx_m"]
+            plot_convergence(path, [2 * dx, dx], result.derived["sw1d_l1_errors"][::-1],
+                             caption("ritter", params, ["sw1d"]), "sw1d relative L1 error of h at t_end",
+                             x_label="sw1d cell size dx [m]")
+        result.figures["convergence"] = draw_convergence
     return result
 
 

@@ -16,8 +16,10 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   overshoots the data by 5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards
   the data, and the threshold (0.1 vs 1 mm) moves it by a few percent.
 * ``sph``: the lock released in a tank (bed and back wall, gate removed after the damped
-  start), regularised HB with B = ``rheology.B``; its viscous time step is ~2e-5 s at
-  dp = 5 mm, so SPH runs only to ``sph_t_end`` (default 1 s; the full 25 s is ~1e6 steps)
+  start), regularised HB with B = ``rheology.B``; its viscous time step is ~2.4e-4 s at
+  dp = 6 mm (~4e3 steps per simulated second, ~15 s of wall time each), so SPH runs only to
+  ``sph_t_end`` (default 0.8 s; CI 0.6 s: a run to 3 s stopped unstable at t = 1.04 s, a
+  density deviation of a near-bed particle at x = 0.045 m, reported to sph2d)
   and is compared with the data over [``sph_compare_from``, sph_t_end].
 """
 import math
@@ -87,7 +89,7 @@ class ViscousLockParameters(ParameterSet):
     compare_from: float = parameter(1.0, unit="s", minimum=0.0, doc="start of the compared window")
     sph_coarsening: int = parameter(3, unit="-", minimum=1, maximum=20,
                                     doc="SPH spacing = dp * sph_coarsening")
-    sph_t_end: float = parameter(1.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+    sph_t_end: float = parameter(0.8, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
                                  doc="end time of the SPH run (viscous dt ~2e-5 s)")
     sph_compare_from: float = parameter(0.3, unit="s", minimum=0.0,
                                         doc="start of the SPH compared window")
