@@ -49,7 +49,9 @@ def continuity(count, first, second, rx, ry, f, v, mass, drho_dt):
 def velocity_gradient(count, first, second, rx, ry, f, v, rho, mass, grad_v):
     """Difference-form velocity gradient over fluid-fluid pairs,
     ``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``, L_ab = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b
-    (zeroes ``grad_v`` first)."""
+    (zeroes ``grad_v`` first). The solver uses the same sum fused into the pair search
+    (:func:`sph2d.neighbours.find_fluid_pairs`); this stand-alone pass is its reference
+    (tests compare the two)."""
     grad_v[:, :] = 0.0
     for k in range(count):
         i = first[k]
