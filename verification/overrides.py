@@ -106,6 +106,7 @@ def apply_overrides(params: ParameterSet, overrides) -> ParameterSet:
     """
     known = parameter_fields(params)
     nested = to_nested_dict(params)
+    applied = []
     for text in overrides:
         key, raw = parse_override(text)
         if key not in known:
@@ -122,7 +123,9 @@ def apply_overrides(params: ParameterSet, overrides) -> ParameterSet:
         for part in parents:
             table = table[part]
         table[leaf] = list(value) if isinstance(value, tuple) else value
+        applied.append(f"{key}={raw}")
     try:
         return from_nested_dict(type(params), nested)
     except ValueError as error:
-        raise OverrideError(str(error)) from None
+        # a cross-field check: say which overrides led there
+        raise OverrideError(f"{error} (after --set {' '.join(applied)})") from None
