@@ -1,0 +1,47 @@
+"""verification.compare on inputs whose answers are known in closed form."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from verification.compare import (Metric, arrival_time, front_position, max_relative_deviation,
+                                  observed_order, relative_l1_error, relative_l2_error)
+
+
+@given(order=st.floats(0.5, 3.0), constant=st.floats(1e-3, 10.0))
+def test_observed_order_recovers_a_power_law(order, constant):
+    dx = np.array([0.04, 0.02, 0.01])
+    assert observed_order(dx, constant * dx**order) == pytest.approx(order, rel=1e-9)
+
+
+def test_relative_l1_of_a_shifted_triangle():
+    """h = 1 - |x| on [-1, 1] against itself raised by 0.1 on the reference points: 0.1 * 2 / 1."""
+    x = np.linspace(-1.0, 1.0, 2001)
+    h = 1.0 - np.abs(x)
+    assert relative_l1_error(x, h + 0.1, x, h) == pytest.approx(0.2, rel=1e-9)
+    # a model that is dry where the reference is wet counts fully (zero outside its extent)
+    assert relative_l1_error(x[x < 0], h[x < 0], x, h) == pytest.approx(0.5, rel=1e-3)
+
+
+def test_relative_l2_and_deviation():
+    assert relative_l2_error([1.1, 2.2], [1.0, 2.0]) == pytest.approx(0.1)
+    t = np.linspace(0.0, 10.0, 101)
+    assert max_relative_deviation(t, 1.05 * t, t, t, t_min=1.0) == pytest.approx(0.05)
+
+
+def test_arrival_time_interpolates_the_threshold_crossing():
+    t = np.linspace(0.0, 1.0, 11)
+    h = np.maximum(0.0, 2.0 * (t - 0.35))  # crosses 0.1 at t = 0.4
+    assert arrival_time(t, h, 0.1) == pytest.approx(0.4)
+    assert math.isnan(arrival_time(t, np.zeros_like(t), 0.1))
+    assert front_position([0.0, 1.0, 2.0], [1.0, 0.5, 0.0], 0.1) == 1.0
+
+
+def test_metric_pass_flags_both_senses_and_nan_fails():
+    assert Metric("e", 0.1, 0.2, "-", "", "").passed
+    assert not Metric("e", 0.3, 0.2, "-", "", "").passed
+    assert Metric("order", 1.2, 0.7, "-", "", "", comparison=">=").passed
+    assert not Metric("e", float("nan"), 0.2, "-", "", "").passed
+    with pytest.raises(ValueError, match="comparison"):
+        Metric("e", 0.1, 0.2, "-", "", "", comparison="<")
