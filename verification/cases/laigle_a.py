@@ -294,6 +294,17 @@ def _sph_metrics(params, runs, result):
             "uniform-flow bed stress; the long-wave assumption fails near the gate in the first "
             "~0.2 s and at the front. 15 % is the agreement the paper reports between its SPH and "
             "the measurements/1D model (Fig. 5 shows ~10-20 %)", asserted=True))
+        rows_s, rows_w = result.table("front").select(model=label), result.table("front").select(model="sw1d-exact")
+        t_s = np.array([r[1] for r in rows_s])
+        window = t_s >= min(0.3, 0.5 * params.t_end)
+        x_w = np.interp(t_s[window], [r[1] for r in rows_w], [r[2] for r in rows_w])
+        x_s = np.array([r[2] for r in rows_s])[window]
+        result.add_metric(Metric(
+            f"{label}_vs_sw1d_front_max_over_time", float(np.max(np.abs(x_s - x_w) / x_w)), 0.15, "-",
+            f"max over t in [{t_s[window][0]:.2g}, {params.t_end:g}] s of |x_front(SPH) - x_front(sw1d)| / "
+            "x_front(sw1d) (informational)",
+            "the 15 % of the t_end comparison; the early front (gate removal, not shallow) is where "
+            "the models differ most", asserted=False))
         for gauge, station in enumerate(params.gauges):
             t_s, h_s = _gauge_series(result, label, gauge)
             t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
