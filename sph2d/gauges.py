@@ -34,8 +34,8 @@ when the layer breaks.
 
 Deposit
 -------
-:func:`thickness_profile` gives the column thickness on bins of width ``dp`` over the
-whole extent of the fluid: the final deposit when called on a run at rest.
+:func:`thickness_profile` gives the layer thickness at stations ``dp`` apart over the
+whole extent of the fluid (window 1.5 dp): the final deposit when called on a run at rest.
 """
 import numpy as np
 
@@ -87,34 +87,33 @@ def layer_thickness(x, y, dp, stations, *, window=None, bed_y=0.0,
     return thickness
 
 
-def thickness_profile(x, y, dp, *, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR, x_min=None,
-                      x_max=None):
-    """Column thickness on bins of width dp: returns (bin centres [m], thickness [m]).
+def thickness_profile(x, y, dp, *, window=None, bed_y=0.0, gap_factor=DEFAULT_GAP_FACTOR,
+                      x_min=None, x_max=None):
+    """Layer thickness on stations dp apart: returns (station x [m], thickness [m]).
 
-    Each bin holds the particles with x in [edge_k, edge_k + dp); its thickness follows
-    the free-surface criterion of :func:`layer_thickness`. Bins cover [x_min, x_max]
-    (default: the particles' extent).
+    Stations are the centres of bins of width dp covering [x_min, x_max] (default: the
+    particles' extent); at each, the thickness follows :func:`layer_thickness` with the
+    same ``window`` (default 1.5 dp: a station always sees at least one particle column
+    of a continuous layer, and only its own column on an aligned lattice).
     """
     x, y, dp = _check(x, y, dp)
     if x.size == 0:
         return np.zeros(0), np.zeros(0)
+    window = 1.5 * dp if window is None else float(window)
     x_min = x.min() - 0.5 * dp if x_min is None else float(x_min)
     x_max = x.max() + 0.5 * dp if x_max is None else float(x_max)
     n_bins = max(int(np.ceil((x_max - x_min) / dp)), 1)
-    index = np.floor((x - x_min) / dp).astype(np.int64)
-    keep = (index >= 0) & (index < n_bins)
-    index, y_kept = index[keep], y[keep]
-    order = np.lexsort((y_kept, index))
-    index, y_kept = index[order], y_kept[order]
-    starts = np.searchsorted(index, np.arange(n_bins), side="left")
-    ends = np.searchsorted(index, np.arange(n_bins), side="right")
+    centres = x_min + (np.arange(n_bins) + 0.5) * dp
+    order = np.argsort(x, kind="stable")
+    x_sorted, y_sorted = x[order], y[order]
+    starts = np.searchsorted(x_sorted, centres - 0.5 * window, side="left")
+    ends = np.searchsorted(x_sorted, centres + 0.5 * window, side="right")
     thickness = np.zeros(n_bins)
     for k in range(n_bins):
         if ends[k] > starts[k]:
-            top = _stack_top(y_kept[starts[k]:ends[k]], dp, bed_y, gap_factor)
+            top = _stack_top(np.sort(y_sorted[starts[k]:ends[k]]), dp, bed_y, gap_factor)
             if top is not None:
                 thickness[k] = top + 0.5 * dp - bed_y
-    centres = x_min + (np.arange(n_bins) + 0.5) * dp
     return centres, thickness
 
 
@@ -130,7 +129,8 @@ def front_position(x, y, dp, *, threshold=None, bed_y=0.0, gap_factor=DEFAULT_GA
         return float("nan")
     threshold = dp if threshold is None else float(threshold)
     x_min = x.min() - 0.5 * dp
-    centres, thickness = thickness_profile(x, y, dp, bed_y=bed_y, gap_factor=gap_factor, x_min=x_min)
+    centres, thickness = thickness_profile(x, y, dp, window=dp, bed_y=bed_y, gap_factor=gap_factor,
+                                           x_min=x_min)
     wet = np.nonzero(thickness >= threshold - 1e-12 * dp)[0]
     if wet.size == 0:
         return float("nan")
