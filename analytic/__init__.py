@@ -60,6 +60,8 @@ from .uniform_flow import (
     bed_shear_stress,
     bed_shear_stress_coussot_scalar,
     bed_shear_stress_exact_scalar,
+    mean_velocity_from_bed_stress_scalar,
+    mean_velocity_from_excess_stress_scalar,
     open_channel_discharge,
     open_channel_velocity,
 )
@@ -107,6 +109,8 @@ __all__ = [
     "bed_shear_stress",
     "bed_shear_stress_coussot_scalar",
     "bed_shear_stress_exact_scalar",
+    "mean_velocity_from_bed_stress_scalar",
+    "mean_velocity_from_excess_stress_scalar",
     "open_channel_discharge",
     "open_channel_velocity",
 ]

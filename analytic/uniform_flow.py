@@ -69,6 +69,8 @@ __all__ = [
     "arrest_depth",
     "bed_shear_stress_exact_scalar",
     "bed_shear_stress_coussot_scalar",
+    "mean_velocity_from_bed_stress_scalar",
+    "mean_velocity_from_excess_stress_scalar",
     "COUSSOT_FLOW_INDEX",
 ]
 
@@ -147,6 +149,49 @@ def open_channel_discharge(depth, *, slope, rho, rheology: HerschelBulkley, g=9.
     sheared = np.maximum(depth - rheology.tau_c / gradient, 0.0)
     prefactor = n / ((n + 1.0) * (2.0 * n + 1.0)) * (gradient / K) ** (1.0 / n)
     return (prefactor * sheared ** (1.0 + 1.0 / n) * ((2.0 * n + 1.0) * depth - n * sheared))[()]
+
+
+# ------------------------------------------ forward law: numba scalar, closed form
+@numba.njit(cache=True)
+def mean_velocity_from_excess_stress_scalar(excess_stress, depth, tau_c, K, n):
+    """Mean velocity U [m/s] of uniform HB flow and dU/dS [m/(s Pa)], from x = S - tau_c.
+
+    The forward law of the bed-stress relation (module docstring): with the wall stress
+    S = tau_c + x [Pa], the plug fraction tau_c/S = h_p/h and h0 = h x/S, the discharge
+    q(S) divided by h reads, in a form that needs a single power and no cancellation
+    near the threshold (x -> 0)::
+
+        U = c h (x/K)^(1/n) x P / S^2,            P = (n+1) S + n tau_c,
+        dU/dx = c h (x/K)^(1/n) [(1+1/n) P + x ((n+1) - 2 P/S)] / S^2,
+
+    c = n/((n+1)(2n+1)). Taking ``x`` rather than S as the argument keeps U accurate to
+    round-off even when S - tau_c is far below the resolution of S. x <= 0 (at or below
+    the yield stress) returns (0, 0): no flow. Newtonian check (tau_c = 0, n = 1):
+    U = S h/(3 mu). Preconditions as for :func:`bed_shear_stress_exact_scalar`
+    (tau_c >= 0, K > 0, n > 0, depth >= 0; the caller checks).
+    """
+    if not excess_stress > 0.0:
+        return 0.0, 0.0
+    wall_stress = tau_c + excess_stress
+    sheared_factor = n / ((n + 1.0) * (2.0 * n + 1.0)) * depth * (excess_stress / K) ** (1.0 / n)
+    weight = (n + 1.0) * wall_stress + n * tau_c
+    inverse_square = 1.0 / (wall_stress * wall_stress)
+    velocity = sheared_factor * excess_stress * weight * inverse_square
+    slope = sheared_factor * inverse_square * (
+        (1.0 + 1.0 / n) * weight + excess_stress * ((n + 1.0) - 2.0 * weight / wall_stress))
+    return velocity, slope
+
+
+@numba.njit(cache=True)
+def mean_velocity_from_bed_stress_scalar(bed_stress, depth, tau_c, K, n):
+    """Mean velocity U = q(S)/h [m/s] of uniform HB flow with wall stress S = ``bed_stress``.
+
+    The closed-form inverse of :func:`bed_shear_stress_exact_scalar` (module docstring,
+    the discharge law q(S) divided by h): 0 for S <= tau_c (the material does not
+    yield), otherwise ``mean_velocity_from_excess_stress_scalar(S - tau_c, ...)[0]``.
+    With S = rho g sin(theta) h it is ``open_channel_discharge(h)/h``.
+    """
+    return mean_velocity_from_excess_stress_scalar(bed_stress - tau_c, depth, tau_c, K, n)[0]
 
 
 # ---------------------------------------------------- inversion: numba scalar core

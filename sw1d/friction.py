@@ -35,11 +35,19 @@ import math
 
 import numba
 
-from analytic import bed_shear_stress_coussot_scalar, bed_shear_stress_exact_scalar
+from analytic import (
+    bed_shear_stress_coussot_scalar,
+    bed_shear_stress_exact_scalar,
+    mean_velocity_from_excess_stress_scalar,
+)
 
 FRICTION_METHOD_CODES = {"exact": 0, "coussot1994": 1}
 _MAX_ITERATIONS = 200
-_RELATIVE_TOLERANCE = 1e-12
+_RELATIVE_TOLERANCE = 1e-12  # regula falsi (Coussot fit): bracket width relative to |q*|
+_CONVERGED_BEFORE_LAST_STEP = 1e-8  # Newton (exact): relative residual after which one last step suffices
+_WARM_ITERATIONS = 4  # plain Newton from the previous solve; the bracketed solve takes over after
+_LOG_FOUR = math.log(4.0)
+_LOG_TWO = math.log(2.0)
 
 
 @numba.njit(cache=True, inline="always")
@@ -57,16 +65,121 @@ def _residual(discharge_magnitude, predicted_magnitude, depth, dt_over_rho, meth
 
 
 @numba.njit(cache=True)
-def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n):
-    """Backward-Euler friction step of one cell (module docstring): q_new from q*."""
-    magnitude = abs(predicted_discharge)
-    if magnitude == 0.0 or depth <= 0.0:
-        return 0.0
-    dt_over_rho = dt / rho
+def _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n):
+    """Bounds on ln x, x = tau_b(U, h) - tau_c the excess stress of uniform flow at speed U.
+
+    From the asymptotes of the discharge law (``analytic.uniform_flow``): with
+    Gamma = (U/h)(K/tau_c)^(1/n) and r = x/tau_c,
+    max(w_small, w_large) <= ln r <= max(w_small + n/(n+1) ln 4, w_large + n ln 4).
+    Without yield stress x = K ((2n+1) U/(n h))^n exactly (both bounds equal).
+    """
+    if tau_c == 0.0:
+        exact = n * (log_speed - math.log(depth) + math.log((2.0 * n + 1.0) / n)) + math.log(K)
+        return exact, exact
+    log_tau_c = math.log(tau_c)
+    log_gamma = log_speed - math.log(depth) + (math.log(K) - log_tau_c) / n
+    w_small = n / (n + 1.0) * (log_gamma + math.log((n + 1.0) / n))
+    w_large = n * (log_gamma + math.log((2.0 * n + 1.0) / n))
+    low = max(w_small, w_large) + log_tau_c
+    high = max(w_small + n / (n + 1.0) * _LOG_FOUR, w_large + n * _LOG_FOUR) + log_tau_c
+    return low, high
+
+
+@numba.njit(cache=True)
+def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess):
+    """Plain Newton on F(x) = h U(tau_c + x) + (dt/rho) x - available from a close guess.
+
+    The warm start of :func:`excess_stress_after_friction`: one power per iteration, no
+    bracket. Returns (x, q_new, converged); gives up (converged False) after a few
+    iterations or if x leaves x > 0, and the caller then runs the bracketed solve.
+    """
+    excess = guess
+    for _ in range(_WARM_ITERATIONS):
+        velocity, velocity_slope = mean_velocity_from_excess_stress_scalar(excess, depth, tau_c, K, n)
+        residual = depth * velocity + dt_over_rho * excess - available
+        step = -residual / (depth * velocity_slope + dt_over_rho)
+        excess += step
+        if not excess > 0.0:
+            break
+        if abs(residual) <= _CONVERGED_BEFORE_LAST_STEP * available:
+            return excess, depth * (velocity + velocity_slope * step), True
+    return excess, 0.0, False
+
+
+@numba.njit(cache=True)
+def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, guess):
+    """x = tau_b - tau_c > 0 [Pa] with h U(tau_c + x) + (dt/rho) x = ``available`` > 0.
+
+    The exact-friction step in the unknown stress (module docstring), U the closed-form
+    forward law ``analytic.mean_velocity_from_excess_stress_scalar``. Returns
+    (x, q_new), q_new = h U(x) in [0, available].
+
+    Convergence: Newton converges quadratically, so once a residual is below 1e-8 of
+    ``available`` the next iterate x_k+1 = x_k + d is good to ~1e-16 (times
+    F'' available/F'^2 = O(1) for power laws). It is returned without a new evaluation,
+    with q_new = h (U(x_k) + U'(x_k) d), the linearised law, accurate relative to q_new
+    itself (also near arrest, where q_new << available and available - (dt/rho) x would
+    be round-off).
+
+    ``guess`` > 0 (the previous solve in this cell) starts plain Newton on x. Without
+    one, or if that does not converge at once: safeguarded Newton on w = ln x for
+    G(w) = ln(h U + (dt/rho) x) - ln(available). Both terms are power laws of x
+    asymptotically, so dG/dw lies between min(1, 1/n) and 1 + 1/n and G is nearly linear
+    in w; a bisection step replaces Newton whenever it would leave the bracket.
+    """
+    if guess > 0.0:
+        excess, discharge, converged = _excess_stress_from_guess(
+            available, depth, dt_over_rho, tau_c, K, n, guess)
+        if converged:
+            return excess, min(max(discharge, 0.0), available)
+    # Bracket. Both terms are >= 0, so each is <= available: x <= available/(dt/rho) and
+    # x <= tau_b(available/h) - tau_c. At the root one of them is >= available/2.
+    log_available = math.log(available)
+    log_speed = log_available - math.log(depth)
+    inverse_low, inverse_high = _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n)
+    w_high = inverse_high
+    # halving U lowers both asymptotic bounds by at most n ln 2: a lower bound of the
+    # excess stress at speed available/(2h)
+    w_low = inverse_low - n * _LOG_TWO
+    if dt_over_rho > 0.0:
+        log_friction_limit = log_available - math.log(dt_over_rho)
+        w_high = min(w_high, log_friction_limit)
+        w_low = min(w_low, log_friction_limit - _LOG_TWO)
+    # cold start: the root when the friction impulse is negligible (the usual case,
+    # dt tau_b/rho << |q|), by the lower asymptotic bound of tau_b, clipped to the bracket
+    w = min(max(inverse_low, w_low), w_high)
+    excess = math.exp(w)
+    discharge = 0.0
+    for _ in range(_MAX_ITERATIONS):
+        excess = math.exp(w)
+        velocity, velocity_slope = mean_velocity_from_excess_stress_scalar(excess, depth, tau_c, K, n)
+        discharge = depth * velocity
+        total = discharge + dt_over_rho * excess
+        residual = math.log(total) - log_available  # ~ relative residual F/available
+        if residual > 0.0:
+            w_high = w
+        else:
+            w_low = w
+        w_next = w - residual * total / (excess * (depth * velocity_slope + dt_over_rho))
+        if abs(residual) <= _CONVERGED_BEFORE_LAST_STEP and w_low <= w_next <= w_high:
+            next_excess = math.exp(w_next)
+            discharge += depth * velocity_slope * (next_excess - excess)
+            excess = next_excess
+            break
+        if w_high - w_low <= 1e-15 * (1.0 + abs(w)):
+            break
+        if not (w_low < w_next < w_high):
+            w_next = 0.5 * (w_low + w_high)  # Newton left the bracket: bisect instead
+        w = w_next
+    return excess, min(max(discharge, 0.0), available)
+
+
+@numba.njit(cache=True)
+def _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n):
+    """Coussot-fit friction step: Illinois regula falsi on phi(s) (module docstring)."""
+    method_code = 1
+    residual_low = dt_over_rho * tau_c - magnitude
     low = 0.0
-    residual_low = _residual(low, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
-    if residual_low >= 0.0:
-        return 0.0  # below the yield criterion: the cell stops (or stays) at rest
     # tau_b >= tau_c, so the root is at most |q*| - dt tau_c/rho = -phi(0) > 0: the upper end.
     high = -residual_low
     residual_high = _residual(high, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
@@ -106,10 +219,43 @@ def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, t
 
 
 @numba.njit(cache=True)
-def apply_friction(depth, discharge, dt, rho, method_code, tau_c, K, n, dry_depth, first, last):
-    """Replace q* by q_new in cells first .. last-1 (in place); dry cells get q = 0."""
+def friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n, excess_guess):
+    """Backward-Euler friction step of one cell (module docstring).
+
+    Returns (q_new, x) with x = tau_b - tau_c [Pa] of the exact method (0 when the cell
+    stops, and for the Coussot fit, which needs no stress guess). ``excess_guess`` > 0
+    warm-starts the exact solve (0: cold start).
+    """
+    magnitude = abs(predicted_discharge)
+    if magnitude == 0.0 or depth <= 0.0:
+        return 0.0, 0.0
+    dt_over_rho = dt / rho
+    available = magnitude - dt_over_rho * tau_c  # = -phi(0)
+    if available <= 0.0:
+        return 0.0, 0.0  # below the yield criterion: the cell stops (or stays) at rest
+    if method_code == 1:
+        return _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n), 0.0
+    excess, discharge = excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, excess_guess)
+    return math.copysign(discharge, predicted_discharge), excess
+
+
+@numba.njit(cache=True)
+def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n):
+    """Backward-Euler friction step of one cell (module docstring): q_new from q* (cold start)."""
+    return friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n, 0.0)[0]
+
+
+@numba.njit(cache=True)
+def apply_friction(depth, discharge, excess_stress, dt, rho, method_code, tau_c, K, n, dry_depth, first, last):
+    """Replace q* by q_new in cells first .. last-1 (in place); dry cells get q = 0.
+
+    ``excess_stress`` [Pa] holds tau_b - tau_c of each cell's last exact solve; it
+    warm-starts the next one (a convergence aid only: the root does not depend on it).
+    """
     for i in range(first, last):
         if depth[i] <= dry_depth:
             discharge[i] = 0.0
+            excess_stress[i] = 0.0
         else:
-            discharge[i] = discharge_after_friction(discharge[i], depth[i], dt, rho, method_code, tau_c, K, n)
+            discharge[i], excess_stress[i] = friction_step(
+                discharge[i], depth[i], dt, rho, method_code, tau_c, K, n, excess_stress[i])

@@ -296,6 +296,7 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
     stage_depth, stage_discharge = depth.copy(), discharge.copy()
     second_depth, second_discharge = depth.copy(), discharge.copy()
     work = [np.zeros(size) for _ in range(10)]
+    excess_stress = np.zeros(size)  # tau_b - tau_c of the last friction solve: its warm start
     left_code, left_h, left_q = _boundary_code(params.boundary_left)
     right_code, right_h, right_q = _boundary_code(params.boundary_right)
     second_order = params.scheme == "muscl"
@@ -326,7 +327,7 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
         if friction is None:
             zero_dry_discharge(target_depth, target_discharge, dry)
         else:
-            apply_friction(target_depth, target_discharge, dt, params.rho, method_code, tau_c, K, n, dry, first, last)
+            apply_friction(target_depth, target_discharge, excess_stress, dt, params.rho, method_code, tau_c, K, n, dry, first, last)
         return (outflow - inflow) * dt
 
     # ---- recorders

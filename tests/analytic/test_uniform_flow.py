@@ -18,6 +18,8 @@ from analytic import (
     bed_shear_stress,
     bed_shear_stress_coussot_scalar,
     bed_shear_stress_exact_scalar,
+    mean_velocity_from_bed_stress_scalar,
+    mean_velocity_from_excess_stress_scalar,
     newtonian,
     open_channel_discharge,
     open_channel_velocity,
@@ -242,3 +244,60 @@ def test_coussot_refuses_other_flow_index():
 def test_invalid_arguments_raise_value_error_naming_field(call, field):
     with pytest.raises(ValueError, match=field):
         call()
+
+
+# ------------------------------------------------- forward law U(S), closed form
+@given(tau_c=yield_stresses, K=consistencies, n=flow_indices, slope=slopes, rho=densities,
+       stress_ratio=stress_ratios)
+def test_forward_law_is_open_channel_discharge_over_depth(tau_c, K, n, slope, rho, stress_ratio):
+    """U(S = rho g sin(theta) h, h) h equals open_channel_discharge(h) (two algebraic forms)."""
+    rheology = HerschelBulkley(tau_c, K, n)
+    depth = depth_for(stress_ratio, slope=slope, rho=rho, rheology=rheology)
+    wall_stress = rho * G * math.sin(slope) * depth
+    q = open_channel_discharge(depth, slope=slope, rho=rho, rheology=rheology)
+    U = mean_velocity_from_bed_stress_scalar(wall_stress, depth, tau_c, K, n)
+    # both forms subtract the threshold once (h - h_c, resp. S - tau_c): relative error
+    # eps S/(S - tau_c) in the sheared thickness, raised to the power 1 + 1/n <= 7.7
+    cancellation = 2.2e-16 * stress_ratio / (stress_ratio - 1.0) * (1.0 + 1.0 / n)
+    assert U * depth == pytest.approx(q, rel=1e-12 + 10.0 * cancellation)
+
+
+@given(tau_c=yield_stresses, K=consistencies, n=flow_indices,
+       U=st.floats(1e-6, 1e2), depth=st.floats(1e-4, 10.0))
+def test_forward_law_inverts_exact_bed_stress(tau_c, K, n, U, depth):
+    """U(tau_b(U, h), h) = U: the closed form undoes the iterative inversion."""
+    stress = bed_shear_stress_exact_scalar(U, depth, tau_c, K, n)
+    # the inversion is accurate to 1e-13 in w = ln(tau_b/tau_c - 1) and U depends on w
+    # with log-slope at most 1 + 1/n <= 7.7: 1e-11 relative leaves a margin of ~10
+    assert mean_velocity_from_bed_stress_scalar(stress, depth, tau_c, K, n) == pytest.approx(U, rel=1e-11)
+
+
+@given(tau_c=yield_stresses, K=consistencies, n=flow_indices, depth=st.floats(1e-4, 10.0),
+       excess_ratio=st.floats(1e-6, 1e5))
+def test_forward_law_derivative_matches_finite_difference(tau_c, K, n, depth, excess_ratio):
+    """dU/dS from the closed form equals a central difference of U, and is positive."""
+    excess = excess_ratio * max(tau_c, 1.0)
+    velocity, slope = mean_velocity_from_excess_stress_scalar(excess, depth, tau_c, K, n)
+    step = 1e-5 * excess
+    forward, _ = mean_velocity_from_excess_stress_scalar(excess + step, depth, tau_c, K, n)
+    backward, _ = mean_velocity_from_excess_stress_scalar(excess - step, depth, tau_c, K, n)
+    # central difference with relative step 1e-5 of a function with log-derivatives of
+    # order 1/n: truncation ~ (1e-5/n)^2 ~ 5e-9, round-off ~ 1e-16/1e-5 = 1e-11
+    assert slope > 0.0 and velocity > 0.0
+    assert slope == pytest.approx((forward - backward) / (2.0 * step), rel=1e-7)
+
+
+def test_forward_law_limits():
+    """No flow at or below yield; Newtonian U = S h/(3 mu); power law K((2n+1)U/(n h))^n inverted."""
+    for stress in (0.0, 10.0, 19.0):
+        assert mean_velocity_from_bed_stress_scalar(stress, 0.05, 19.0, 3.5, 1 / 3) == 0.0
+    assert mean_velocity_from_excess_stress_scalar(0.0, 0.05, 19.0, 3.5, 1 / 3) == (0.0, 0.0)
+    assert mean_velocity_from_bed_stress_scalar(12.0, 0.05, 0.0, 0.7, 1.0) == pytest.approx(
+        12.0 * 0.05 / (3.0 * 0.7), rel=1e-14)
+    n, K, depth, U = 0.4, 2.0, 0.03, 0.8
+    power_law_stress = K * ((2 * n + 1) * U / (n * depth)) ** n
+    assert mean_velocity_from_bed_stress_scalar(power_law_stress, depth, 0.0, K, n) == pytest.approx(U, rel=1e-13)
+    # just above the threshold U ~ (S - tau_c)^(1 + 1/n): no cancellation in the excess form
+    tiny, _ = mean_velocity_from_excess_stress_scalar(1e-12, 0.05, 19.0, 3.5, 1 / 3)
+    small, _ = mean_velocity_from_excess_stress_scalar(1e-11, 0.05, 19.0, 3.5, 1 / 3)
+    assert small / tiny == pytest.approx(10.0**4, rel=1e-9)
