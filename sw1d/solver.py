@@ -20,8 +20,20 @@ state to round-off (P^- of cell i equals g_i h_e^2/2 at rest), while the mass fl
 single-valued: mass is conserved to round-off.
 
 Time stepping: forward Euler (``scheme="first"``) or the two-stage SSP-RK2 of Shu &
-Osher (1988) (``"muscl"``), U1 = E(U^n), U^{n+1} = (U^n + E(U1))/2, where each stage E is
-an explicit flux update followed by the implicit friction step. dt = cfl dx / max(|u|
+Osher (1988) (``"muscl"``). With L the explicit flux/gravity operator and F_tau the
+implicit friction step over a time tau (:mod:`sw1d.friction`)::
+
+    first order:  U^{n+1} = F_dt(U^n + dt L(U^n))
+    SSP-RK2:      U1 = F_dt(U^n + dt L(U^n)),   U^{n+1} = F_{dt/2}((U^n + U1 + dt L(U1))/2)
+
+i.e. friction acts after each stage over the weight its explicit update carries in the
+step (dt, then dt/2). Two properties follow. The discrete yield criterion is the same
+in both stages, |dt L_q| <= dt tau_c/rho, so a cell held at rest stays exactly at rest
+through the step, and a cell that stops has q = 0 exactly at the end of the step.
+(Friction inside E(U1) followed by the plain average (U^n + E(U1))/2 would instead leave
+q^n/2, q^n/4, ... in a cell that stops: it would reach 0 only by underflow, ~1000 steps
+later, and meanwhile keep the at-rest fluxes of its faces switched off.) And a uniform
+flow in friction/gravity balance stays an exact steady state. dt = cfl dx / max(|u|
 + sqrt(g cos h)), shortened to hit output times exactly.
 
 Ghost cells (two on each side): ``"wall"`` mirrors h and b and reverses q (reflective,
@@ -313,7 +325,7 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
     centres, faces = grid.centres, grid.faces
     zero_dry_discharge(depth, discharge, dry)
 
-    def stage(source_depth, source_discharge, target_depth, target_discharge, dt, t):
+    def stage(source_depth, source_discharge, target_depth, target_discharge, dt, t, friction_dt):
         fill_ghosts(source_depth, source_discharge, left_code, left_h, left_q, right_code, right_h, right_q)
         inflow, outflow = euler_stage(
             source_depth, source_discharge, bed, gravity, target_depth, target_discharge, dt, dx, dry,
@@ -324,11 +336,16 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
                 f"unstable run at t = {t:.6g} s (step {steps + 1}, dt = {dt:.3g} s): cell {bad - GHOSTS} "
                 f"(x = {centres[bad - GHOSTS]:.6g} m) has h = {target_depth[bad]!r}, q = {target_discharge[bad]!r}; "
                 "reduce cfl or refine the grid")
-        if friction is None:
+        finish_stage(target_depth, target_discharge, friction_dt)
+        return (outflow - inflow) * dt
+
+    def finish_stage(target_depth, target_discharge, friction_dt):
+        """Implicit friction over friction_dt (or, frictionless / friction_dt = 0, q = 0 on dry cells)."""
+        if friction is None or friction_dt == 0.0:
             zero_dry_discharge(target_depth, target_discharge, dry)
         else:
-            apply_friction(target_depth, target_discharge, excess_stress, dt, params.rho, method_code, tau_c, K, n, dry, first, last)
-        return (outflow - inflow) * dt
+            apply_friction(target_depth, target_discharge, excess_stress, friction_dt, params.rho, method_code,
+                           tau_c, K, n, dry, first, last)
 
     # ---- recorders
     step_times, gauge_rows, fronts, masses, outflows = [], [], [], [], []
@@ -362,14 +379,15 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
         stop = outputs[next_output]
         dt = stop - t if speed == 0.0 else min(params.cfl * dx / speed, stop - t)
         if second_order:
-            crossed = stage(depth, discharge, stage_depth, stage_discharge, dt, t)
-            crossed += stage(stage_depth, stage_discharge, second_depth, second_discharge, dt, t)
+            # Shu-Osher SSP-RK2 with friction after each stage over the weight of that
+            # stage's explicit update: dt for U1, dt/2 for (U^n + U1 + dt L(U1))/2
+            crossed = stage(depth, discharge, stage_depth, stage_discharge, dt, t, dt)
+            crossed += stage(stage_depth, stage_discharge, second_depth, second_discharge, dt, t, 0.0)
             average_stages(depth, discharge, second_depth, second_discharge)
-            if friction is None:
-                zero_dry_discharge(depth, discharge, dry)
+            finish_stage(depth, discharge, 0.5 * dt)
             cumulative_outflow += 0.5 * crossed
         else:
-            cumulative_outflow += stage(depth, discharge, stage_depth, stage_discharge, dt, t)
+            cumulative_outflow += stage(depth, discharge, stage_depth, stage_discharge, dt, t, dt)
             depth[first:last] = stage_depth[first:last]
             discharge[first:last] = stage_discharge[first:last]
         t = stop if stop - t <= dt else t + dt

@@ -92,11 +92,12 @@ def test_released_mass_stops_matches_deposit_profile_and_never_creeps():
       0.85 h_c < median, max <= 1.0 h_c.
     * mass: conserved to round-off (walls at both ends).
 
-    First order on purpose: the exact approach to arrest is slow (the tail drains like
-    U ~ (h - h_c)^(1+1/n), NOTES.md: deviations decay like t^-n). With MUSCL the same
-    release is still moving at 96 s (max|u| 1.4e-4 m/s, tail at 1.10 h_c, 135 cells with
-    q != 0; measured once, 48 s of CPU), so first order stops sooner partly through its
-    numerical diffusion, which spreads the tail below h_c. The front shape of the stopped
+    Why first order stops in finite time: the exact model does not. Its body drains as a
+    kinematic wave with q ~ (h - h_c)^(1+1/n), so h - h_c decays like t^-n and never
+    reaches 0 (Matson & Hogg 2007, NOTES.md; verified with MUSCL in
+    :func:`test_muscl_release_approaches_arrest_like_t_to_the_minus_n`). The first-order
+    scheme's numerical diffusion spreads the thinning body below h_c, where every cell
+    meets the discrete yield criterion and stops exactly. The front shape of the stopped
     deposit is set by the static yield balance only, which is what is compared here.
     """
     grid = Grid(0.0, 1.2, 600)
@@ -121,6 +122,65 @@ def test_released_mass_stops_matches_deposit_profile_and_never_creeps():
           f"median h/h_c {median:.3f}, max h/h_c {highest:.3f}")
     assert front_error < 0.08
     assert 0.85 < median and highest <= 1.0
+
+
+def test_muscl_release_approaches_arrest_like_t_to_the_minus_n():
+    """The same release with MUSCL (minmod, HLL, dx = 4 mm) follows the exact slow arrest.
+
+    Upslope of its front the released body is a layer slightly thicker than h_c that
+    drains as a kinematic wave: with q(h) ~ C (h - h_c)^(1+1/n) near h_c (uniform-flow
+    discharge law), the rarefaction q'(h) = (x - x_rear)/t gives h - h_c ~ t^-n at any
+    point and u ~ (h - h_c)^(1+1/n) ~ t^-(1+n) (Matson & Hogg 2007; NOTES.md: "deviations
+    decay like t^-n"). So the exact model comes to rest only as t -> infinity, and a
+    scheme that resolves the body, as MUSCL does, must not stop in finite time: no
+    physically justified change makes it (the first-order scheme stops only through its
+    numerical diffusion, see the test above). What is checked instead:
+
+    * the median excess thickness median(h)/h_c - 1 of the wet cells, at t = 6, 12, 24,
+      48 s, decays with the fitted exponent -n = -1/3 (measured -0.331 here, and -0.316
+      from 8 to 96 s at dx = 2 mm); tolerance 0.06, about 20 %, for the inertia and
+      pressure-gradient corrections to the similarity law at h - h_c ~ 0.2 h_c;
+    * max|u| decays with the exponent -(1 + n) = -4/3 (measured -1.25); tolerance 0.2;
+    * the body stays above the arrest depth (measured min 1.115 h_c at 48 s between x = 0.15 m and 0.1 m behind the tip)
+      and its front matches ``analytic.deposit_front_profile`` within 0.1 m of the tip:
+      relative L1 error measured 9.1 % at dx = 4 mm (the body is not yet at rest, 15 % above
+      h_c; first order at dx = 2 mm: 4.7 %); asserted < 12 %;
+    * SSP-RK2 with friction per stage: a cell that stops has q = 0 exactly, never the
+      geometric remnants q/2, q/4, ... (no |q| below 1e-30; friction inside the second
+      stage followed by the plain RK average left 3-9 such cells at each output time,
+      and an exponent -0.383); mass conserved to round-off.
+    """
+    grid = Grid(0.0, 1.2, 300)
+    params = ShallowWaterParameters(slope=THETA, rho=RHO, friction=Friction(MATERIAL_A), scheme="muscl",
+                                    boundary_left="wall", boundary_right="wall")
+    h0 = rectangular_lock(grid, x_gate=0.3, depth=0.012, x_start=0.1)
+    times = np.array([6.0, 12.0, 24.0, 48.0])
+    result = run(params, grid, h0, t_end=times[-1], output_times=times)
+    wet = result.h > 1e-4
+    median_excess = np.array([np.median(h[w]) for h, w in zip(result.h, wet)]) / ARREST_DEPTH - 1.0
+    fastest = np.max(np.abs(result.u), axis=1)
+    thickness_exponent = np.polyfit(np.log(times), np.log(median_excess), 1)[0]
+    speed_exponent = np.polyfit(np.log(times), np.log(fastest), 1)[0]
+    n = MATERIAL_A.n
+    print(f"MUSCL arrest: median excess {median_excess}, exponent {thickness_exponent:.3f}; "
+          f"max|u| {fastest}, exponent {speed_exponent:.3f}")
+    assert abs(thickness_exponent + n) < 0.06
+    assert abs(speed_exponent + 1.0 + n) < 0.2
+    assert np.all(np.diff(median_excess) < 0.0) and np.all(median_excess > 0.0)
+
+    final = result.h[-1]
+    front = result.front_positions[-1]
+    behind = front - result.x
+    body = (result.x > 0.15) & (behind > 0.1)  # away from the rear edge and the front
+    assert np.all(final[body] > ARREST_DEPTH)
+    near_front = (behind > 0.0) & (behind < 0.1) & wet[-1]
+    exact = analytic.deposit_front_profile(behind[near_front], slope=THETA, rho=RHO, rheology=MATERIAL_A)
+    front_error = np.sum(np.abs(final[near_front] - exact)) / np.sum(exact)
+    print(f"MUSCL front-profile L1 rel {front_error:.4f}, body min h/h_c {final[body].min() / ARREST_DEPTH:.3f}")
+    assert front_error < 0.12
+    moving = result.q != 0.0
+    assert not np.any(moving & (np.abs(result.q) < 1e-30))
+    assert np.max(np.abs(result.mass_history - result.mass_history[0])) < 1e-15
 
 
 def test_coussot_friction_also_stops_the_mass():
