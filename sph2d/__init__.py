@@ -47,12 +47,16 @@ carry a no-slip surface for Morris et al. (1997) extrapolation, and with eq. (14
 particles carry their own deviatoric stress; eq. (14) uses -(2/3) eta div(v) I (paper
 eq. 6 drops the eta).
 
-Known accuracy limits (measured, see benchmarks/poiseuille_convergence.py): on a square
-lattice at h = 1.3 dp the Cleary/Monaghan viscous term of eq. (12) under-estimates a
-shear Laplacian by 20 % (Wendland C2) / 13 % (cubic spline), an error that does not
-shrink with dp at fixed h/dp; eq. (14) with the cubic spline is within 4-6 % of the
-exact HB channel profile at 20-40 particles across, limited by an odd-even mode that the
-two-pass (gradient, then divergence) operator does not damp.
+Known accuracy limits (measured, see benchmarks/poiseuille_convergence.py and the tests):
+on a square lattice at h = 1.3 dp the Cleary/Monaghan viscous term of eq. (12)
+under-estimates a shear Laplacian by 20 % (Wendland C2) / 13 % (cubic spline), an error
+that does not shrink with dp at fixed h/dp: in the HB channel (n = 0.5) eq. (12) flows
+26 % too fast at t = 2 s and is still accelerating at 4 s (35 %). Eq. (14) with the cubic
+spline is within 4-6 % of the exact HB channel profile at 20-40 particles across up to
+t = 2 s, limited by an odd-even mode that its two-pass (gradient, then divergence)
+operator does not damp; on longer runs the cross-stream velocity noise of eq. (14) grows
+(independently of dt: halving the CFL changes nothing) and at 40 across the channel run
+goes unstable after ~3 s (~60,000 steps). Eq. (12) stays quiet.
 """
 from . import cases, io, kernels
 from .kernels import KERNELS

@@ -9,7 +9,10 @@ tau_c = 0.3 Pa, K = 0.5 Pa s^n, n = 0.5, Papanastasiou B = 10 s (plug 0.3 m wide
   viscous times of the sheared layer, so any discrete departure develops. Measured L2
   relative errors: 6.1 % (20 particles across), 4.3 % (30), i.e. order ~0.8; bounds
   8 % and 6 % (measured + ~30 %), and the error must fall with resolution. The
-  convergence study (benchmarks/poiseuille_convergence.py) adds 40 across.
+  convergence study (benchmarks/poiseuille_convergence.py) adds 40 across: 5.4 %, i.e.
+  the error stalls at 4-6 % (odd-even mode of eq. 14 near the walls); run longer (4 s)
+  the eq. (14) channel gets noisy (20/30 across: 6.3/6.8 %) and at 40 across unstable,
+  see the sph2d package docstring. These bounds hold for the 2 s runs only.
 * Start-up from rest against analytic.startup_poiseuille (FiPy, 100 cells) at four
   times, 20 across; bound 8 % L2 at every time (measured below 7 %).
 """
