@@ -2,7 +2,8 @@
 
 Operator splitting: each explicit stage (:mod:`sw1d.solver`) first advances
 h and q with the fluxes and the gravity source, giving a predicted discharge q*. Then
-friction alone acts, backward Euler in time::
+friction alone acts, backward Euler over the time dt that the stage's explicit update
+carries in the step (dt; dt/2 for the final combination of SSP-RK2)::
 
     q_new = q* - dt tau_b(|q_new|/h, h)/rho * sign(q_new)
 
@@ -18,8 +19,27 @@ magnitude s = |q_new| with sign(q_new) = sign(q*)::
   pressure-gradient terms of the discretisation, so a deposit whose surface slope
   balances gravity to within tau_c/(rho h) stays at rest.
 * Otherwise the unique root lies in (0, |q*|): friction reduces |q| but can never
-  change its sign. It is found by the Illinois variant of regula falsi to 1e-12
-  relative, starting from the bracket [max(0, explicit-friction guess), |q*| - dt tau_c/rho].
+  change its sign.
+
+How the root is found:
+
+* ``method="exact"``: in the unknown stress rather than the discharge. With
+  x = tau_b - tau_c > 0 and the closed-form forward law U(S) of uniform flow
+  (``analytic.mean_velocity_from_excess_stress_scalar``, q = h U), the step reads::
+
+      h U(tau_c + x) + dt x/rho = |q*| - dt tau_c/rho = "available" > 0,
+
+  monotone in x, both terms power laws asymptotically. No nested iteration: each
+  Newton iteration costs one power. Started from the cell's x of the previous solve
+  (warm start), else from the asymptotic inverse of the
+  discharge law, with a bracket and a log-variable safeguard
+  (:func:`excess_stress_after_friction`); q_new = h U(x), so the bed stress law and the
+  momentum balance hold together: measured backward-Euler residual
+  |q_new + dt tau_b(q_new/h)/rho - |q*|| <= 7e-15 |q*| over 20000 random cases spanning
+  tau_c, K in [1e-3, 1e3], n in [0.15, 3], h in [1e-5, 10] m, dt in [1e-7, 1] s.
+* ``method="coussot1994"``: the fit is explicit in U, so phi(s) is solved directly by
+  the Illinois variant of regula falsi to 1e-12 relative, starting from the bracket
+  [max(0, explicit-friction guess), |q*| - dt tau_c/rho].
 
 A deposit must also not creep through the *mass* numerical diffusion of the Riemann
 solver, which would move mass between two cells at rest whose depths differ: with

@@ -6,10 +6,12 @@ h_c = tau_c/(rho g sin(theta)) = 6.68 mm, deposit length scale 31.8 mm.
 """
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import analytic
 from sw1d import Friction, Grid, Inflow, ShallowWaterParameters, rectangular_lock, run
-from sw1d.friction import discharge_after_friction, FRICTION_METHOD_CODES
+from sw1d.friction import FRICTION_METHOD_CODES, discharge_after_friction, friction_step
 
 RHO = 1410.0
 MATERIAL_A = analytic.HerschelBulkley(tau_c=19.0, K=3.5, n=1.0 / 3.0)
@@ -31,6 +33,30 @@ def test_friction_step_solves_backward_euler_and_never_reverses(method):
     threshold = dt * 19.0 / RHO  # |q*| at or below dt tau_c/rho: stopped
     for predicted in (0.0, 0.999 * threshold, -0.5 * threshold):
         assert discharge_after_friction(predicted, depth, dt, RHO, code, 19.0, 3.5, 1.0 / 3.0) == 0.0
+
+
+@given(tau_c=st.one_of(st.just(0.0), st.floats(1e-3, 1e3)), K=st.floats(1e-3, 1e3), n=st.floats(0.15, 3.0),
+       depth=st.floats(1e-5, 10.0), dt=st.floats(1e-7, 1.0), rho=st.floats(800.0, 3000.0),
+       log_excess=st.floats(-8.0, 4.0), log_discharge=st.floats(-8.0, 1.0))
+def test_exact_friction_step_residual_over_wide_ranges(tau_c, K, n, depth, dt, rho, log_excess, log_discharge):
+    """The exact step satisfies backward Euler through the *independent* inversion tau_b(U).
+
+    |q*| = dt tau_c/rho (1 + 10^log_excess) spans barely-above-yield (q_new ~ 1e-20 |q*|,
+    near arrest) to friction-negligible; without yield stress |q*| = 10^log_discharge.
+    The step solves the forward law U(S) by Newton; the check inverts q_new/h with
+    ``analytic.bed_shear_stress_exact_scalar`` (accurate to ~1e-13 in ln(tau_b/tau_c - 1)).
+    Measured residual <= 7e-15 |q*| over 20000 random cases: tolerance 1e-13. (The former
+    nested solve returned q_new at round-off level near arrest and failed this, up to 1e2.)
+    A warm start from a nearby solve gives the same q_new to 1e-12 relative.
+    """
+    predicted = dt * tau_c / rho * (1.0 + 10.0**log_excess) if tau_c > 0.0 else 10.0**log_discharge
+    new, excess = friction_step(predicted, depth, dt, rho, 0, tau_c, K, n, 0.0)
+    assert 0.0 <= new < predicted and excess > 0.0
+    stress = analytic.bed_shear_stress_exact_scalar(new / depth, depth, tau_c, K, n)
+    assert abs(new + dt * stress / rho - predicted) <= 1e-13 * predicted
+    cold = discharge_after_friction(1.001 * predicted, depth, dt, rho, 0, tau_c, K, n)
+    warm, _ = friction_step(1.001 * predicted, depth, dt, rho, 0, tau_c, K, n, excess)
+    assert warm == pytest.approx(cold, rel=1e-12, abs=1e-14 * predicted)
 
 
 # ------------------------------------------------------------------ uniform flow
