@@ -113,9 +113,11 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
     eps2 = 0.01 * h * h
     n_particles = rho.shape[0]
     inv_rho = np.empty(n_particles)
+    inv_eta = np.empty(n_particles)
     p_over_rho2 = np.empty(n_particles)
     for i in range(n_particles):
         inv_rho[i] = 1.0 / rho[i]
+        inv_eta[i] = 1.0 / eta[i] if eta[i] > 0.0 else math.inf
         p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i]
     min_ratio = math.inf            # min over pairs of rho_ij / eta_ij
     for k in range(count):
@@ -125,10 +127,10 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
         ryk = ry[k]
         r2 = rxk * rxk + ryk * ryk
         vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
-        eta_sum = eta[i] + eta[j]
-        # eta_ij = 2 eta_i eta_j / (eta_i + eta_j), eq. (13); half_eta_ij = eta_ij / 2
-        half_eta_ij = eta[i] * eta[j] / eta_sum if eta_sum > 0.0 else 0.0
-        viscous = 16.0 * half_eta_ij * inv_rho[i] * inv_rho[j] * vdotr / (r2 + eps2)
+        # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
+        inv_sum = inv_eta[i] + inv_eta[j]
+        # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
+        viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
         coef = viscous - (p_over_rho2[i] + p_over_rho2[j])
         if alpha > 0.0 and vdotr < 0.0:
             mu = h * vdotr / (r2 + eps2)
@@ -140,11 +142,10 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
         acceleration[i, 1] += mj * ryk
         acceleration[j, 0] -= mi * rxk
         acceleration[j, 1] -= mi * ryk
-        if half_eta_ij > 0.0:
-            # rho_ij / eta_ij = (rho_i + rho_j) / 2 / (2 half_eta_ij)
-            ratio = 0.25 * (rho[i] + rho[j]) / half_eta_ij
-            if ratio < min_ratio:
-                min_ratio = ratio
+        # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
+        ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
+        if ratio < min_ratio:
+            min_ratio = ratio
     dt_viscous = viscous_dt_factor * h * h * min_ratio
     return dt_viscous
 

@@ -105,6 +105,9 @@ class SPHParameters:
         s(self, "rho0", _positive("rho0 (reference density, kg/m^3)", self.rho0))
         if not isinstance(self.rheology, HerschelBulkley):
             raise ValueError(f"rheology must be an analytic.HerschelBulkley, got {self.rheology!r}")
+        if self.rheology.tau_c == 0.0 and self.rheology.n < 1.0:
+            raise ValueError(f"rheology {self.rheology!r}: a power law with n < 1 and no yield stress has "
+                             "infinite viscosity at rest (eq. 16 regularises only tau_c); give tau_c > 0 or n >= 1")
         s(self, "B", _positive("B (Papanastasiou parameter, s)", self.B))
         if self.sound_speed is not None:
             s(self, "sound_speed", _positive("sound_speed (m/s)", self.sound_speed))

@@ -16,8 +16,9 @@ from analytic import HerschelBulkley
 from sph2d import SPHParameters, Simulation
 from sph2d.cases import lattice_in_box
 
-rheologies = st.builds(HerschelBulkley, tau_c=st.floats(0.0, 5.0), K=st.floats(0.01, 2.0),
-                       n=st.floats(0.3, 1.5))
+rheologies = st.builds(HerschelBulkley, tau_c=st.floats(0.01, 5.0), K=st.floats(0.01, 2.0),
+                       n=st.floats(0.3, 1.5)) | st.builds(HerschelBulkley, tau_c=st.just(0.0),
+                                                         K=st.floats(0.01, 2.0), n=st.floats(1.0, 1.5))
 
 
 def random_cloud(seed, n_side, dp, jitter=0.2):
