@@ -106,52 +106,59 @@ def _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n):
 
 
 @numba.njit(cache=True)
-def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess):
-    """Plain Newton on F(x) = h U(tau_c + x) + (dt/rho) x - available from a close guess.
+def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope):
+    """Plain Newton on F(x) = h^2 g(x) + (dt/rho) x - available from a previous solve.
 
-    The warm start of :func:`excess_stress_after_friction`: one power per iteration, no
-    bracket. Returns (x, q_new, converged); gives up (converged False) after a few
+    g(x) = U(tau_c + x)/h (the forward law per unit depth: U is proportional to h), so
+    the previous solve's (x, g, g') give the first Newton step for the new (available,
+    h, dt) exactly, without evaluating the law; each further iteration costs one power.
+    Returns (x, q_new, g, g', converged); gives up (converged False) after a few
     iterations or if x leaves x > 0, and the caller then runs the bracketed solve.
     """
-    excess = guess
-    for _ in range(_WARM_ITERATIONS):
-        velocity, velocity_slope = mean_velocity_from_excess_stress_scalar(excess, depth, tau_c, K, n)
-        residual = depth * velocity + dt_over_rho * excess - available
-        step = -residual / (depth * velocity_slope + dt_over_rho)
+    excess, rate, rate_slope = guess, guess_rate, guess_rate_slope
+    depth_squared = depth * depth
+    for iteration in range(_WARM_ITERATIONS):
+        if iteration > 0:
+            rate, rate_slope = mean_velocity_from_excess_stress_scalar(excess, 1.0, tau_c, K, n)
+        residual = depth_squared * rate + dt_over_rho * excess - available
+        step = -residual / (depth_squared * rate_slope + dt_over_rho)
         excess += step
         if not excess > 0.0:
             break
         if abs(residual) <= _CONVERGED_BEFORE_LAST_STEP * available:
-            return excess, depth * (velocity + velocity_slope * step), True
-    return excess, 0.0, False
+            rate += rate_slope * step  # the law linearised at the last evaluated x
+            return excess, depth_squared * rate, rate, rate_slope, True
+    return excess, 0.0, 0.0, 0.0, False
 
 
 @numba.njit(cache=True)
-def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, guess):
+def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope):
     """x = tau_b - tau_c > 0 [Pa] with h U(tau_c + x) + (dt/rho) x = ``available`` > 0.
 
     The exact-friction step in the unknown stress (module docstring), U the closed-form
-    forward law ``analytic.mean_velocity_from_excess_stress_scalar``. Returns
-    (x, q_new), q_new = h U(x) in [0, available].
+    forward law ``analytic.mean_velocity_from_excess_stress_scalar``, written
+    U = h g(x). Returns (x, q_new, g(x), g'(x)) with q_new = h U(x) in [0, available];
+    g and g' [1/s, 1/(s Pa)] are the warm start of the next solve in this cell.
 
     Convergence: Newton converges quadratically, so once a residual is below 1e-8 of
     ``available`` the next iterate x_k+1 = x_k + d is good to ~1e-16 (times
     F'' available/F'^2 = O(1) for power laws). It is returned without a new evaluation,
-    with q_new = h (U(x_k) + U'(x_k) d), the linearised law, accurate relative to q_new
+    with q_new = h^2 (g(x_k) + g'(x_k) d), the linearised law, accurate relative to q_new
     itself (also near arrest, where q_new << available and available - (dt/rho) x would
     be round-off).
 
-    ``guess`` > 0 (the previous solve in this cell) starts plain Newton on x. Without
-    one, or if that does not converge at once: safeguarded Newton on w = ln x for
+    ``guess`` > 0 with its ``guess_rate`` = g(guess), ``guess_rate_slope`` = g'(guess)
+    (the previous solve in this cell) starts plain Newton on x. Without one, or if that
+    does not converge at once: safeguarded Newton on w = ln x for
     G(w) = ln(h U + (dt/rho) x) - ln(available). Both terms are power laws of x
     asymptotically, so dG/dw lies between min(1, 1/n) and 1 + 1/n and G is nearly linear
     in w; a bisection step replaces Newton whenever it would leave the bracket.
     """
     if guess > 0.0:
-        excess, discharge, converged = _excess_stress_from_guess(
-            available, depth, dt_over_rho, tau_c, K, n, guess)
+        excess, discharge, rate, rate_slope, converged = _excess_stress_from_guess(
+            available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope)
         if converged:
-            return excess, min(max(discharge, 0.0), available)
+            return excess, min(max(discharge, 0.0), available), rate, rate_slope
     # Bracket. Both terms are >= 0, so each is <= available: x <= available/(dt/rho) and
     # x <= tau_b(available/h) - tau_c. At the root one of them is >= available/2.
     log_available = math.log(available)
@@ -168,22 +175,22 @@ def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, gue
     # cold start: the root when the friction impulse is negligible (the usual case,
     # dt tau_b/rho << |q|), by the lower asymptotic bound of tau_b, clipped to the bracket
     w = min(max(inverse_low, w_low), w_high)
+    depth_squared = depth * depth
     excess = math.exp(w)
-    discharge = 0.0
+    rate, rate_slope = 0.0, 0.0
     for _ in range(_MAX_ITERATIONS):
         excess = math.exp(w)
-        velocity, velocity_slope = mean_velocity_from_excess_stress_scalar(excess, depth, tau_c, K, n)
-        discharge = depth * velocity
-        total = discharge + dt_over_rho * excess
+        rate, rate_slope = mean_velocity_from_excess_stress_scalar(excess, 1.0, tau_c, K, n)
+        total = depth_squared * rate + dt_over_rho * excess
         residual = math.log(total) - log_available  # ~ relative residual F/available
         if residual > 0.0:
             w_high = w
         else:
             w_low = w
-        w_next = w - residual * total / (excess * (depth * velocity_slope + dt_over_rho))
+        w_next = w - residual * total / (excess * (depth_squared * rate_slope + dt_over_rho))
         if abs(residual) <= _CONVERGED_BEFORE_LAST_STEP and w_low <= w_next <= w_high:
             next_excess = math.exp(w_next)
-            discharge += depth * velocity_slope * (next_excess - excess)
+            rate += rate_slope * (next_excess - excess)  # the law linearised at the last evaluated x
             excess = next_excess
             break
         if w_high - w_low <= 1e-15 * (1.0 + abs(w)):
@@ -191,7 +198,7 @@ def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, gue
         if not (w_low < w_next < w_high):
             w_next = 0.5 * (w_low + w_high)  # Newton left the bracket: bisect instead
         w = w_next
-    return excess, min(max(discharge, 0.0), available)
+    return excess, min(max(depth_squared * rate, 0.0), available), rate, rate_slope
 
 
 @numba.njit(cache=True)
@@ -239,43 +246,49 @@ def _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_
 
 
 @numba.njit(cache=True)
-def friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n, excess_guess):
+def friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n,
+                  guess, guess_rate, guess_rate_slope):
     """Backward-Euler friction step of one cell (module docstring).
 
-    Returns (q_new, x) with x = tau_b - tau_c [Pa] of the exact method (0 when the cell
-    stops, and for the Coussot fit, which needs no stress guess). ``excess_guess`` > 0
-    warm-starts the exact solve (0: cold start).
+    Returns (q_new, x, g, g'): x = tau_b - tau_c [Pa] of the exact method with
+    g = U/h, g' = dg/dx there, the warm start of the next solve (all 0 when the cell
+    stops, and for the Coussot fit, which needs none). ``guess`` = 0: cold start.
     """
     magnitude = abs(predicted_discharge)
     if magnitude == 0.0 or depth <= 0.0:
-        return 0.0, 0.0
+        return 0.0, 0.0, 0.0, 0.0
     dt_over_rho = dt / rho
     available = magnitude - dt_over_rho * tau_c  # = -phi(0)
     if available <= 0.0:
-        return 0.0, 0.0  # below the yield criterion: the cell stops (or stays) at rest
+        return 0.0, 0.0, 0.0, 0.0  # below the yield criterion: the cell stops (or stays) at rest
     if method_code == 1:
-        return _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n), 0.0
-    excess, discharge = excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, excess_guess)
-    return math.copysign(discharge, predicted_discharge), excess
+        discharge = _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n)
+        return discharge, 0.0, 0.0, 0.0
+    excess, discharge, rate, rate_slope = excess_stress_after_friction(
+        available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope)
+    return math.copysign(discharge, predicted_discharge), excess, rate, rate_slope
 
 
 @numba.njit(cache=True)
 def discharge_after_friction(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n):
     """Backward-Euler friction step of one cell (module docstring): q_new from q* (cold start)."""
-    return friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n, 0.0)[0]
+    return friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n, 0.0, 0.0, 0.0)[0]
 
 
 @numba.njit(cache=True)
-def apply_friction(depth, discharge, excess_stress, dt, rho, method_code, tau_c, K, n, dry_depth, first, last):
+def apply_friction(depth, discharge, excess_stress, rate, rate_slope, dt, rho, method_code, tau_c, K, n,
+                   dry_depth, first, last):
     """Replace q* by q_new in cells first .. last-1 (in place); dry cells get q = 0.
 
-    ``excess_stress`` [Pa] holds tau_b - tau_c of each cell's last exact solve; it
-    warm-starts the next one (a convergence aid only: the root does not depend on it).
+    ``excess_stress`` [Pa], ``rate`` and ``rate_slope`` hold x = tau_b - tau_c, g = U/h and
+    dg/dx of each cell's last exact solve; they warm-start the next one (a convergence
+    aid only: the root does not depend on them) and are updated in place.
     """
     for i in range(first, last):
         if depth[i] <= dry_depth:
             discharge[i] = 0.0
             excess_stress[i] = 0.0
         else:
-            discharge[i], excess_stress[i] = friction_step(
-                discharge[i], depth[i], dt, rho, method_code, tau_c, K, n, excess_stress[i])
+            discharge[i], excess_stress[i], rate[i], rate_slope[i] = friction_step(
+                discharge[i], depth[i], dt, rho, method_code, tau_c, K, n,
+                excess_stress[i], rate[i], rate_slope[i])

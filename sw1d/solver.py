@@ -308,7 +308,8 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
     stage_depth, stage_discharge = depth.copy(), discharge.copy()
     second_depth, second_discharge = depth.copy(), discharge.copy()
     work = [np.zeros(size) for _ in range(10)]
-    excess_stress = np.zeros(size)  # tau_b - tau_c of the last friction solve: its warm start
+    # warm start of the friction solves: tau_b - tau_c, U/h and d(U/h)/d(tau_b) of each cell's last one
+    excess_stress, shear_rate, shear_rate_slope = np.zeros(size), np.zeros(size), np.zeros(size)
     left_code, left_h, left_q = _boundary_code(params.boundary_left)
     right_code, right_h, right_q = _boundary_code(params.boundary_right)
     second_order = params.scheme == "muscl"
@@ -344,7 +345,7 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
         if friction is None or friction_dt == 0.0:
             zero_dry_discharge(target_depth, target_discharge, dry)
         else:
-            apply_friction(target_depth, target_discharge, excess_stress, friction_dt, params.rho, method_code,
+            apply_friction(target_depth, target_discharge, excess_stress, shear_rate, shear_rate_slope, friction_dt, params.rho, method_code,
                            tau_c, K, n, dry, first, last)
 
     # ---- recorders

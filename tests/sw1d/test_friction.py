@@ -50,12 +50,12 @@ def test_exact_friction_step_residual_over_wide_ranges(tau_c, K, n, depth, dt, r
     A warm start from a nearby solve gives the same q_new to 1e-12 relative.
     """
     predicted = dt * tau_c / rho * (1.0 + 10.0**log_excess) if tau_c > 0.0 else 10.0**log_discharge
-    new, excess = friction_step(predicted, depth, dt, rho, 0, tau_c, K, n, 0.0)
-    assert 0.0 <= new < predicted and excess > 0.0
+    new, excess, rate, rate_slope = friction_step(predicted, depth, dt, rho, 0, tau_c, K, n, 0.0, 0.0, 0.0)
+    assert 0.0 <= new <= predicted and excess > 0.0  # equal when dt tau_b/rho is below round-off
     stress = analytic.bed_shear_stress_exact_scalar(new / depth, depth, tau_c, K, n)
     assert abs(new + dt * stress / rho - predicted) <= 1e-13 * predicted
     cold = discharge_after_friction(1.001 * predicted, depth, dt, rho, 0, tau_c, K, n)
-    warm, _ = friction_step(1.001 * predicted, depth, dt, rho, 0, tau_c, K, n, excess)
+    warm = friction_step(1.001 * predicted, depth, dt, rho, 0, tau_c, K, n, excess, rate, rate_slope)[0]
     assert warm == pytest.approx(cold, rel=1e-12, abs=1e-14 * predicted)
 
 
