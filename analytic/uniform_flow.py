@@ -51,6 +51,10 @@ is ``method="coussot1994"``. It is within ~2 % of the exact inversion for shallo
 
 The ``*_scalar`` functions are ``numba.njit`` versions for solvers that call them per
 cell per step; :func:`bed_shear_stress` is the validated, vectorised public API.
+The forward law, U = q(S)/h from the wall stress S, is closed form
+(:func:`mean_velocity_from_bed_stress_scalar`, and
+:func:`mean_velocity_from_excess_stress_scalar` with dU/dS, taking S - tau_c to stay
+accurate at the threshold): a solver whose unknown is the stress needs no inversion.
 """
 from __future__ import annotations
 

@@ -8,7 +8,7 @@ carries in the step (dt; dt/2 for the final combination of SSP-RK2)::
     q_new = q* - dt tau_b(|q_new|/h, h)/rho * sign(q_new)
 
 with tau_b(U, h) >= tau_c the bed stress of uniform flow (``analytic.bed_shear_stress``:
-the exact HB inversion, or Coussot's 1994 fit), increasing in U. Written for the
+the exact HB law, or Coussot's 1994 fit), increasing in U. Written for the
 magnitude s = |q_new| with sign(q_new) = sign(q*)::
 
     phi(s) = s + dt tau_b(s/h, h)/rho - |q*| = 0,     phi increasing.
@@ -21,25 +21,23 @@ magnitude s = |q_new| with sign(q_new) = sign(q*)::
 * Otherwise the unique root lies in (0, |q*|): friction reduces |q| but can never
   change its sign.
 
-How the root is found:
+How the root is found: in the unknown stress rather than the discharge. Both laws
+give, at a fixed excess stress x = tau_b - tau_c > 0, a mean velocity proportional to
+the depth, U = h g(x),
+with g in closed form: the exact law's forward direction
+(``analytic.mean_velocity_from_excess_stress_scalar``), or Coussot's fit solved for U,
+g = (x/k)^(1/(0.9 n)), k = 1.93 tau_c^0.1 K^0.9. The step reads::
 
-* ``method="exact"``: in the unknown stress rather than the discharge. With
-  x = tau_b - tau_c > 0 and the closed-form forward law U(S) of uniform flow
-  (``analytic.mean_velocity_from_excess_stress_scalar``, q = h U), the step reads::
+    h^2 g(x) + dt x/rho = |q*| - dt tau_c/rho = "available" > 0,
 
-      h U(tau_c + x) + dt x/rho = |q*| - dt tau_c/rho = "available" > 0,
-
-  monotone in x, both terms power laws asymptotically. No nested iteration: each
-  Newton iteration costs one power. Started from the cell's x of the previous solve
-  (warm start), else from the asymptotic inverse of the
-  discharge law, with a bracket and a log-variable safeguard
-  (:func:`excess_stress_after_friction`); q_new = h U(x), so the bed stress law and the
-  momentum balance hold together: measured backward-Euler residual
-  |q_new + dt tau_b(q_new/h)/rho - |q*|| <= 7e-15 |q*| over 20000 random cases spanning
-  tau_c, K in [1e-3, 1e3], n in [0.15, 3], h in [1e-5, 10] m, dt in [1e-7, 1] s.
-* ``method="coussot1994"``: the fit is explicit in U, so phi(s) is solved directly by
-  the Illinois variant of regula falsi to 1e-12 relative, starting from the bracket
-  [max(0, explicit-friction guess), |q*| - dt tau_c/rho].
+monotone in x, both terms power laws asymptotically. No nested iteration: each Newton
+iteration costs one power. It starts from the cell's previous solve (x, g, g'), which
+makes the first Newton step free (warm start), else from the asymptotic inverse of
+the law, with a bracket and a log-variable safeguard (:func:`excess_stress_after_friction`).
+q_new = h^2 g(x), so the bed-stress law and the momentum balance hold together: for the
+exact law the measured backward-Euler residual |q_new + dt tau_b(q_new/h)/rho - |q*|| is
+<= 7e-15 |q*| over 20000 random cases spanning tau_c, K in [1e-3, 1e3], n in [0.15, 3],
+h in [1e-5, 10] m, dt in [1e-7, 1] s.
 
 A deposit must also not creep through the *mass* numerical diffusion of the Riemann
 solver, which would move mass between two cells at rest whose depths differ: with
@@ -55,44 +53,54 @@ import math
 
 import numba
 
-from analytic import (
-    bed_shear_stress_coussot_scalar,
-    bed_shear_stress_exact_scalar,
-    mean_velocity_from_excess_stress_scalar,
-)
+from analytic import mean_velocity_from_excess_stress_scalar
 
 FRICTION_METHOD_CODES = {"exact": 0, "coussot1994": 1}
 _MAX_ITERATIONS = 200
-_RELATIVE_TOLERANCE = 1e-12  # regula falsi (Coussot fit): bracket width relative to |q*|
+_COUSSOT_EXPONENT = 0.9  # tau_b - tau_c = k (U/h)^(0.9 n) (Coussot 1994)
 _CONVERGED_BEFORE_LAST_STEP = 1e-8  # Newton (exact): relative residual after which one last step suffices
 _WARM_ITERATIONS = 4  # plain Newton from the previous solve; the bracketed solve takes over after
 _LOG_FOUR = math.log(4.0)
 _LOG_TWO = math.log(2.0)
 
 
+@numba.njit(cache=True)
+def coussot_coefficient(tau_c, K):
+    """k [Pa s^(0.9 n)] of Coussot's fit written tau_b - tau_c = k (U/h)^(0.9 n): 1.93 tau_c^0.1 K^0.9."""
+    return 1.93 * tau_c**0.1 * K**0.9
+
+
 @numba.njit(cache=True, inline="always")
-def bed_stress(method_code, speed, depth, tau_c, K, n):
-    """tau_b(U, h) [Pa] for the :data:`FRICTION_METHOD_CODES` code (U >= 0)."""
-    if method_code == 0:
-        return bed_shear_stress_exact_scalar(speed, depth, tau_c, K, n)
-    return bed_shear_stress_coussot_scalar(speed, depth, tau_c, K, n)
+def shear_rate_from_excess_stress(method_code, excess, tau_c, K, n, coefficient):
+    """g = U/h [1/s] and dg/dx of the bed-stress law at excess stress x = tau_b - tau_c [Pa].
 
-
-@numba.njit(cache=True)
-def _residual(discharge_magnitude, predicted_magnitude, depth, dt_over_rho, method_code, tau_c, K, n):
-    speed = discharge_magnitude / depth
-    return discharge_magnitude + dt_over_rho * bed_stress(method_code, speed, depth, tau_c, K, n) - predicted_magnitude
-
-
-@numba.njit(cache=True)
-def _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n):
-    """Bounds on ln x, x = tau_b(U, h) - tau_c the excess stress of uniform flow at speed U.
-
-    From the asymptotes of the discharge law (``analytic.uniform_flow``): with
-    Gamma = (U/h)(K/tau_c)^(1/n) and r = x/tau_c,
-    max(w_small, w_large) <= ln r <= max(w_small + n/(n+1) ln 4, w_large + n ln 4).
-    Without yield stress x = K ((2n+1) U/(n h))^n exactly (both bounds equal).
+    Both laws give U proportional to h at given stress: U = h g(x).
+    exact: ``analytic.mean_velocity_from_excess_stress_scalar`` at unit depth;
+    coussot1994: the fit inverted, g = (x/k)^(1/(0.9 n)), k = :func:`coussot_coefficient`.
     """
+    if method_code == 0:
+        return mean_velocity_from_excess_stress_scalar(excess, 1.0, tau_c, K, n)
+    if not excess > 0.0:
+        return 0.0, 0.0
+    exponent = 1.0 / (_COUSSOT_EXPONENT * n)
+    ratio = excess / coefficient
+    rate_over_ratio = ratio ** (exponent - 1.0)
+    return rate_over_ratio * ratio, exponent * rate_over_ratio / coefficient
+
+
+@numba.njit(cache=True)
+def _log_excess_bounds_of_inverse(method_code, log_speed, depth, tau_c, K, n, coefficient):
+    """Bounds on ln x, x = tau_b(U, h) - tau_c the excess bed stress at mean speed U.
+
+    exact, from the asymptotes of the discharge law (``analytic.uniform_flow``): with
+    Gamma = (U/h)(K/tau_c)^(1/n) and r = x/tau_c,
+    max(w_small, w_large) <= ln r <= max(w_small + n/(n+1) ln 4, w_large + n ln 4);
+    without yield stress x = K ((2n+1) U/(n h))^n exactly. coussot1994: explicit,
+    x = k (U/h)^(0.9 n). Where exact, both bounds are equal.
+    """
+    if method_code == 1:
+        exact = math.log(coefficient) + _COUSSOT_EXPONENT * n * (log_speed - math.log(depth))
+        return exact, exact
     if tau_c == 0.0:
         exact = n * (log_speed - math.log(depth) + math.log((2.0 * n + 1.0) / n)) + math.log(K)
         return exact, exact
@@ -106,7 +114,8 @@ def _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n):
 
 
 @numba.njit(cache=True)
-def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope):
+def _excess_stress_from_guess(available, depth, dt_over_rho, method_code, tau_c, K, n, coefficient,
+                              guess, guess_rate, guess_rate_slope):
     """Plain Newton on F(x) = h^2 g(x) + (dt/rho) x - available from a previous solve.
 
     g(x) = U(tau_c + x)/h (the forward law per unit depth: U is proportional to h), so
@@ -119,7 +128,7 @@ def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess,
     depth_squared = depth * depth
     for iteration in range(_WARM_ITERATIONS):
         if iteration > 0:
-            rate, rate_slope = mean_velocity_from_excess_stress_scalar(excess, 1.0, tau_c, K, n)
+            rate, rate_slope = shear_rate_from_excess_stress(method_code, excess, tau_c, K, n, coefficient)
         residual = depth_squared * rate + dt_over_rho * excess - available
         step = -residual / (depth_squared * rate_slope + dt_over_rho)
         excess += step
@@ -132,12 +141,12 @@ def _excess_stress_from_guess(available, depth, dt_over_rho, tau_c, K, n, guess,
 
 
 @numba.njit(cache=True)
-def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope):
+def excess_stress_after_friction(available, depth, dt_over_rho, method_code, tau_c, K, n,
+                                 guess, guess_rate, guess_rate_slope):
     """x = tau_b - tau_c > 0 [Pa] with h U(tau_c + x) + (dt/rho) x = ``available`` > 0.
 
-    The exact-friction step in the unknown stress (module docstring), U the closed-form
-    forward law ``analytic.mean_velocity_from_excess_stress_scalar``, written
-    U = h g(x). Returns (x, q_new, g(x), g'(x)) with q_new = h U(x) in [0, available];
+    The friction step in the unknown stress (module docstring), with the closed-form
+    law U = h g(x) of :func:`shear_rate_from_excess_stress`. Returns (x, q_new, g(x), g'(x)) with q_new = h U(x) in [0, available];
     g and g' [1/s, 1/(s Pa)] are the warm start of the next solve in this cell.
 
     Convergence: Newton converges quadratically, so once a residual is below 1e-8 of
@@ -154,16 +163,17 @@ def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, gue
     asymptotically, so dG/dw lies between min(1, 1/n) and 1 + 1/n and G is nearly linear
     in w; a bisection step replaces Newton whenever it would leave the bracket.
     """
+    coefficient = coussot_coefficient(tau_c, K) if method_code == 1 else 0.0
     if guess > 0.0:
         excess, discharge, rate, rate_slope, converged = _excess_stress_from_guess(
-            available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope)
+            available, depth, dt_over_rho, method_code, tau_c, K, n, coefficient, guess, guess_rate, guess_rate_slope)
         if converged:
             return excess, min(max(discharge, 0.0), available), rate, rate_slope
     # Bracket. Both terms are >= 0, so each is <= available: x <= available/(dt/rho) and
     # x <= tau_b(available/h) - tau_c. At the root one of them is >= available/2.
     log_available = math.log(available)
     log_speed = log_available - math.log(depth)
-    inverse_low, inverse_high = _log_excess_bounds_of_inverse(log_speed, depth, tau_c, K, n)
+    inverse_low, inverse_high = _log_excess_bounds_of_inverse(method_code, log_speed, depth, tau_c, K, n, coefficient)
     w_high = inverse_high
     # halving U lowers both asymptotic bounds by at most n ln 2: a lower bound of the
     # excess stress at speed available/(2h)
@@ -180,7 +190,7 @@ def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, gue
     rate, rate_slope = 0.0, 0.0
     for _ in range(_MAX_ITERATIONS):
         excess = math.exp(w)
-        rate, rate_slope = mean_velocity_from_excess_stress_scalar(excess, 1.0, tau_c, K, n)
+        rate, rate_slope = shear_rate_from_excess_stress(method_code, excess, tau_c, K, n, coefficient)
         total = depth_squared * rate + dt_over_rho * excess
         residual = math.log(total) - log_available  # ~ relative residual F/available
         if residual > 0.0:
@@ -202,57 +212,12 @@ def excess_stress_after_friction(available, depth, dt_over_rho, tau_c, K, n, gue
 
 
 @numba.njit(cache=True)
-def _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n):
-    """Coussot-fit friction step: Illinois regula falsi on phi(s) (module docstring)."""
-    method_code = 1
-    residual_low = dt_over_rho * tau_c - magnitude
-    low = 0.0
-    # tau_b >= tau_c, so the root is at most |q*| - dt tau_c/rho = -phi(0) > 0: the upper end.
-    high = -residual_low
-    residual_high = _residual(high, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
-    if residual_high <= 0.0:
-        return math.copysign(high, predicted_discharge)  # tau_b = tau_c to round-off
-    # Explicit-friction guess s1 = |q*| - dt tau_b(high/h)/rho: since tau_b increases with U,
-    # phi(s1) = dt (tau_b(s1/h) - tau_b(high/h))/rho <= 0, so s1 > 0 is a valid lower end and
-    # the bracket shrinks to width dt (tau_b - tau_c)/rho, where phi is nearly linear.
-    explicit_guess = high - residual_high
-    if explicit_guess > 0.0:
-        residual_guess = _residual(explicit_guess, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
-        if residual_guess == 0.0:
-            return math.copysign(explicit_guess, predicted_discharge)
-        low, residual_low = explicit_guess, residual_guess
-    side = 0
-    root = high
-    for _ in range(_MAX_ITERATIONS):
-        root = (low * residual_high - high * residual_low) / (residual_high - residual_low)
-        if not (low < root < high):
-            root = 0.5 * (low + high)
-        residual = _residual(root, magnitude, depth, dt_over_rho, method_code, tau_c, K, n)
-        if residual > 0.0:
-            high, residual_high = root, residual
-            if side == 1:
-                residual_low *= 0.5  # Illinois: halve the retained end's residual
-            side = 1
-        elif residual < 0.0:
-            low, residual_low = root, residual
-            if side == -1:
-                residual_high *= 0.5
-            side = -1
-        else:
-            break
-        if high - low <= _RELATIVE_TOLERANCE * magnitude:
-            break
-    return math.copysign(root, predicted_discharge)
-
-
-@numba.njit(cache=True)
 def friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n,
                   guess, guess_rate, guess_rate_slope):
     """Backward-Euler friction step of one cell (module docstring).
 
-    Returns (q_new, x, g, g'): x = tau_b - tau_c [Pa] of the exact method with
-    g = U/h, g' = dg/dx there, the warm start of the next solve (all 0 when the cell
-    stops, and for the Coussot fit, which needs none). ``guess`` = 0: cold start.
+    Returns (q_new, x, g, g'): x = tau_b - tau_c [Pa] with g = U/h, g' = dg/dx there,
+    the warm start of the next solve (all 0 when the cell stops). ``guess`` = 0: cold start.
     """
     magnitude = abs(predicted_discharge)
     if magnitude == 0.0 or depth <= 0.0:
@@ -261,11 +226,8 @@ def friction_step(predicted_discharge, depth, dt, rho, method_code, tau_c, K, n,
     available = magnitude - dt_over_rho * tau_c  # = -phi(0)
     if available <= 0.0:
         return 0.0, 0.0, 0.0, 0.0  # below the yield criterion: the cell stops (or stays) at rest
-    if method_code == 1:
-        discharge = _coussot_discharge_after_friction(predicted_discharge, magnitude, depth, dt_over_rho, tau_c, K, n)
-        return discharge, 0.0, 0.0, 0.0
     excess, discharge, rate, rate_slope = excess_stress_after_friction(
-        available, depth, dt_over_rho, tau_c, K, n, guess, guess_rate, guess_rate_slope)
+        available, depth, dt_over_rho, method_code, tau_c, K, n, guess, guess_rate, guess_rate_slope)
     return math.copysign(discharge, predicted_discharge), excess, rate, rate_slope
 
 

@@ -59,6 +59,26 @@ def test_exact_friction_step_residual_over_wide_ranges(tau_c, K, n, depth, dt, r
     assert warm == pytest.approx(cold, rel=1e-12, abs=1e-14 * predicted)
 
 
+@given(tau_c=st.floats(1e-3, 1e3), K=st.floats(1e-3, 1e3), depth=st.floats(1e-5, 10.0),
+       dt=st.floats(1e-7, 1.0), rho=st.floats(800.0, 3000.0), log_excess=st.floats(-8.0, 4.0))
+def test_coussot_friction_step_residual_over_wide_ranges(tau_c, K, depth, dt, rho, log_excess):
+    """Same check for Coussot's fit (n = 1/3), against its explicit formula tau_b(U, h).
+
+    The fit is explicit in U, so the residual is evaluated exactly: the solve's own
+    accuracy (1e-16 after the last Newton step) plus round-off; tolerance 1e-13 as above.
+    """
+    n = 1.0 / 3.0
+    code = FRICTION_METHOD_CODES["coussot1994"]
+    predicted = dt * tau_c / rho * (1.0 + 10.0**log_excess)
+    new, excess, rate, rate_slope = friction_step(predicted, depth, dt, rho, code, tau_c, K, n, 0.0, 0.0, 0.0)
+    assert 0.0 <= new <= predicted
+    stress = analytic.bed_shear_stress_coussot_scalar(new / depth, depth, tau_c, K, n)
+    assert abs(new + dt * stress / rho - predicted) <= 1e-13 * predicted
+    warm = friction_step(1.001 * predicted, depth, dt, rho, code, tau_c, K, n, excess, rate, rate_slope)[0]
+    cold = discharge_after_friction(1.001 * predicted, depth, dt, rho, code, tau_c, K, n)
+    assert warm == pytest.approx(cold, rel=1e-12, abs=1e-14 * predicted)
+
+
 # ------------------------------------------------------------------ uniform flow
 UNIFORM_DEPTH = 0.015  # m: U = 0.57 m/s, Froude 1.5 (supercritical: the inflow sets h, the flow sets q)
 
