@@ -53,6 +53,11 @@ dependencies between files: after editing ``riemann.py``, ``reconstruction.py``,
 ``friction.py`` or ``analytic/uniform_flow.py``, delete ``sw1d/__pycache__`` (``*.nbi``,
 ``*.nbc``) or the solver kernels keep running the old inlined code.
 
+Throughput (``benchmarks/sw1d_throughput.py``, dam break on 10^4 cells x 10^4 steps, 2
+shared cores, compile excluded; timings noisy): frictionless 4.6 s (first order) / 8.9 s
+(MUSCL); material A with the exact HB friction 22.8 s / 29.8 s, with Coussot's fit
+18.5 s / 21.7 s.
+
 Front position: the downstream face of the downstream-most cell whose depth exceeds
 ``front_threshold`` [m] (NaN when no cell does).
 """
