@@ -58,7 +58,7 @@ from analytic import mean_velocity_from_excess_stress_scalar
 FRICTION_METHOD_CODES = {"exact": 0, "coussot1994": 1}
 _MAX_ITERATIONS = 200
 _COUSSOT_EXPONENT = 0.9  # tau_b - tau_c = k (U/h)^(0.9 n) (Coussot 1994)
-_CONVERGED_BEFORE_LAST_STEP = 1e-8  # Newton (exact): relative residual after which one last step suffices
+_CONVERGED_BEFORE_LAST_STEP = 1e-8  # Newton: relative residual after which one last step suffices
 _WARM_ITERATIONS = 4  # plain Newton from the previous solve; the bracketed solve takes over after
 _LOG_FOUR = math.log(4.0)
 _LOG_TWO = math.log(2.0)
