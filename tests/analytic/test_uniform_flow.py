@@ -76,8 +76,12 @@ def test_profile_obeys_constitutive_law(tau_c, K, n, slope, rho, stress_ratio, f
     shear_rate = (u(z + dz) - u(z_low)) / (z + dz - z_low)
     stress = rho * G * math.sin(slope) * (depth - z)
     # central (one-sided at z = 0) difference with dz = 1e-5 h0 at least 2 % of h0 away
-    # from the plug, where u is smooth: truncation error O(dz/h0) <~ 1e-4 relative
-    assert rheology.stress(shear_rate) == pytest.approx(stress, rel=1e-4)
+    # from the plug, where u is smooth: truncation error O(dz/h0) <~ 1e-4 relative.
+    # Near the plug at small n, u(z +- dz) agree to ~12 digits (du/dz ~ (h0 - z)^(1/n)), so
+    # the difference also carries round-off: eps |u| / (dz du/dz) relative in the shear
+    # rate, scaled by d ln(tau)/d ln(gamma_dot) <= n in the stress; allow 10x that.
+    round_off = 10.0 * rheology.n * np.finfo(float).eps * abs(u(z + dz)) / (dz * shear_rate)
+    assert rheology.stress(shear_rate) == pytest.approx(stress, rel=1e-4 + round_off)
 
 
 def test_profile_is_zero_at_bed_and_flat_in_plug():
