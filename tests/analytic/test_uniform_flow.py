@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from scipy import integrate, optimize
 
@@ -64,6 +64,8 @@ def test_discharge_equals_quadrature_of_profile(tau_c, K, n, slope, rho, stress_
 
 @given(tau_c=yield_stresses, K=consistencies, n=flow_indices, slope=slopes, rho=densities,
        stress_ratio=st.floats(1.01, 1e4), fraction=st.floats(0.0, 0.98))
+@example(tau_c=0.96875, K=0.15625, n=0.15625, slope=0.01, rho=800.0, stress_ratio=8.0,
+         fraction=0.96875)  # once failed on round-off alone (u(z +- dz) equal to 12 digits)
 def test_profile_obeys_constitutive_law(tau_c, K, n, slope, rho, stress_ratio, fraction):
     """du/dz from the profile satisfies tau_c + K (du/dz)^n = rho g sin(theta) (h - z)."""
     rheology = HerschelBulkley(tau_c, K, n)
