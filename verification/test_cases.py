@@ -8,8 +8,8 @@ tolerances live with the metrics in the case modules, each with its justificatio
 Known disagreements are kept visible as strict xfails: if a model improves and the
 comparison starts to pass, the xfail fails and the marker must be removed.
 
-Wall time (2 shared cores, warm numba cache): about 2-3 minutes for the whole file;
-cold compile of the sph2d/sw1d kernels adds ~1 minute.
+Wall time (2 shared cores): ``pytest verification/ tests/verification/`` took 2 min 54 s
+with an empty numba cache (NUMBA_CACHE_DIR=/tmp/numba_cold), 2 min 20 s warm.
 """
 import pytest
 
@@ -33,26 +33,11 @@ def assert_passed(result):
     assert not failures, "\n".join(m.line() + "\n    why: " + m.justification for m in failures)
 
 
-@pytest.mark.parametrize("name", ["ritter", "viscous-lock", "deposit-slope", "laigle-a",
-                                  "poiseuille-hb"])
+@pytest.mark.parametrize("name", ["ritter", "ideal-dambreak-slope", "viscous-lock", "deposit-slope",
+                                  "laigle-a", "poiseuille-hb"])
 def test_case_agrees_at_ci_resolution(name):
     result = run_ci(name)
     assert result.metrics, f"{name} produced no metric"
-    assert_passed(result)
-
-
-def test_ideal_dambreak_slope_sw1d_vs_ancey():
-    result = run_ci("ideal-dambreak-slope", models=("analytic", "sw1d"))
-    assert_passed(result)
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "SPH water wedge on 21 % (dp = 5 mm, no artificial viscosity) lags the Ancey et al. (2008) "
-    "frictionless solution: profile L1 18-26 % for t <= T (stated tolerance 25 %), front 17 % "
-    "behind where the exact h = dp (tolerance 20 %, passes); the SPH layer thins to a few "
-    "particles and its tip is held back; reported"))
-def test_ideal_dambreak_slope_sph_vs_ancey():
-    result = run_ci("ideal-dambreak-slope", models=("analytic", "sph"))
     assert_passed(result)
 
 
