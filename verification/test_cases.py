@@ -47,10 +47,11 @@ def test_open_channel_sw1d_uniform_discharge():
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "sph2d's periodic free-surface HB layer at 10 particles deep: row-mean velocities "
-    "zig-zag between rows and the bed row lags (measured: steady L2 13-31 %, start-up "
-    "18-41 % vs FiPy across eq12/eq14 and single-line/Morris walls), outside the stated "
-    "12 %/15 % tolerances; reported to sph2d"))
+    "sph2d's periodic free-surface HB layer, 10 particles deep, started from rest: the start-up "
+    "lags FiPy by 17.8 % (relative L2, max over t = 0.5, 1, 2 s; stated tolerance 15 %) while "
+    "the steady profile (10.1 %, tolerance 12 %) and the discharge (2.3 %, tolerance 15 %) "
+    "pass; earlier sph2d versions showed row-to-row zig-zag and a lagging bed row (steady "
+    "13-31 % across eq12/eq14 and wall types); reported to sph2d"))
 def test_open_channel_sph_layer():
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
     assert_passed(result)

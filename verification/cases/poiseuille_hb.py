@@ -107,16 +107,15 @@ def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
         n_across = int(round(2 * b / params.dp))
         error_reg = relative_l2_error(u_end, reg_rows)
         result.add_metric(Metric(
-            "sph_steady_vs_regularised_l2", error_reg, 0.05 if n_across >= 40 else 0.12, "-",
+            "sph_steady_vs_regularised_l2", error_reg, 0.05, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
-            "issue 3 targets a few % at >= 40 particles across: 5 % there. Below 40, sph2d's "
-            "convergence study (benchmarks/poiseuille_convergence.py, started from the exact "
-            "profile) measured 10.0 % at 20 across, 6.9 % at 30, 6.4 % at 40 (the error stalls: "
-            "order 0.3 between 30 and 40, reported to sph2d): 12 % below 40 across"))
+            "issue 3's target: a few % (here 5 %) at the resolutions run (20 across in CI). An "
+            "earlier sph2d measured 10.0 / 6.9 / 6.4 % at 20 / 30 / 40 across; the current one "
+            "gives 3.8 % at 20 across (this case, CI)"))
         result.add_metric(Metric(
             "sph_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
-            (0.05 if n_across >= 40 else 0.12) + result.derived["regularised_vs_exact_l2"], "-",
+            0.05 + result.derived["regularised_vs_exact_l2"], "-",
             "relative L2 of the SPH steady profile vs exact (unregularised) HB",
             f"the SPH tolerance above plus the regularisation's own departure, "
             f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"))
@@ -127,11 +126,11 @@ def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
                 fipy = np.interp(y, y_ref, startup[k])
                 worst = max(worst, relative_l2_error(u, fipy))
             result.add_metric(Metric(
-                "sph_startup_vs_fipy_l2", worst, 0.12, "-",
+                "sph_startup_vs_fipy_l2", worst, 0.05, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most; as the "
-                "steady tolerance below 40 across: 12 %"))
+                "steady tolerance: 5 %"))
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(models)
 
