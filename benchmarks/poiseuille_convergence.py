@@ -20,18 +20,17 @@ import time
 
 import numpy as np
 
-from analytic import HerschelBulkley
-from analytic.poiseuille import poiseuille_velocity
+from analytic import HerschelBulkley, poiseuille_velocity, regularised_poiseuille_velocity
 from sph2d import SPHParameters, Simulation
 from sph2d.cases import poiseuille_channel
-from sph2d.reference import regularised_poiseuille_velocity
 
 LAW = HerschelBulkley(tau_c=0.3, K=0.5, n=0.5)
 HALF_WIDTH = 1.0
 G = 1.0
 
 
-def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=1.3):
+def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=1.3,
+             gradient_correction="stress", morris_fraction=1.0):
     # the period must span >= 3 support radii (6 h); walls must fill the support (2 h)
     channel = poiseuille_channel(n_across, HALF_WIDTH, length_cells=max(10, math.ceil(6 * h_factor) + 1),
                                  wall_layers=max(3, math.ceil(2 * h_factor)))
@@ -42,7 +41,8 @@ def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=
     params = SPHParameters(dp=dp, rho0=1.0, rheology=LAW, B=B, sound_speed=10.0 * u_ref,
                            gravity=(G, 0.0), momentum=form, kernel=kernel, h_factor=h_factor,
                            boundary_stiffness=u_ref ** 2, periodic_x=channel.periodic_x,
-                           domain=channel.domain)
+                           domain=channel.domain, gradient_correction=gradient_correction,
+                           morris_fraction=morris_fraction)
     v0 = np.zeros_like(channel.fluid_positions)
     if start == "exact":
         v0[:, 0] = u_exact0
@@ -55,7 +55,8 @@ def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=
     u_reg = regularised_poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW, B=B)
     u_hb = poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW)
     return {
-        "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "h_factor": h_factor, "B": B, "t_end": t_end,
+        "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "h_factor": h_factor,
+        "gradient_correction": gradient_correction, "morris_fraction": morris_fraction, "B": B, "t_end": t_end,
         "steps": sim.step_count, "wall_s": round(wall, 2),
         "l2_rel_error_regularised": float(np.sqrt(np.mean((u - u_reg) ** 2) / np.mean(u_reg ** 2))),
         "l2_rel_error_unregularised": float(np.sqrt(np.mean((u - u_hb) ** 2) / np.mean(u_hb ** 2))),
@@ -71,10 +72,15 @@ def main(argv=None):
     parser.add_argument("--B", type=float, default=10.0)
     parser.add_argument("--t-end", type=float, default=2.0)
     parser.add_argument("--h-factor", type=float, default=1.3)
+    parser.add_argument("--gradient-correction", choices=["off", "strain_rate", "stress"], default="stress",
+                        help="Bonet-Lok kernel-gradient correction (see SPHParameters; default stress)")
+    parser.add_argument("--morris-fraction", type=float, default=1.0,
+                        help="eq. 14: share of div(eta grad v) from Morris' compact operator (0 = paper)")
     args = parser.parse_args(argv)
     rows = []
     for n in args.n:
-        row = run_case(n, args.form, args.kernel, args.B, args.t_end, h_factor=args.h_factor)
+        row = run_case(n, args.form, args.kernel, args.B, args.t_end, h_factor=args.h_factor,
+                       gradient_correction=args.gradient_correction, morris_fraction=args.morris_fraction)
         rows.append(row)
         print(json.dumps(row), flush=True)
     for a, b in zip(rows, rows[1:]):

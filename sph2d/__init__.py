@@ -17,7 +17,9 @@ Public API::
                            kernel="wendland_c2" | "cubic_spline", h_factor=1.3, cfl=0.5,
                            beta=3.0, boundary_stiffness=K_b,
                            periodic_x=None | (x0, x1), periodic_y=None | (y0, y1),
-                           domain=(xmin, xmax, ymin, ymax) | None)
+                           domain=(xmin, xmax, ymin, ymax) | None,
+                           gradient_correction="stress" | "strain_rate" | "off",
+                           morris_fraction=1.0)                # in [0, 1]; eq. 14 only
     sim = Simulation(params, fluid_positions,                       # (N, 2) [m]
                      walls=[Wall("bed", positions, velocity=(0.0, 0.0)), ...],
                      fluid_velocities=None)
@@ -38,7 +40,8 @@ An unstable run raises :class:`SimulationUnstable` (time, step, particle, positi
 keeps the last good state. Bad parameters raise ValueError before any kernel runs.
 
 Modules: kernels, neighbours, equations, boundaries, integrator, state, solver, io, cases,
-reference (exact steady Poiseuille profile of the regularised law, for verification).
+gauges. (The exact regularised Poiseuille profile lives in
+``analytic.regularised_poiseuille_velocity``.)
 
 Choices beyond the paper (each documented where it lives): the density is drifted like
 a position in the Verlet step (:mod:`sph2d.integrator`); eq. (18) uses Monaghan &
@@ -47,16 +50,36 @@ carry a no-slip surface for Morris et al. (1997) extrapolation, and with eq. (14
 particles carry their own deviatoric stress; eq. (14) uses -(2/3) eta div(v) I (paper
 eq. 6 drops the eta).
 
-Known accuracy limits (measured, see benchmarks/poiseuille_convergence.py and the tests):
-on a square lattice at h = 1.3 dp the Cleary/Monaghan viscous term of eq. (12)
-under-estimates a shear Laplacian by 20 % (Wendland C2) / 13 % (cubic spline), an error
-that does not shrink with dp at fixed h/dp: in the HB channel (n = 0.5) eq. (12) flows
-26 % too fast at t = 2 s and is still accelerating at 4 s (35 %). Eq. (14) with the cubic
-spline is within 4-6 % of the exact HB channel profile at 20-40 particles across up to
-t = 2 s, limited by an odd-even mode that its two-pass (gradient, then divergence)
-operator does not damp; on longer runs the cross-stream velocity noise of eq. (14) grows
-(independently of dt: halving the CFL changes nothing) and at 40 across the channel run
-goes unstable after ~3 s (~60,000 steps). Eq. (12) stays quiet.
+Two departures from the paper for accuracy, both on by default and both keeping every
+momentum sum antisymmetric (linear momentum conserved to round-off; eq. 12 also angular):
+
+* ``gradient_correction`` (Bonet & Lok 1999, :mod:`sph2d.equations`): the velocity
+  gradient is renormalised by the moment matrix M_i (exact for linear fields; M_i's
+  eigenvalues floored at 0.5 where the support is mostly empty); with ``"stress"``,
+  eq. (14)'s deviatoric stress divergence uses the pair-averaged corrected gradient.
+  Why: the plain sums carry a lattice factor M = 0.974 (Wendland C2) / 1.011 (cubic
+  spline) at h = 1.3 dp per gradient pass, which does not shrink with dp, and a stress
+  bias e becomes ~e/n in an HB velocity.
+* ``morris_fraction`` (eq. 14 only): div(eta grad v) from Morris et al. (1997)'s compact
+  velocity-difference operator instead of the two-pass sum, which is blind to a
+  zig-zag between particle rows (the "odd-even" noise of eq. 14).
+
+Measured (benchmarks/poiseuille_convergence.py; HB channel n = 0.5, 2 s from the exact
+profile; L2 relative error at 20 / 30 / 40 particles across):
+
+* eq. (14), cubic spline, h = 1.3 dp: paper's sums 6.1 / 4.3 / 5.4 %; "strain_rate"
+  5.6 / 3.5 %; "stress" 5.4 / 1.9 %; "stress" + Morris (default) 2.80 / 1.00 / 0.29 %.
+* eq. (14), Wendland C2, h = 1.3 dp: paper's sums 11.8 / 10.9 / 10.6 %; "strain_rate"
+  10.1 / 9.0 / 8.6 %; "stress" 5.8 / 4.2 / 2.9 % (odd-even rows); "stress" + Morris
+  (default) 1.10 / 0.60 / 1.12 %. Known limit: at 30-40 across the Wendland channel
+  drifts slowly (u_max +0.9 % at 2 s, 40 across; 1.4 % L2 at 4 s, 30 across), cause not
+  found; the cubic spline converges.
+* eq. (12): its Cleary/Monaghan viscous term under-estimates a shear Laplacian on a
+  square lattice by a factor (0.56 / 0.76 / 0.81 / 0.89 / 0.96 of it at h/dp = 1.0 / 1.2
+  / 1.3 / 1.5 / 2.0, Wendland C2; the x_ij^2 weighting of v_ij . r_ij) that does not
+  shrink with dp: eq. (12) cannot converge at fixed h/dp (HB channel 26 % too fast at
+  h = 1.3 dp). The gradient correction does not touch this term. Use h = 2 dp with
+  eq. (12) where accuracy matters.
 """
 from . import cases, io, kernels
 from .kernels import KERNELS

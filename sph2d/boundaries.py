@@ -39,7 +39,8 @@ import numpy as np
 
 from analytic import viscosity_scalar
 
-__all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_forces", "WallSet"]
+__all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
+           "wall_forces", "WallSet"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -97,8 +98,25 @@ def wall_velocity_gradient(count, first, wall, rx, ry, f, v, wall_v, wall_volume
 
 
 @numba.njit(cache=True)
+def wall_gradient_moment(count, first, wall, rx, ry, f, wall_volume, moment):
+    """Wall particles in the moment matrix of the kernel-gradient correction (see
+    :mod:`sph2d.equations`): ``moment[i] += -V_w F_iw r_iw (x) r_iw`` as (xx, xy, yy).
+    The wall particles' own positions enter: with the Morris factor on the relative
+    velocity (:func:`wall_velocity_gradient`), a linear shear through the no-slip
+    surface is then differentiated exactly."""
+    for k in range(count):
+        i = first[k]
+        vol = wall_volume[wall[k]]
+        fx = f[k] * rx[k]
+        fy = f[k] * ry[k]
+        moment[i, 0] -= vol * fx * rx[k]
+        moment[i, 1] -= vol * fx * ry[k]
+        moment[i, 2] -= vol * fy * ry[k]
+
+
+@numba.njit(cache=True)
 def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth,
-                tau_c, K, n, B, n_walls, wall_tau):
+                tau_c, K, n, B, n_walls, wall_tau, wall_eta, wall_grad):
     """Deviatoric stress carried by each wall particle (used with eq. 14).
 
     The wall particle's velocity gradient is a one-sided SPH sum over its fluid
@@ -111,7 +129,9 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
 
     then D_w = sym(L_w), gamma_dot_w, eta_w from eq. (16) and
     tau_w = 2 eta_w D_w - (2/3) eta_w (div v)_w I, stored as (xx, xy, yy); zero for a wall
-    particle without fluid neighbours.
+    particle without fluid neighbours. Also stores eta_w in ``wall_eta`` and L_w in
+    ``wall_grad`` (xx, xy, yx, yy) (for the Morris part of eq. 14, see
+    :func:`sph2d.equations.momentum_eq14`).
     """
     grad = np.zeros((n_walls, 4))
     moment = np.zeros((n_walls, 4))
@@ -138,6 +158,11 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
             wall_tau[w, 0] = 0.0
             wall_tau[w, 1] = 0.0
             wall_tau[w, 2] = 0.0
+            wall_eta[w] = 0.0
+            wall_grad[w, 0] = 0.0
+            wall_grad[w, 1] = 0.0
+            wall_grad[w, 2] = 0.0
+            wall_grad[w, 3] = 0.0
             continue
         # inverse of M = [[m0, m1], [m2, m3]]
         i0 = moment[w, 3] / det
@@ -155,11 +180,16 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
         wall_tau[w, 0] = 2.0 * eta * lxx + iso
         wall_tau[w, 1] = 2.0 * eta * dxy
         wall_tau[w, 2] = 2.0 * eta * lyy + iso
+        wall_eta[w] = eta
+        wall_grad[w, 0] = lxx
+        wall_grad[w, 1] = lxy
+        wall_grad[w, 2] = lyx
+        wall_grad[w, 3] = lyy
 
 
 @numba.njit(cache=True)
-def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v,
-                wall_tau, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
+def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v, inverse,
+                grad_v, morris_fraction, wall_tau, wall_eta, wall_grad, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
                 viscous_dt_factor, stress_form, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
 
@@ -167,7 +197,11 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
     ``stress_form`` True (with eq. 14): eq. (14)'s stress form up to the wall,
     a_i += m_w (tau_i/rho_i^2 + tau_w/rho0^2) . grad_i W_iw, with the wall particle's own
     deviatoric stress tau_w from :func:`wall_stress` (no pressure: the normal wall force
-    is eq. 18's). Mixing eq. (14) in the fluid with the Cleary term at the wall gave a
+    is eq. 18's); with ``inverse`` (N, 3) given (0 rows: none) the kernel gradient of this
+    deviatoric term is corrected by the fluid particle's M_i^-1, as the fluid pairs of
+    :func:`sph2d.equations.momentum_eq14` are, and a fraction ``morris_fraction`` of
+    div(eta L) is taken from Morris' compact operator as there, with the wall particle's
+    eta_w, L_w from :func:`wall_stress` and the Morris factor on v_iw. Mixing eq. (14) in the fluid with the Cleary term at the wall gave a
     wrong force on the second fluid row (measured +0.75 instead of 0 in a steady HB
     channel). Our choice, not the paper's (which does not say).
 
@@ -193,9 +227,26 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
             txx = (2.0 * eta[i] * strain_rate[i, 0] + iso) * ai + wall_tau[w, 0] * aw
             tyy = (2.0 * eta[i] * strain_rate[i, 2] + iso) * ai + wall_tau[w, 2] * aw
             txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + wall_tau[w, 1] * aw
-            scale = wall_mass[w] * f[k]
-            acceleration[i, 0] += repulsion * rx[k] + scale * (txx * rx[k] + txy * ry[k])
-            acceleration[i, 1] += repulsion * ry[k] + scale * (txy * rx[k] + tyy * ry[k])
+            gx = f[k] * rx[k]
+            gy = f[k] * ry[k]
+            if inverse.shape[0] > 0:
+                gx, gy = inverse[i, 0] * gx + inverse[i, 1] * gy, inverse[i, 1] * gx + inverse[i, 2] * gy
+            ax = txx * gx + txy * gy
+            ay = txy * gx + tyy * gy
+            if morris_fraction > 0.0:
+                radial = (rx[k] * gx + ry[k] * gy) / r2 if r2 > 0.0 else 0.0
+                factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+                compact = (eta[i] + wall_eta[w]) / (rho[i] * rho0) * radial * factor
+                ei = eta[i] * ai
+                ew = wall_eta[w] * aw
+                wxx = ei * grad_v[i, 0] + ew * wall_grad[w, 0]
+                wxy = ei * grad_v[i, 1] + ew * wall_grad[w, 1]
+                wyx = ei * grad_v[i, 2] + ew * wall_grad[w, 2]
+                wyy = ei * grad_v[i, 3] + ew * wall_grad[w, 3]
+                ax += morris_fraction * (compact * (v[i, 0] - wall_v[w, 0]) - (wxx * gx + wxy * gy))
+                ay += morris_fraction * (compact * (v[i, 1] - wall_v[w, 1]) - (wyx * gx + wyy * gy))
+            acceleration[i, 0] += repulsion * rx[k] + wall_mass[w] * ax
+            acceleration[i, 1] += repulsion * ry[k] + wall_mass[w] * ay
         else:
             factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
             vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])

@@ -13,6 +13,23 @@ exactly zero), with V_j = m_j / rho_j::
 
 (the sign follows from sum_j V_j (x_j - x_i) (x) grad_i W_ij = +I). D = (L + L^T) / 2,
 shear rate gamma_dot = sqrt(2 tr(D^2)) (paper eq. 4/16), div v = tr L.
+
+Kernel-gradient correction (Bonet & Lok 1999; a departure from the paper, on by default,
+``SPHParameters.gradient_correction``): the sum above differentiates a linear field
+v = A x as A M_i with the moment matrix
+
+    M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij = -sum_j V_j F_ij r_ij (x) r_ij
+
+(symmetric), which is I only for a full, infinite lattice and a kernel whose lattice sum
+is exact: on a square lattice at h = 1.3 dp, M = 0.974 I (Wendland C2), 1.011 I (cubic
+spline); at a wall or free surface it is far from I. The corrected gradient
+L_i M_i^-1 is exact for every linear field wherever M_i is invertible. It is used ONLY
+for the strain rate, viscosity and (eq. 14) stress of each particle; the momentum sums
+stay antisymmetric pair sums, so linear (and for eq. 12 angular) momentum is still
+conserved to round-off. Where M_i is near-singular (a particle with most of its support
+empty) the eigenvalues of M_i are floored at ``CORRECTION_MIN_EIGENVALUE`` before
+inverting, so the correction never amplifies the raw gradient by more than
+1 / CORRECTION_MIN_EIGENVALUE in any direction and varies continuously with M_i.
 """
 from __future__ import annotations
 
@@ -26,6 +43,10 @@ from analytic import viscosity_scalar
 __all__ = [
     "continuity",
     "velocity_gradient",
+    "gradient_moment",
+    "floored_inverse_moment",
+    "correct_velocity_gradient",
+    "CORRECTION_MIN_EIGENVALUE",
     "particle_fields",
     "momentum_eq12",
     "momentum_eq14",
@@ -71,6 +92,90 @@ def velocity_gradient(count, first, second, rx, ry, f, v, rho, mass, grad_v):
         grad_v[j, 1] -= vol_i * dvx * gy
         grad_v[j, 2] -= vol_i * dvy * gx
         grad_v[j, 3] -= vol_i * dvy * gy
+
+
+CORRECTION_MIN_EIGENVALUE = 0.5
+"""Floor on the eigenvalues of M_i (dimensionless). 0.5 is what a particle on a flat free
+surface sees normal to it (half its support empty, M_nn = 0.487 for Wendland C2 at
+h = 1.3 dp): the correction there is at most the factor 2 of a half support, and no
+larger for a particle with even fewer neighbours (a splash droplet)."""
+
+
+@numba.njit(cache=True)
+def gradient_moment(count, first, second, rx, ry, f, rho, mass, moment):
+    """Moment matrix of the fluid neighbours, ``moment[i] = (M_xx, M_xy, M_yy)`` with
+    M_i = -sum_j V_j F_ij r_ij (x) r_ij (zeroes ``moment`` first; walls add theirs with
+    :func:`sph2d.boundaries.wall_gradient_moment`). Dimensionless; 1 on a full lattice."""
+    moment[:, :] = 0.0
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        fx = f[k] * rx[k]
+        fy = f[k] * ry[k]
+        mxx = fx * rx[k]
+        mxy = fx * ry[k]
+        myy = fy * ry[k]
+        vol_j = mass[j] / rho[j]
+        vol_i = mass[i] / rho[i]
+        moment[i, 0] -= vol_j * mxx
+        moment[i, 1] -= vol_j * mxy
+        moment[i, 2] -= vol_j * myy
+        moment[j, 0] -= vol_i * mxx
+        moment[j, 1] -= vol_i * mxy
+        moment[j, 2] -= vol_i * myy
+
+
+@numba.njit(cache=True)
+def floored_inverse_moment(moment, min_eigenvalue, inverse):
+    """``inverse[i] = M_i^-1`` as (xx, xy, yy), with the eigenvalues of the symmetric M_i
+    floored at ``min_eigenvalue`` (see the module docstring)."""
+    for i in range(moment.shape[0]):
+        a = moment[i, 0]
+        b = moment[i, 1]
+        c = moment[i, 2]
+        mean = 0.5 * (a + c)
+        radius = math.sqrt(0.25 * (a - c) * (a - c) + b * b)
+        if mean - radius >= min_eigenvalue:
+            det = a * c - b * b
+            inverse[i, 0] = c / det
+            inverse[i, 1] = -b / det
+            inverse[i, 2] = a / det
+            continue
+        # M = l1 e1 e1^T + l2 e2 e2^T with e1 = (ex, ey) for the larger eigenvalue l1,
+        # e2 = (-ey, ex); both eigenvalues floored
+        large = max(mean + radius, min_eigenvalue)
+        small = min_eigenvalue
+        if radius > 0.0:
+            if a >= c:
+                ex, ey = a - (mean - radius), b
+            else:
+                ex, ey = b, c - (mean - radius)
+            norm = math.sqrt(ex * ex + ey * ey)
+            ex /= norm
+            ey /= norm
+        else:
+            ex, ey = 1.0, 0.0
+        inverse[i, 0] = ex * ex / large + ey * ey / small
+        inverse[i, 1] = ex * ey / large - ex * ey / small
+        inverse[i, 2] = ey * ey / large + ex * ex / small
+
+
+@numba.njit(cache=True)
+def correct_velocity_gradient(inverse, grad_v):
+    """Bonet-Lok correction in place: ``L_i <- L_i M_i^-1`` (row a of L is grad v_a),
+    ``inverse`` from :func:`floored_inverse_moment`."""
+    for i in range(grad_v.shape[0]):
+        ia = inverse[i, 0]
+        ib = inverse[i, 1]
+        ic = inverse[i, 2]
+        lxx = grad_v[i, 0]
+        lxy = grad_v[i, 1]
+        lyx = grad_v[i, 2]
+        lyy = grad_v[i, 3]
+        grad_v[i, 0] = lxx * ia + lxy * ib
+        grad_v[i, 1] = lxx * ib + lxy * ic
+        grad_v[i, 2] = lyx * ia + lyy * ib
+        grad_v[i, 3] = lyx * ib + lyy * ic
 
 
 @numba.njit(cache=True)
@@ -152,32 +257,80 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
 
 @numba.njit(cache=True)
 def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
-                  div_v, h, sound_speed, alpha, viscous_dt_factor, acceleration):
+                  div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
+                  acceleration):
     """Eq. (14): divergence of the full stress, dv_i/dt = sum_j m_j (sigma_i/rho_i^2 +
-    sigma_j/rho_j^2) . grad_i W_ij, with sigma = -p I + 2 eta D - (2/3) eta (div v) I
+    sigma_j/rho_j^2) . grad_i W_ij, with sigma = -p I + tau, tau = 2 eta D - (2/3) eta (div v) I
     (paper eq. 6/10 with the eta that the printed eq. 6 drops on the last term).
+
+    ``inverse`` (N, 3): the floored M_i^-1 of :func:`floored_inverse_moment`, or 0 rows.
+    Given, the deviatoric part tau uses the pair-averaged corrected gradient
+    (M_i^-1 + M_j^-1)/2 grad_i W_ij, which is still antisymmetric in (i, j) -- linear
+    momentum stays conserved to round-off -- and makes the divergence of a linear stress
+    exact on a uniform lattice (the plain sum returns M tau', M = 0.974 I for Wendland C2 at
+    h = 1.3 dp: a 2.6 % bias in the stress, amplified ~1/n in an HB velocity). The
+    pressure keeps the plain kernel gradient (the paper's; no amplification at a free
+    surface). A departure from the paper (``SPHParameters.gradient_correction="stress"``).
+
+    ``morris_fraction`` c in [0, 1] (``SPHParameters.morris_fraction``; 0 = the paper):
+    the viscous stress divergence div(eta (L + L^T)) is split into div(eta L) and
+    div(eta L^T); a fraction c of div(eta L) is taken from Morris, Fox & Zhu (1997)'s
+    compact velocity-difference operator instead of the two-pass sum,
+
+        + c sum_j m_j [ (eta_i + eta_j)/(rho_i rho_j) (r_ij . g_ij)/|r_ij|^2 v_ij
+                        - (eta_i L_i/rho_i^2 + eta_j L_j/rho_j^2) . g_ij ],
+
+    g_ij the (corrected, if given) kernel gradient, L = ``grad_v`` (N, 4). Both terms
+    approximate the same div(eta L), so the continuum equation is unchanged; but the
+    two-pass sum is blind to a velocity zig-zag between particle rows (its gradient at
+    each particle vanishes), which the compact operator damps. Both terms are
+    antisymmetric in (i, j): linear momentum stays conserved. (r . g)/r^2 = F (r . M^-1 r)/r^2
+    is finite as r -> 0, so no 0.01 h^2 is needed.
 
     Same artificial viscosity option and return value as :func:`momentum_eq12`
     (the viscous limit uses eq. 13's eta_ij here too).
     """
     eps2 = 0.01 * h * h
+    corrected = inverse.shape[0] > 0
     dt_viscous = math.inf
     for k in range(count):
         i = first[k]
         j = second[k]
         gx = f[k] * rx[k]
         gy = f[k] * ry[k]
+        if corrected:
+            cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
+            cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
+            cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
+            tx = cxx * gx + cxy * gy
+            ty = cxy * gx + cyy * gy
+        else:
+            tx = gx
+            ty = gy
         rho_i = rho[i]
         rho_j = rho[j]
         ai = 1.0 / (rho_i * rho_i)
         aj = 1.0 / (rho_j * rho_j)
-        iso_i = -p[i] - (2.0 / 3.0) * eta[i] * div_v[i]
-        iso_j = -p[j] - (2.0 / 3.0) * eta[j] * div_v[j]
-        sxx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
-        syy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
-        sxy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
-        ax = sxx * gx + sxy * gy
-        ay = sxy * gx + syy * gy
+        pressure = p[i] * ai + p[j] * aj
+        iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
+        iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
+        txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
+        tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
+        txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
+        ax = txx * tx + txy * ty - pressure * gx
+        ay = txy * tx + tyy * ty - pressure * gy
+        if morris_fraction > 0.0:
+            r2 = rx[k] * rx[k] + ry[k] * ry[k]
+            radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
+            compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
+            ei = eta[i] * ai
+            ej = eta[j] * aj
+            wxx = ei * grad_v[i, 0] + ej * grad_v[j, 0]
+            wxy = ei * grad_v[i, 1] + ej * grad_v[j, 1]
+            wyx = ei * grad_v[i, 2] + ej * grad_v[j, 2]
+            wyy = ei * grad_v[i, 3] + ej * grad_v[j, 3]
+            ax += morris_fraction * (compact * (v[i, 0] - v[j, 0]) - (wxx * tx + wxy * ty))
+            ay += morris_fraction * (compact * (v[i, 1] - v[j, 1]) - (wyx * tx + wyy * ty))
         if alpha > 0.0:
             vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
             if vdotr < 0.0:

@@ -155,6 +155,18 @@ class Simulation:
             boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
                                              walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
                                              walls.sorted_depth, grad_v)
+        inverse = np.empty((0, 3))       # Bonet-Lok M_i^-1 (none: the paper's plain sums)
+        if P.gradient_correction != "off":
+            moment = np.empty((n, 3))
+            equations.gradient_moment(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
+                                      fluid.mass, moment)
+            if wp.count:
+                boundaries.wall_gradient_moment(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f,
+                                                walls.sorted_volume, moment)
+            inverse = np.empty((n, 3))
+            equations.floored_inverse_moment(moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
+            equations.correct_velocity_gradient(inverse, grad_v)      # L_i <- L_i M_i^-1
+        stress_inverse = inverse if P.gradient_correction == "stress" else np.empty((0, 3))
         fluid.p, fluid.eta, fluid.shear_rate = np.empty(n), np.empty(n), np.empty(n)
         fluid.strain_rate, fluid.div_v = np.empty((n, 3)), np.empty(n)
         law = P.rheology
@@ -171,18 +183,20 @@ class Simulation:
         else:
             dt_viscous = equations.momentum_eq14(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
                                                  fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
-                                                 fluid.div_v, h, P.sound_speed, P.artificial_viscosity,
+                                                 fluid.div_v, stress_inverse, grad_v, P.morris_fraction, h,
+                                                 P.sound_speed, P.artificial_viscosity,
                                                  P.viscous_dt_factor, acceleration)
         dt_boundary = math.inf
         if wp.count:
-            wall_tau = np.zeros((walls.n, 3))
+            wall_tau, wall_eta, wall_grad = np.zeros((walls.n, 3)), np.zeros(walls.n), np.zeros((walls.n, 4))
             if P.momentum == "eq14":
                 boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
                                        walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
-                                       law.tau_c, law.K, law.n, P.B, walls.n, wall_tau)
+                                       law.tau_c, law.K, law.n, P.B, walls.n, wall_tau, wall_eta, wall_grad)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
-                fluid.strain_rate, fluid.div_v, wall_tau, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
+                fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
+                wall_grad, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
                 walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
                 P.viscous_dt_factor, P.momentum == "eq14", acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)

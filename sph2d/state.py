@@ -14,9 +14,11 @@ from analytic import HerschelBulkley
 
 from .kernels import get_kernel
 
-__all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "validate_positions"]
+__all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
+           "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
+GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
 
 
 def _real(name: str, value) -> float:
@@ -76,6 +78,17 @@ class SPHParameters:
     artificial_viscosity : Monaghan's alpha (default 0 = the paper); only for
         Newtonian benchmarks that need it.
     max_density_deviation : a run stops when max |rho - rho0| / rho0 exceeds it.
+    gradient_correction : Bonet & Lok (1999) kernel-gradient correction, a departure from
+        the paper (see :mod:`sph2d.equations`): ``"off"`` (the paper's plain sums);
+        ``"strain_rate"``: the velocity gradient (strain rate, viscosity, eq. 14's stress)
+        is corrected, exact for linear fields; ``"stress"`` (default): that, and with
+        eq. (14) the divergence of the deviatoric stress uses the pair-averaged corrected
+        kernel gradient (still antisymmetric: momentum conserved to round-off). With
+        eq. (12) ``"stress"`` is the same as ``"strain_rate"``.
+    morris_fraction : with eq. (14), the fraction in [0, 1] of div(eta grad v) taken from
+        Morris et al. (1997)'s compact velocity-difference operator instead of eq. (14)'s
+        two-pass sum (0 = the paper); damps the particle-row zig-zag that the two-pass sum
+        cannot see (see :func:`sph2d.equations.momentum_eq14`). Ignored by eq. (12).
     """
 
     dp: float
@@ -98,6 +111,8 @@ class SPHParameters:
     viscous_dt_factor: float = 0.1
     artificial_viscosity: float = 0.0
     max_density_deviation: float = 0.2
+    gradient_correction: str = "stress"
+    morris_fraction: float = 1.0
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -158,6 +173,13 @@ class SPHParameters:
             raise ValueError(f"artificial_viscosity must be >= 0, got {alpha!r}")
         s(self, "artificial_viscosity", alpha)
         s(self, "max_density_deviation", _positive("max_density_deviation", self.max_density_deviation))
+        fraction = _real("morris_fraction", self.morris_fraction)
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"morris_fraction must lie in [0, 1], got {self.morris_fraction!r}")
+        s(self, "morris_fraction", fraction)
+        if self.gradient_correction not in GRADIENT_CORRECTIONS:
+            raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
+                             f"got {self.gradient_correction!r}")
 
     @property
     def h(self) -> float:

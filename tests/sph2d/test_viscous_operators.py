@@ -8,7 +8,12 @@ sum that tends to 1 only as h/dp grows (at fixed h/dp it does NOT converge with 
 
 * eq. (12), Cleary/Monaghan term: c = sum_j V_j 8 (y_j^2/2) x_ij^2 F_ij / (r^2 + 0.01 h^2)
   (the term applied to u = -y^2/2 at the origin): 0.80 for Wendland C2 at h = 1.3 dp;
-* eq. (14), gradient then divergence: c = M_yy^2 with M_yy = sum_j V_j (y_j - y_i) dW/dy_i.
+* eq. (14), gradient then divergence: c = M_yy^2 with M_yy = sum_j V_j (y_j - y_i) dW/dy_i
+  for the paper's plain sums (``gradient_correction="off"``); c = M_yy with the
+  Bonet-Lok corrected strain rate only (``"strain_rate"``: the first pass is exact, the
+  divergence keeps its lattice factor); c = 1 with ``"stress"`` (the divergence's
+  pair-averaged corrected gradient is M_yy^-1 grad W on a uniform lattice), with or
+  without Morris' compact part (``morris_fraction``; corrected, it also sums to 1).
 
 The wave's own smoothing error is O((k h)^2) (k h = 0.10-0.16): measured at most
 0.32 (k h)^2 (eq. 14, whose two passes smooth twice; eq. 12 below 0.1 %), so the solver
@@ -30,7 +35,7 @@ DP = L / N
 K = 2.0 * math.pi / L
 
 
-def lattice_prediction(kernel, momentum, h_factor):
+def lattice_prediction(kernel, momentum, h_factor, gradient_correction="off"):
     h = h_factor * DP
     g = np.arange(-6, 7) * DP
     X, Y = np.meshgrid(g, g)
@@ -45,19 +50,22 @@ def lattice_prediction(kernel, momentum, h_factor):
         return -np.sum(volume * 8.0 * (Y ** 2 / 2) * (-X) / (r * r + 0.01 * h * h) * F * (-X))
     # M_yy = sum_j V_j (y_j - y_i) (grad_i W_ij)_y with y_i = 0, grad_i W_ij = F (0 - Y)
     M_yy = np.sum(volume * Y * F * (-Y))
-    return M_yy ** 2
+    return {"off": M_yy ** 2, "strain_rate": M_yy, "stress": 1.0}[gradient_correction]
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
 @pytest.mark.parametrize("momentum", ["eq12", "eq14"])
 @pytest.mark.parametrize("h_factor", [1.3, 2.0])
-def test_shear_wave_viscous_acceleration(kernel, momentum, h_factor):
+@pytest.mark.parametrize("gradient_correction, morris_fraction",
+                         [("off", 0.0), ("strain_rate", 0.0), ("stress", 0.0), ("stress", 1.0)])
+def test_shear_wave_viscous_acceleration(kernel, momentum, h_factor, gradient_correction, morris_fraction):
     x = lattice_in_box(0.0, L, 0.0, L, DP)
     v = np.zeros_like(x)
     v[:, 0] = np.sin(K * x[:, 1])
     params = SPHParameters(dp=DP, rho0=1.0, rheology=newtonian(1.0), sound_speed=1.0, gravity=(0.0, 0.0),
                            momentum=momentum, kernel=kernel, h_factor=h_factor,
-                           periodic_x=(0.0, L), periodic_y=(0.0, L))
+                           periodic_x=(0.0, L), periodic_y=(0.0, L), gradient_correction=gradient_correction,
+                           morris_fraction=morris_fraction)
     f = Simulation(params, x, fluid_velocities=v).fluid
     exact = -K * K * np.sin(K * f.x[:, 1])
     ratio = np.dot(f.acceleration[:, 0], exact) / np.dot(exact, exact)
@@ -65,6 +73,6 @@ def test_shear_wave_viscous_acceleration(kernel, momentum, h_factor):
     assert shape_error < 1e-6                          # a pure multiple of the exact profile
     assert np.abs(f.acceleration[:, 1]).max() < 1e-9 * K * K
     kh = K * h_factor * DP
-    assert abs(ratio - lattice_prediction(kernel, momentum, h_factor)) < 0.002 + 0.5 * kh ** 2
+    assert abs(ratio - lattice_prediction(kernel, momentum, h_factor, gradient_correction)) < 0.002 + 0.5 * kh ** 2
     if h_factor == 2.0:
         assert abs(ratio - 1.0) < 0.06
