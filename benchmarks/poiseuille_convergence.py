@@ -10,6 +10,14 @@ layer), so that any discrete departure has developed; it prints one JSON line pe
 profile (the model SPH solves) and against analytic.poiseuille_velocity (B -> inf).
 
     .venv/bin/python benchmarks/poiseuille_convergence.py --n 20 30 40 --form eq14 --kernel cubic_spline
+
+``--gradient-correction off|strain_rate|stress`` and ``--morris-fraction c`` select the
+departures from the paper (see sph2d.SPHParameters; defaults stress and 1). Measured
+(L2 vs the regularised profile at 20 / 30 / 40 across, 2 s):
+
+    eq14 cubic_spline  off, 0:    6.1 / 4.3 / 5.4 %     stress, 1:  2.80 / 1.00 / 0.29 %
+    eq14 wendland_c2   off, 0:   11.8 / 10.9 / 10.6 %   stress, 1:  1.10 / 0.60 / 1.12 %
+    eq12 wendland_c2   (any):    38.1 / 38.5 / 38.5 %   (Cleary term's lattice factor)
 """
 from __future__ import annotations
 
@@ -30,7 +38,7 @@ G = 1.0
 
 
 def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=1.3,
-             gradient_correction="stress", morris_fraction=1.0):
+             gradient_correction="stress", morris_fraction=1.0, stiffness_factor=1.0):
     # the period must span >= 3 support radii (6 h); walls must fill the support (2 h)
     channel = poiseuille_channel(n_across, HALF_WIDTH, length_cells=max(10, math.ceil(6 * h_factor) + 1),
                                  wall_layers=max(3, math.ceil(2 * h_factor)))
@@ -40,7 +48,7 @@ def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=
     u_ref = float(u_exact0.max())
     params = SPHParameters(dp=dp, rho0=1.0, rheology=LAW, B=B, sound_speed=10.0 * u_ref,
                            gravity=(G, 0.0), momentum=form, kernel=kernel, h_factor=h_factor,
-                           boundary_stiffness=u_ref ** 2, periodic_x=channel.periodic_x,
+                           boundary_stiffness=stiffness_factor * u_ref ** 2, periodic_x=channel.periodic_x,
                            domain=channel.domain, gradient_correction=gradient_correction,
                            morris_fraction=morris_fraction)
     v0 = np.zeros_like(channel.fluid_positions)
@@ -56,7 +64,8 @@ def run_case(n_across, form, kernel, B=10.0, t_end=2.0, start="exact", h_factor=
     u_hb = poiseuille_velocity(y, G=G, half_width=HALF_WIDTH, rheology=LAW)
     return {
         "n_across": n_across, "dp": dp, "form": form, "kernel": kernel, "h_factor": h_factor,
-        "gradient_correction": gradient_correction, "morris_fraction": morris_fraction, "B": B, "t_end": t_end,
+        "gradient_correction": gradient_correction, "morris_fraction": morris_fraction,
+        "boundary_stiffness": stiffness_factor * u_ref ** 2, "B": B, "t_end": t_end,
         "steps": sim.step_count, "wall_s": round(wall, 2),
         "l2_rel_error_regularised": float(np.sqrt(np.mean((u - u_reg) ** 2) / np.mean(u_reg ** 2))),
         "l2_rel_error_unregularised": float(np.sqrt(np.mean((u - u_hb) ** 2) / np.mean(u_hb ** 2))),
@@ -76,11 +85,14 @@ def main(argv=None):
                         help="Bonet-Lok kernel-gradient correction (see SPHParameters; default stress)")
     parser.add_argument("--morris-fraction", type=float, default=1.0,
                         help="eq. 14: share of div(eta grad v) from Morris' compact operator (0 = paper)")
+    parser.add_argument("--stiffness-factor", type=float, default=1.0,
+                        help="wall repulsion K_b of eq. 18 in units of u_max^2 (default 1)")
     args = parser.parse_args(argv)
     rows = []
     for n in args.n:
         row = run_case(n, args.form, args.kernel, args.B, args.t_end, h_factor=args.h_factor,
-                       gradient_correction=args.gradient_correction, morris_fraction=args.morris_fraction)
+                       gradient_correction=args.gradient_correction, morris_fraction=args.morris_fraction,
+                       stiffness_factor=args.stiffness_factor)
         rows.append(row)
         print(json.dumps(row), flush=True)
     for a, b in zip(rows, rows[1:]):
