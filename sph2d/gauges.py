@@ -12,14 +12,17 @@ Layer thickness at a station (what an ultrasonic gauge above the flume sees)
 * **free-surface criterion**: sort the window's particles by ``y`` and walk up from the
   bed; the layer is the contiguous stack that starts within ``gap_factor * dp`` of the
   bed and has no vertical gap larger than ``gap_factor * dp`` (default 2.0) between
-  successive particles. Detached spray above such a gap is not part of the layer. The
-  free surface lies half a spacing above the centre of the top particle of the stack,
-  since each particle stands for a ``dp x dp`` cell::
+  successive particles. Detached spray above such a gap is not part of the layer. Each
+  particle stands for a ``dp x dp`` cell, so the layer runs from half a spacing below
+  the centre of its lowest particle to half a spacing above its top one::
 
-      thickness = y_top + dp/2 - bed_y          (0 when no particle is in the window)
+      thickness = y_top - y_bottom + dp          (0 when no stack touches the bed)
 
-  A layer one particle thick therefore reads ``dp``: thickness is quantised at the
-  particle spacing; compare models with that resolution in mind.
+  Measuring from the lowest particle, not from the wall line, removes the gap that the
+  repulsive wall force keeps between the bed particles and the fluid (measured ~1.7 dp
+  to the first fluid row at dp = 3 mm in laigle-a, where counting from the wall line
+  would add ~3.5 mm to a 25 mm layer). A layer one particle thick reads ``dp``:
+  thickness is quantised at the particle spacing; compare models with that in mind.
 
 Front position
 --------------
@@ -57,14 +60,16 @@ def _check(x, y, dp):
     return x, y, float(dp)
 
 
-def _stack_top(y_sorted, dp, bed_y, gap_factor):
-    """Top of the contiguous stack starting at the bed, or None if none touches the bed."""
+def _stack_thickness(y_sorted, dp, bed_y, gap_factor):
+    """Thickness of the contiguous stack starting at the bed (0 if none touches the bed):
+    from half a spacing below its lowest particle to half a spacing above its top one."""
     max_gap = gap_factor * dp
     if y_sorted.size == 0 or y_sorted[0] - bed_y > max_gap:
-        return None
+        return 0.0
     gaps = np.diff(y_sorted)
     breaks = np.nonzero(gaps > max_gap)[0]
-    return y_sorted[breaks[0]] if breaks.size else y_sorted[-1]
+    top = y_sorted[breaks[0]] if breaks.size else y_sorted[-1]
+    return float(top - y_sorted[0] + dp)
 
 
 def layer_thickness(x, y, dp, stations, *, window=None, bed_y=0.0,
@@ -81,9 +86,7 @@ def layer_thickness(x, y, dp, stations, *, window=None, bed_y=0.0,
     thickness = np.zeros(stations.shape)
     for k, station in enumerate(stations):
         inside = np.abs(x - station) <= 0.5 * window
-        top = _stack_top(np.sort(y[inside]), dp, bed_y, gap_factor)
-        if top is not None:
-            thickness[k] = top + 0.5 * dp - bed_y
+        thickness[k] = _stack_thickness(np.sort(y[inside]), dp, bed_y, gap_factor)
     return thickness
 
 
@@ -111,9 +114,7 @@ def thickness_profile(x, y, dp, *, window=None, bed_y=0.0, gap_factor=DEFAULT_GA
     thickness = np.zeros(n_bins)
     for k in range(n_bins):
         if ends[k] > starts[k]:
-            top = _stack_top(np.sort(y_sorted[starts[k]:ends[k]]), dp, bed_y, gap_factor)
-            if top is not None:
-                thickness[k] = top + 0.5 * dp - bed_y
+            thickness[k] = _stack_thickness(np.sort(y_sorted[starts[k]:ends[k]]), dp, bed_y, gap_factor)
     return centres, thickness
 
 

@@ -35,6 +35,13 @@ def test_spray_above_a_gap_is_not_layer(dp, layers, lift):
     assert layer_thickness(x, y, dp, [10 * dp])[0] == pytest.approx(layers * dp, rel=1e-12)
 
 
+@given(dp=st.floats(1e-3, 2e-2), layers=st.integers(1, 30), lift=st.floats(0.0, 1.5))
+def test_wall_gap_under_the_layer_is_not_counted(dp, layers, lift):
+    """A block floating ``lift * dp`` above the bed line (the wall force's stand-off)."""
+    x, y = block(0.0, 20 * dp, layers * dp, dp)
+    assert layer_thickness(x, y + lift * dp, dp, [10 * dp])[0] == pytest.approx(layers * dp, rel=1e-12)
+
+
 def test_detached_from_bed_is_dry_and_empty_window_is_zero():
     dp = 0.01
     x, y = block(0.0, 0.2, 0.05, dp)
