@@ -12,12 +12,15 @@ profile (the model SPH solves) and against analytic.poiseuille_velocity (B -> in
     .venv/bin/python benchmarks/poiseuille_convergence.py --n 20 30 40 --form eq14 --kernel cubic_spline
 
 ``--gradient-correction off|strain_rate|stress`` and ``--morris-fraction c`` select the
-departures from the paper (see sph2d.SPHParameters; defaults stress and 1). Measured
-(L2 vs the regularised profile at 20 / 30 / 40 across, 2 s):
+departures from the paper (see sph2d.SPHParameters; defaults stress and 1);
+``--stiffness-factor`` the wall repulsion K_b in units of u_max^2. Measured (L2 vs the
+regularised profile at 20 / 30 / 40 across, 2 s):
 
-    eq14 cubic_spline  off, 0:    6.1 / 4.3 / 5.4 %     stress, 1:  2.80 / 1.00 / 0.29 %
-    eq14 wendland_c2   off, 0:   11.8 / 10.9 / 10.6 %   stress, 1:  1.10 / 0.60 / 1.12 %
-    eq12 wendland_c2   (any):    38.1 / 38.5 / 38.5 %   (Cleary term's lattice factor)
+    eq14 cubic_spline  off, 0, K_b 1:    6.1 / 4.3 / 5.4 %     stress, 1, K_b 1:     2.80 / 1.00 / 0.29 %
+    eq14 wendland_c2   off, 0, K_b 1:   11.8 / 10.9 / 10.6 %   stress, 1, K_b 1:     1.10 / 0.60 / 1.12 % (drifts)
+    eq14 cubic_spline  stress, 1, K_b 0.25:  3.97 / 2.11 / 1.30 %
+    eq14 wendland_c2   stress, 1, K_b 0.25:  2.35 / 0.80 / 0.185 %
+    eq12 wendland_c2   stress, 1, K_b 1:    38.1 / 38.5 / 38.5 %   (Cleary term's lattice factor)
 """
 from __future__ import annotations
 

@@ -64,16 +64,27 @@ momentum sum antisymmetric (linear momentum conserved to round-off; eq. 12 also 
   velocity-difference operator instead of the two-pass sum, which is blind to a
   zig-zag between particle rows (the "odd-even" noise of eq. 14).
 
-Measured (benchmarks/poiseuille_convergence.py; HB channel n = 0.5, 2 s from the exact
-profile; L2 relative error at 20 / 30 / 40 particles across):
+Measured (benchmarks/poiseuille_convergence.py; HB channel n = 0.5, 3 wall layers, 2 s
+from the exact profile; L2 relative error at 20 / 30 / 40 particles across; K_b the wall
+repulsion of eq. 18):
 
-* eq. (14), cubic spline, h = 1.3 dp: paper's sums 6.1 / 4.3 / 5.4 %; "strain_rate"
-  5.6 / 3.5 %; "stress" 5.4 / 1.9 %; "stress" + Morris (default) 2.80 / 1.00 / 0.29 %.
-* eq. (14), Wendland C2, h = 1.3 dp: paper's sums 11.8 / 10.9 / 10.6 %; "strain_rate"
-  10.1 / 9.0 / 8.6 %; "stress" 5.8 / 4.2 / 2.9 % (odd-even rows); "stress" + Morris
-  (default) 1.10 / 0.60 / 1.12 %. Known limit: at 30-40 across the Wendland channel
-  drifts slowly (u_max +0.9 % at 2 s, 40 across; 1.4 % L2 at 4 s, 30 across), cause not
-  found; the cubic spline converges.
+* eq. (14), cubic spline, h = 1.3 dp, K_b = u_max^2: paper's sums 6.1 / 4.3 / 5.4 %;
+  "strain_rate" 5.6 / 3.5 %; "stress" 5.4 / 1.9 %; "stress" + Morris (default)
+  2.80 / 1.00 / 0.29 %. With K_b = u_max^2 / 4 (default settings): 3.97 / 2.11 / 1.30 %.
+* eq. (14), Wendland C2, h = 1.3 dp, K_b = u_max^2: paper's sums 11.8 / 10.9 / 10.6 %;
+  "strain_rate" 10.1 / 9.0 / 8.6 %; "stress" 5.8 / 4.2 / 2.9 % (odd-even rows); "stress"
+  + Morris (default) 1.10 / 0.60 / 1.12 %, the last drifting (u_max +0.9 % at 2 s and
+  growing; 30 across at 4 s: 1.4 %). With K_b = u_max^2 / 4 (default settings):
+  2.35 / 0.80 / 0.185 %, no drift. Known limit: the stiffer wall repulsion compresses
+  the near-wall layer (rho +0.2 % vs +0.05 %) and the Wendland channel then drifts; cause
+  not pinned down.
+* The zig-zag instability of the paper's eq. (14) (previous measurement: unstable after
+  ~3 s at 40 across) is gone: 4 s runs at 20 / 30 / 40 across stay smooth (cross-flow
+  below 0.3 % of u_max).
+* Free-surface flows are sensitive to these options: a 0.1 m x 0.1 m material-A column
+  (dp = 5 mm, single-line walls, eq. 14) has its front at t = 0.4 s at 0.584 m (paper's
+  sums), 0.551 m ("stress", Morris 0), 0.492 m (defaults): no exact reference decides
+  there (the single-line walls are 24-28 % off in the HB channel with every option).
 * eq. (12): its Cleary/Monaghan viscous term under-estimates a shear Laplacian on a
   square lattice by a factor (0.56 / 0.76 / 0.81 / 0.89 / 0.96 of it at h/dp = 1.0 / 1.2
   / 1.3 / 1.5 / 2.0, Wendland C2; the x_ij^2 weighting of v_ij . r_ij) that does not

@@ -5,20 +5,22 @@ the exact regularised profile and the FiPy start-up reference.
 
 Channel |y| < 1 m periodic in x, rho = 1 kg/m^3, body force 1 m/s^2 (G = 1 Pa/m),
 tau_c = 0.3 Pa, K = 0.5 Pa s^n, n = 0.5, Papanastasiou B = 10 s (plug 0.3 m wide);
-c = 10 u_max, K_b = u_max^2 (as in benchmarks/poiseuille_convergence.py, whose numbers
-these are).
+c = 10 u_max, K_b = u_max^2 / 4 (benchmarks/poiseuille_convergence.py
+--stiffness-factor 0.25 gives these numbers).
 
 * Steady: start from the exact regularised profile (``analytic.regularised_poiseuille_velocity``,
   the model SPH solves), run 2 s (two viscous times of the sheared layer), L2 relative
-  error over all particles. Measured (2 s): cubic spline 2.80 / 1.00 / 0.29 % at
-  20 / 30 / 40 across (observed order 2.5, 4.3); Wendland C2 1.10 / 0.60 % at 20 / 30.
-  The paper's plain sums gave 6.1 / 4.3 / 5.4 % (cubic) and 11.8 / 10.9 / 10.6 %
-  (Wendland): a lattice bias that did not converge. The bound is first-order
-  convergence from a 20-across bound, e(N) <= e_20 * 20 / N (the wall treatment is at
-  least first order), with e_20 = 3.5 % (cubic) / 1.5 % (Wendland), i.e. ~1.3x the
-  measured 20-across error. Wendland at 40 across is NOT tested: there the run drifts
-  (u_max +0.9 % at 2 s and growing, 1.1 % L2; 30 across at 4 s: 1.4 %), see the sph2d
-  package docstring.
+  error over all particles. Wall repulsion K_b = u_max^2 / 4 (eq. 18): it only has to
+  stop penetration, the 3 wall layers already fill the kernel support. Measured (2 s),
+  20 / 30 / 40 across: cubic spline 3.97 / 2.11 / 1.30 % (observed order 1.6, 1.7);
+  Wendland C2 2.35 / 0.80 / 0.185 % (order 2.7, 5.1). The paper's plain sums
+  (K_b = u_max^2) gave 6.1 / 4.3 / 5.4 % (cubic) and 11.8 / 10.9 / 10.6 % (Wendland): a
+  lattice bias that did not converge. Bound: first-order convergence from a 20-across
+  bound, e(N) <= e_20 * 20 / N (the wall treatment is at least first order), with
+  e_20 = 5 % (cubic) / 3 % (Wendland), ~1.3x the measured 20-across error; and at 40
+  across below 2 % (the issue: a few percent or better). With the stiffer K_b = u_max^2
+  the Wendland channel drifts slowly at 30-40 across (1.12 % at 40 across, 2 s, growing;
+  see the sph2d package docstring), the cubic spline does not (2.80 / 1.00 / 0.29 %).
 * Start-up from rest against analytic.startup_poiseuille (FiPy, 100 cells, ~3e-4 of
   u_max) at four times, 20 across, Wendland C2.
 """
@@ -42,7 +44,7 @@ def channel_simulation(n_across, kernel, start_from_exact):
     channel = poiseuille_channel(n_across, HALF_WIDTH, wall_layers=3)
     params = SPHParameters(dp=2 * HALF_WIDTH / n_across, rho0=1.0, rheology=LAW, B=B, sound_speed=10 * U_MAX,
                            gravity=(G, 0.0), momentum="eq14", kernel=kernel,
-                           boundary_stiffness=U_MAX ** 2, periodic_x=channel.periodic_x, domain=channel.domain)
+                           boundary_stiffness=0.25 * U_MAX ** 2, periodic_x=channel.periodic_x, domain=channel.domain)
     v0 = np.zeros_like(channel.fluid_positions)
     if start_from_exact:
         v0[:, 0] = exact(channel.fluid_positions[:, 1])
@@ -62,22 +64,22 @@ def steady_error(n_across, kernel):
     return l2_relative(u, exact(y))
 
 
-ERROR_AT_20 = {"cubic_spline": 0.035, "wendland_c2": 0.015}
+ERROR_AT_20 = {"cubic_spline": 0.05, "wendland_c2": 0.03}
 
 
-@pytest.mark.parametrize("kernel, resolutions", [("cubic_spline", (20, 30, 40)), ("wendland_c2", (20, 30))])
-def test_steady_profile_converges(kernel, resolutions):
-    errors = {n: steady_error(n, kernel) for n in resolutions}
+@pytest.mark.parametrize("kernel", sorted(ERROR_AT_20))
+def test_steady_profile_converges(kernel):
+    errors = {n: steady_error(n, kernel) for n in (20, 30, 40)}
     for n, error in errors.items():
         assert error < ERROR_AT_20[kernel] * 20 / n, (kernel, errors)
-    if 40 in errors:
-        assert errors[40] < 0.01          # the issue: a few percent or better at >= 40 across
+    assert errors[40] < 0.02, errors      # the issue: a few percent or better at >= 40 across
 
 
 def test_startup_against_fipy():
-    """L2 error at t = 0.1 / 0.3 / 0.6 / 1.2 s measured 0.16 / 0.60 / 0.93 / 0.89 % (the
-    paper's plain sums: up to 7 %). Bound: the 20-across steady bound, 1.5 % at every time
-    (the FiPy reference's own error, ~3e-4 u_max, is negligible)."""
+    """L2 error at t = 0.1 / 0.3 / 0.6 / 1.2 s measured 0.14 / 0.73 / 1.24 / 1.57 % (the
+    paper's plain sums, K_b = u_max^2: up to 7 %), tending to the steady 20-across error
+    (2.35 %). Bound: the 20-across steady bound, 3 % at every time (the FiPy reference's
+    own error, ~3e-4 u_max, is negligible)."""
     from analytic import startup_poiseuille
     times = [0.1, 0.3, 0.6, 1.2]
     sim = channel_simulation(20, "wendland_c2", start_from_exact=False)
