@@ -75,12 +75,16 @@ repulsion of eq. 18):
   "strain_rate" 10.1 / 9.0 / 8.6 %; "stress" 5.8 / 4.2 / 2.9 % (odd-even rows); "stress"
   + Morris (default) 1.10 / 0.60 / 1.12 %, the last drifting (u_max +0.9 % at 2 s and
   growing; 30 across at 4 s: 1.4 %). With K_b = u_max^2 / 4 (default settings):
-  2.35 / 0.80 / 0.185 %, no drift. Known limit: the stiffer wall repulsion compresses
-  the near-wall layer (rho +0.2 % vs +0.05 %) and the Wendland channel then drifts; cause
-  not pinned down.
+  2.35 / 0.80 / 0.185 %. Known limit: at 40 across the Wendland channel drifts slowly
+  (u_max +0.25 % between t = 2 and 4 s with K_b = u_max^2 / 4, 0.24 % L2 at 4 s; about
+  4x faster with K_b = u_max^2, which also compresses the near-wall layer, rho +0.2 % vs
+  +0.07 %); the cubic spline shows no drift (40 across, K_b = u_max^2, 4 s: 0.26 %).
+  Cause not pinned down.
 * The zig-zag instability of the paper's eq. (14) (previous measurement: unstable after
-  ~3 s at 40 across) is gone: 4 s runs at 20 / 30 / 40 across stay smooth (cross-flow
-  below 0.3 % of u_max).
+  ~3 s at 40 across) is not seen with the defaults: 4 s runs (Wendland 20 / 30 / 40
+  across, cubic 40 across) complete, the cubic one with cross-flow below 0.25 % of u_max
+  and 0.26 % L2 at 4 s. tests/sph2d/test_odd_even_mode.py shows why: the two-pass sum
+  returns exactly 0 for the zig-zag, the Morris part damps it at ~3 nu/dp^2.
 * Free-surface flows are sensitive to these options: a 0.1 m x 0.1 m material-A column
   (dp = 5 mm, single-line walls, eq. 14) has its front at t = 0.4 s at 0.584 m (paper's
   sums), 0.551 m ("stress", Morris 0), 0.492 m (defaults): no exact reference decides

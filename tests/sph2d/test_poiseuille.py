@@ -18,9 +18,10 @@ c = 10 u_max, K_b = u_max^2 / 4 (benchmarks/poiseuille_convergence.py
   lattice bias that did not converge. Bound: first-order convergence from a 20-across
   bound, e(N) <= e_20 * 20 / N (the wall treatment is at least first order), with
   e_20 = 5 % (cubic) / 3 % (Wendland), ~1.3x the measured 20-across error; and at 40
-  across below 2 % (the issue: a few percent or better). With the stiffer K_b = u_max^2
-  the Wendland channel drifts slowly at 30-40 across (1.12 % at 40 across, 2 s, growing;
-  see the sph2d package docstring), the cubic spline does not (2.80 / 1.00 / 0.29 %).
+  across below 2 % (the issue: a few percent or better). The Wendland channel drifts
+  slowly at 40 across (u_max +0.25 % from 2 s to 4 s; ~4x faster with K_b = u_max^2,
+  where 40 across gives 1.12 % at 2 s; see the sph2d package docstring); these bounds
+  are for 2 s runs. The cubic spline with K_b = u_max^2 gives 2.80 / 1.00 / 0.29 %.
 * Start-up from rest against analytic.startup_poiseuille (FiPy, 100 cells, ~3e-4 of
   u_max) at four times, 20 across, Wendland C2.
 """
