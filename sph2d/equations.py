@@ -265,8 +265,10 @@ def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_
 
     ``inverse`` (N, 3): the floored M_i^-1 of :func:`floored_inverse_moment`, or 0 rows.
     Given, the deviatoric part tau uses the pair-averaged corrected gradient
-    (M_i^-1 + M_j^-1)/2 grad_i W_ij, which is still antisymmetric in (i, j) -- linear
-    momentum stays conserved to round-off -- and makes the divergence of a linear stress
+    (M_i^-1 + M_j^-1)/2 grad_i W_ij: the average is the same for (i, j) and (j, i), so
+    the pair force is one equal-and-opposite pair (linear momentum conserved to round-off,
+    as for every term here: each pair value is added to i and subtracted from j), and it
+    makes the divergence of a linear stress
     exact on a uniform lattice (the plain sum returns M tau', M = 0.974 I for Wendland C2 at
     h = 1.3 dp: a 2.6 % bias in the stress, amplified ~1/n in an HB velocity). The
     pressure keeps the plain kernel gradient (the paper's; no amplification at a free

@@ -32,15 +32,19 @@ def random_cloud(seed, n_side, dp, jitter=0.2):
 
 
 @pytest.mark.parametrize("momentum", ["eq12", "eq14"])
+@pytest.mark.parametrize("gradient_correction, morris_fraction", [("off", 0.0), ("stress", 1.0)])
 @settings(max_examples=10)
 @given(seed=st.integers(0, 2**20), law=rheologies)
-def test_linear_momentum_and_mass_periodic_box(momentum, seed, law):
+def test_linear_momentum_and_mass_periodic_box(momentum, gradient_correction, morris_fraction, seed, law):
+    """Both the paper's sums and the default corrected / Morris-split ones (whose pair
+    terms are antisymmetric by construction, see sph2d.equations)."""
     dp, n_side, steps = 0.01, 12, 40
     x, v, rho, mass = random_cloud(seed, n_side, dp)
     L = n_side * dp
     params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
                            momentum=momentum, periodic_x=(0.0, L), periodic_y=(0.0, L),
-                           max_density_deviation=1.0)
+                           max_density_deviation=1.0, gradient_correction=gradient_correction,
+                           morris_fraction=morris_fraction)
     sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
     sim.advance(steps)
     d = sim.diagnostics
