@@ -68,10 +68,12 @@ Measured (benchmarks/poiseuille_convergence.py; HB channel n = 0.5, 3 wall layer
 from the exact profile; L2 relative error at 20 / 30 / 40 particles across; K_b the wall
 repulsion of eq. 18):
 
-* eq. (14), cubic spline, h = 1.3 dp, K_b = u_max^2: paper's sums 6.1 / 4.3 / 5.4 %;
-  "strain_rate" 5.6 / 3.5 %; "stress" 5.4 / 1.9 %; "stress" + Morris (default)
+* eq. (14), cubic spline, h = 1.3 dp, K_b = u_max^2: paper's sums 6.1 / 4.3 / 5.4 %
+  (earlier measurement); "strain_rate" 5.6 / 3.5 / 4.7 %; "stress" 5.4 / 1.9 / 3.8 %
+  (odd-even rows); "stress" + Morris (default)
   2.80 / 1.00 / 0.29 %. With K_b = u_max^2 / 4 (default settings): 3.97 / 2.11 / 1.30 %.
-* eq. (14), Wendland C2, h = 1.3 dp, K_b = u_max^2: paper's sums 11.8 / 10.9 / 10.6 %;
+* eq. (14), Wendland C2, h = 1.3 dp, K_b = u_max^2: paper's sums 11.8 / 10.9 / 10.6 %
+  (earlier measurement; 11.8 % at 20 across re-measured);
   "strain_rate" 10.1 / 9.0 / 8.6 %; "stress" 5.8 / 4.2 / 2.9 % (odd-even rows); "stress"
   + Morris (default) 1.10 / 0.60 / 1.12 %, the last drifting (u_max +0.9 % at 2 s and
   growing; 30 across at 4 s: 1.4 %). With K_b = u_max^2 / 4 (default settings):
