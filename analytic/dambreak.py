@@ -39,7 +39,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy import optimize
 
-from . import _validation as check
+from . import validation as check
 
 __all__ = [
     "ritter_depth",

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from . import _validation as check
+from . import validation as check
 from .rheology import HerschelBulkley
 
 __all__ = ["deposit_front_profile", "deposit_dimensionless_thickness"]

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _validation as check
+from . import validation as check
 from .rheology import HerschelBulkley
 
 __all__ = [

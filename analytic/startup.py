@@ -69,7 +69,7 @@ import warnings
 import numpy as np
 from scipy import integrate, optimize
 
-from . import _validation as check
+from . import validation as check
 from .rheology import HerschelBulkley
 
 __all__ = [

@@ -63,7 +63,7 @@ import math
 import numba
 import numpy as np
 
-from . import _validation as check
+from . import validation as check
 from .rheology import HerschelBulkley
 
 __all__ = [

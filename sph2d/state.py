@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from analytic import HerschelBulkley
+from analytic.validation import positive, real_number
 
 from .kernels import get_kernel
 
@@ -21,21 +22,8 @@ MOMENTUM_FORMS = ("eq12", "eq14")
 GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
 
 
-def _real(name: str, value) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return value
 
 
-def _positive(name: str, value) -> float:
-    value = _real(name, value)
-    if value <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    return value
 
 
 def _pair(name: str, value) -> tuple[float, float]:
@@ -43,7 +31,7 @@ def _pair(name: str, value) -> tuple[float, float]:
         a, b = value
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a pair (x0, x1), got {value!r}") from None
-    a, b = _real(f"{name}[0]", a), _real(f"{name}[1]", b)
+    a, b = real_number(f"{name}[0]", a), real_number(f"{name}[1]", b)
     if not b > a:
         raise ValueError(f"{name} must satisfy x0 < x1, got {value!r}")
     return (a, b)
@@ -116,38 +104,38 @@ class SPHParameters:
 
     def __post_init__(self) -> None:
         s = object.__setattr__
-        s(self, "dp", _positive("dp (particle spacing, m)", self.dp))
-        s(self, "rho0", _positive("rho0 (reference density, kg/m^3)", self.rho0))
+        s(self, "dp", positive("dp (particle spacing, m)", self.dp))
+        s(self, "rho0", positive("rho0 (reference density, kg/m^3)", self.rho0))
         if not isinstance(self.rheology, HerschelBulkley):
             raise ValueError(f"rheology must be an analytic.HerschelBulkley, got {self.rheology!r}")
         if self.rheology.tau_c == 0.0 and self.rheology.n < 1.0:
             raise ValueError(f"rheology {self.rheology!r}: a power law with n < 1 and no yield stress has "
                              "infinite viscosity at rest (eq. 16 regularises only tau_c); give tau_c > 0 or n >= 1")
-        s(self, "B", _positive("B (Papanastasiou parameter, s)", self.B))
+        s(self, "B", positive("B (Papanastasiou parameter, s)", self.B))
         if self.sound_speed is not None:
-            s(self, "sound_speed", _positive("sound_speed (m/s)", self.sound_speed))
+            s(self, "sound_speed", positive("sound_speed (m/s)", self.sound_speed))
         else:
             if self.u_ref is None:
                 raise ValueError("give sound_speed, or u_ref and mach (c = u_ref / mach)")
-            s(self, "u_ref", _positive("u_ref (reference velocity, m/s)", self.u_ref))
-            s(self, "mach", _positive("mach", self.mach))
+            s(self, "u_ref", positive("u_ref (reference velocity, m/s)", self.u_ref))
+            s(self, "mach", positive("mach", self.mach))
             s(self, "sound_speed", self.u_ref / self.mach)
         try:
             gx, gy = self.gravity
         except (TypeError, ValueError):
             raise ValueError(f"gravity must be a pair (gx, gy) in m/s^2, got {self.gravity!r}") from None
-        g = (_real("gravity[0] (m/s^2)", gx), _real("gravity[1] (m/s^2)", gy))
+        g = (real_number("gravity[0] (m/s^2)", gx), real_number("gravity[1] (m/s^2)", gy))
         s(self, "gravity", g)
         if self.momentum not in MOMENTUM_FORMS:
             raise ValueError(f"momentum must be one of {MOMENTUM_FORMS}, got {self.momentum!r}")
         get_kernel(self.kernel)
-        s(self, "h_factor", _positive("h_factor", self.h_factor))
-        cfl = _real("cfl", self.cfl)
+        s(self, "h_factor", positive("h_factor", self.h_factor))
+        cfl = real_number("cfl", self.cfl)
         if not 0.0 < cfl <= 1.0:
             raise ValueError(f"cfl must lie in (0, 1], got {self.cfl!r}")
         s(self, "cfl", cfl)
-        s(self, "beta", _positive("beta (fluid/boundary spacing ratio)", self.beta))
-        kb = _real("boundary_stiffness (K_b, m^2/s^2)", self.boundary_stiffness)
+        s(self, "beta", positive("beta (fluid/boundary spacing ratio)", self.beta))
+        kb = real_number("boundary_stiffness (K_b, m^2/s^2)", self.boundary_stiffness)
         if kb < 0.0:
             raise ValueError(f"boundary_stiffness (K_b, m^2/s^2) must be >= 0, got {kb!r}")
         s(self, "boundary_stiffness", kb)
@@ -167,13 +155,13 @@ class SPHParameters:
             _pair("domain x", (x0, x1))
             _pair("domain y", (y0, y1))
             s(self, "domain", tuple(float(c) for c in self.domain))
-        s(self, "viscous_dt_factor", _positive("viscous_dt_factor", self.viscous_dt_factor))
-        alpha = _real("artificial_viscosity", self.artificial_viscosity)
+        s(self, "viscous_dt_factor", positive("viscous_dt_factor", self.viscous_dt_factor))
+        alpha = real_number("artificial_viscosity", self.artificial_viscosity)
         if alpha < 0.0:
             raise ValueError(f"artificial_viscosity must be >= 0, got {alpha!r}")
         s(self, "artificial_viscosity", alpha)
-        s(self, "max_density_deviation", _positive("max_density_deviation", self.max_density_deviation))
-        fraction = _real("morris_fraction", self.morris_fraction)
+        s(self, "max_density_deviation", positive("max_density_deviation", self.max_density_deviation))
+        fraction = real_number("morris_fraction", self.morris_fraction)
         if not 0.0 <= fraction <= 1.0:
             raise ValueError(f"morris_fraction must lie in [0, 1], got {self.morris_fraction!r}")
         s(self, "morris_fraction", fraction)
@@ -243,7 +231,7 @@ class Wall:
             raise ValueError(f"Wall {self.name!r} velocity must be a finite pair, got {self.velocity!r}")
         self.velocity = (float(v[0]), float(v[1]))
         if self.particle_volume is not None:
-            self.particle_volume = _positive(f"Wall {self.name!r} particle_volume (m^2)", self.particle_volume)
+            self.particle_volume = positive(f"Wall {self.name!r} particle_volume (m^2)", self.particle_volume)
         if self.no_slip_surface is not None:
             try:
                 point, normal = self.no_slip_surface

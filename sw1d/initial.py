@@ -5,7 +5,9 @@ import math
 
 import numpy as np
 
-from .parameters import Grid, ShallowWaterParameters, _positive, _real
+from analytic.validation import positive, real_number
+
+from .parameters import Grid, ShallowWaterParameters
 
 
 def rectangular_lock(grid: Grid, *, x_gate: float, depth: float, x_start: float | None = None) -> np.ndarray:
@@ -15,9 +17,9 @@ def rectangular_lock(grid: Grid, *, x_gate: float, depth: float, x_start: float 
     covered fraction of ``depth``, so the volume per unit width is exactly
     depth (x_gate - x_start).
     """
-    depth = _positive("depth", depth)
-    x_gate = _real("x_gate", x_gate)
-    x_start = grid.x_min if x_start is None else _real("x_start", x_start)
+    depth = positive("depth", depth)
+    x_gate = real_number("x_gate", x_gate)
+    x_start = grid.x_min if x_start is None else real_number("x_start", x_start)
     if not x_gate > x_start:
         raise ValueError(f"x_gate must be > x_start, got x_gate={x_gate!r}, x_start={x_start!r}")
     faces = grid.faces
@@ -32,10 +34,10 @@ def lake_at_rest(params: ShallowWaterParameters, grid: Grid, *, level: float,
     ``b`` is the bed potential of :mod:`sw1d.parameters`; this is the exact discrete
     lake at rest of the well-balanced scheme (horizontal free surface on every segment).
     """
-    level = _real("level", level)
+    level = real_number("level", level)
     depth = np.maximum(0.0, level - params.bed_elevation(grid.centres))
     if x_end is not None:
-        depth[grid.centres >= _real("x_end", x_end)] = 0.0
+        depth[grid.centres >= real_number("x_end", x_end)] = 0.0
     return depth
 
 
@@ -48,8 +50,8 @@ def sloping_reservoir(params: ShallowWaterParameters, grid: Grid, *, x_gate: flo
     slope: a wedge), and it is dry downstream of the gate. On a slope of angle theta
     the vertical depth at the gate is gate_depth / cos(theta).
     """
-    gate_depth = _positive("gate_depth", gate_depth)
-    x_gate = _real("x_gate", x_gate)
+    gate_depth = positive("gate_depth", gate_depth)
+    x_gate = real_number("x_gate", x_gate)
     if not grid.x_min < x_gate <= grid.x_max:
         raise ValueError(f"x_gate must lie in ({grid.x_min}, {grid.x_max}], got {x_gate!r}")
     level = gate_depth + float(params.bed_elevation(np.array([x_gate]))[0])

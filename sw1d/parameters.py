@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from analytic import HerschelBulkley
+from analytic.validation import positive, real_number
 
 SCHEMES = ("first", "muscl")
 LIMITERS = ("minmod", "mc")
@@ -35,25 +36,12 @@ BOUNDARY_TYPES = ("wall", "outflow")
 FRICTION_METHODS = ("exact", "coussot1994")
 
 
-def _real(name: str, value) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return value
 
 
-def _positive(name: str, value) -> float:
-    value = _real(name, value)
-    if value <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    return value
 
 
 def _bed_angle(name: str, value) -> float:
-    value = _real(name, value)
+    value = real_number(name, value)
     if not -0.5 * math.pi < value < 0.5 * math.pi:
         raise ValueError(f"{name} (bed angle, rad) must lie in (-pi/2, pi/2), got {value!r}")
     return value
@@ -68,8 +56,8 @@ class Grid:
     n_cells: int
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "x_min", _real("x_min", self.x_min))
-        object.__setattr__(self, "x_max", _real("x_max", self.x_max))
+        object.__setattr__(self, "x_min", real_number("x_min", self.x_min))
+        object.__setattr__(self, "x_max", real_number("x_max", self.x_max))
         if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, (int, np.integer)):
             raise ValueError(f"n_cells must be an integer, got {self.n_cells!r}")
         if self.n_cells <= 0:
@@ -107,7 +95,7 @@ class SlopeProfile:
 
     def __post_init__(self) -> None:
         angles = tuple(_bed_angle(f"angles[{k}]", a) for k, a in enumerate(np.atleast_1d(self.angles)))
-        breaks = tuple(_real(f"breaks[{k}]", b) for k, b in enumerate(np.atleast_1d(self.breaks)))
+        breaks = tuple(real_number(f"breaks[{k}]", b) for k, b in enumerate(np.atleast_1d(self.breaks)))
         if len(angles) != len(breaks) + 1:
             raise ValueError(
                 f"SlopeProfile needs len(angles) == len(breaks) + 1, got {len(angles)} angles "
@@ -171,9 +159,9 @@ class Inflow:
     discharge: float | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "depth", _positive("Inflow.depth", self.depth))
+        object.__setattr__(self, "depth", positive("Inflow.depth", self.depth))
         if self.discharge is not None:
-            object.__setattr__(self, "discharge", _real("Inflow.discharge", self.discharge))
+            object.__setattr__(self, "discharge", real_number("Inflow.discharge", self.discharge))
 
 
 def _check_boundary(name: str, value):
@@ -208,8 +196,8 @@ class ShallowWaterParameters:
     def __post_init__(self) -> None:
         from .riemann import RIEMANN_SOLVERS
 
-        object.__setattr__(self, "g", _positive("g", self.g))
-        object.__setattr__(self, "rho", _positive("rho", self.rho))
+        object.__setattr__(self, "g", positive("g", self.g))
+        object.__setattr__(self, "rho", positive("rho", self.rho))
         if isinstance(self.slope, SlopeProfile):
             profile = self.slope
         else:
@@ -223,13 +211,13 @@ class ShallowWaterParameters:
             raise ValueError(f"limiter must be one of {LIMITERS}, got {self.limiter!r}")
         if self.riemann not in RIEMANN_SOLVERS:
             raise ValueError(f"riemann must be one of {tuple(RIEMANN_SOLVERS)}, got {self.riemann!r}")
-        cfl = _real("cfl", self.cfl)
+        cfl = real_number("cfl", self.cfl)
         if not 0.0 < cfl <= 1.0:
             raise ValueError(f"cfl must lie in (0, 1], got {self.cfl!r}")
         object.__setattr__(self, "cfl", cfl)
         _check_boundary("boundary_left", self.boundary_left)
         _check_boundary("boundary_right", self.boundary_right)
-        object.__setattr__(self, "dry_depth", _positive("dry_depth", self.dry_depth))
+        object.__setattr__(self, "dry_depth", positive("dry_depth", self.dry_depth))
         if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, (int, np.integer)) or self.max_steps <= 0:
             raise ValueError(f"max_steps must be a positive integer, got {self.max_steps!r}")
 

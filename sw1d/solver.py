@@ -50,9 +50,11 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from analytic.validation import positive, real_number
+
 from .friction import FRICTION_METHOD_CODES, apply_friction
 from .gauges import deposit_summary, depth_at_stations, front_position
-from .parameters import Grid, Inflow, ShallowWaterParameters, _positive, _real
+from .parameters import Grid, Inflow, ShallowWaterParameters
 from .reconstruction import LIMITERS, hydrostatic_face_depths, reconstruct_cells
 from .riemann import RIEMANN_SOLVERS, numerical_flux
 
@@ -285,8 +287,8 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
         raise ValueError(f"grid must be a sw1d.Grid, got {grid!r}")
     depth0 = _cell_array("h0", h0, grid, allow_negative=False)
     discharge0 = np.zeros(grid.n_cells) if q0 is None else _cell_array("q0", q0, grid, allow_negative=True)
-    t_end = _positive("t_end", t_end)
-    front_threshold = _positive("front_threshold", front_threshold)
+    t_end = positive("t_end", t_end)
+    front_threshold = positive("front_threshold", front_threshold)
     outputs = np.array([t_end] if output_times is None else output_times, dtype=float).ravel()
     if outputs.size == 0 or not np.all(np.isfinite(outputs)) or np.any(outputs < 0.0) or np.any(outputs > t_end):
         raise ValueError(f"output_times must be finite and lie in [0, t_end={t_end}], got {outputs!r}")

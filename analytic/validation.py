@@ -1,4 +1,4 @@
-"""Argument checks shared by the analytic modules.
+"""Argument checks shared by the analytic modules and by the solvers (sph2d, sw1d).
 
 Every public function validates its inputs here *before* any numerical work, so that a
 bad value surfaces as a :class:`ValueError` naming the argument and the value, never as
