@@ -39,7 +39,7 @@ particle layer).
 Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
 sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
 2-core machine (shared, noisy): the default (dp = 8 mm, t_end = 1.5 s, 3000 damped steps)
-23-42 s for the whole case; dp = 5 mm 150 s; dp = 3 mm 1660 s (228,489 SPH steps, 5,411
+23-42 s for the whole case; dp = 5 mm 150 s; dp = 3 mm 1448 s (213,143 SPH steps, 5,411
 fluid particles). The paper resolution is ``--dp 0.003`` (``report --full`` also runs to
 t_end = 3 s on a 6 m flume).
 """
