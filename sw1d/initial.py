@@ -47,8 +47,10 @@ def sloping_reservoir(params: ShallowWaterParameters, grid: Grid, *, x_gate: flo
 
     ``gate_depth`` [m] is the bed-normal depth at the gate; upstream the depth decreases
     like tan(theta) per metre (h = gate_depth - (x_gate - x) tan(theta) on a constant
-    slope: a wedge), and it is dry downstream of the gate. On a slope of angle theta
-    the vertical depth at the gate is gate_depth / cos(theta).
+    slope: a wedge), and it is dry downstream of the gate. Below a horizontal free
+    surface the bed-normal depth is the vertical depth divided by cos(theta), so the
+    vertical depth at the gate is gate_depth * cos(theta) (14 cm vertical at 21 % is
+    gate_depth = 0.14 / cos(theta) = 0.143 m).
     """
     gate_depth = positive("gate_depth", gate_depth)
     x_gate = real_number("x_gate", x_gate)
