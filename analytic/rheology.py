@@ -36,6 +36,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from .validation import real_number
+
 __all__ = [
     "HerschelBulkley",
     "newtonian",
@@ -48,22 +50,12 @@ __all__ = [
 ]
 
 
-def _check_finite(name: str, value: float) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return value
-
-
 def slope_from_percent(percent: float) -> float:
     """Bed angle theta [rad] of a slope given in percent: tan(theta) = percent / 100.
 
     A flume at 21 % has theta = atan(0.21) = 11.86 deg.
     """
-    percent = _check_finite("slope percent", percent)
+    percent = real_number("slope percent", percent)
     return math.atan(percent / 100.0)
 
 
@@ -81,7 +73,7 @@ class HerschelBulkley:
 
     def __post_init__(self) -> None:
         for name in ("tau_c", "K", "n"):
-            object.__setattr__(self, name, _check_finite(name, getattr(self, name)))
+            object.__setattr__(self, name, real_number(name, getattr(self, name)))
         if self.tau_c < 0.0:
             raise ValueError(f"tau_c (yield stress, Pa) must be >= 0, got {self.tau_c!r}")
         if self.K <= 0.0:
@@ -111,7 +103,7 @@ class HerschelBulkley:
         """
         rate = np.abs(np.asarray(shear_rate, dtype=float))
         if B is not None:
-            B = _check_finite("B", B)
+            B = real_number("B", B)
             if B <= 0.0:
                 raise ValueError(f"B (Papanastasiou parameter, s) must be > 0, got {B!r}")
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):

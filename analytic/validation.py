@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 
-from .rheology import HerschelBulkley
 
 
 def real_number(name: str, value) -> float:
@@ -49,7 +48,10 @@ def bed_angle(name: str, value) -> float:
     return theta
 
 
-def herschel_bulkley(name: str, value) -> HerschelBulkley:
+def herschel_bulkley(name: str, value):
+    """``value`` if it is an :class:`analytic.HerschelBulkley`, else ValueError naming ``name``."""
+    from .rheology import HerschelBulkley  # here, not at the top: rheology imports this module
+
     if not isinstance(value, HerschelBulkley):
         raise ValueError(f"{name} must be a HerschelBulkley instance, got {value!r}")
     return value
