@@ -11,7 +11,6 @@ import math
 import numpy as np
 
 
-
 def real_number(name: str, value) -> float:
     """``value`` as a finite float, or ValueError naming ``name``."""
     try:
