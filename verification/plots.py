@@ -53,22 +53,29 @@ def _models(table):
     return seen
 
 
+def _curves_by_model_and_time(table):
+    """Yield (model, k, t, a, b) for each model and each stored time t (index k), with the
+    table's last two columns (a, b) as arrays sorted by a: h(x) or u(y) curves."""
+    times = sorted({row[1] for row in table.rows})
+    for model in _models(table):
+        for k, t in enumerate(times):
+            rows = table.select(model=model, t=t)
+            if not rows:
+                continue
+            a = np.array([r[2] for r in rows])
+            b = np.array([r[3] for r in rows])
+            order = np.argsort(a)
+            yield model, k, t, a[order], b[order]
+
+
 def plot_profiles(path, table, caption: str, title: str = "", x_label="x [m]", h_label="h [m]"):
     """Depth profiles h(x) of every model at every stored time (one colour shade per time)."""
     fig, ax = plt.subplots(figsize=(7, 4))
     times = sorted({row[1] for row in table.rows})
     shades = np.linspace(0.35, 1.0, max(len(times), 1))
-    for model in _models(table):
-        style = _style(model)
-        for k, t in enumerate(times):
-            rows = table.select(model=model, t=t)
-            if not rows:
-                continue
-            x = np.array([r[2] for r in rows])
-            h = np.array([r[3] for r in rows])
-            order = np.argsort(x)
-            style_k = dict(style, alpha=float(shades[k]))
-            ax.plot(x[order], h[order], label=f"{model}" if k == len(times) - 1 else None, **style_k)
+    for model, k, t, x, h in _curves_by_model_and_time(table):
+        style_k = dict(_style(model), alpha=float(shades[k]))
+        ax.plot(x, h, label=f"{model}" if k == len(times) - 1 else None, **style_k)
     ax.set_xlabel(x_label)
     ax.set_ylabel(h_label)
     ax.set_title(title or f"profiles at t = {', '.join(f'{t:g}' for t in times)}", fontsize=9)
@@ -114,16 +121,8 @@ def plot_velocity_profiles(path, table, caption: str, title: str = "", y_label="
     """Velocity profiles u(y) (u on the horizontal axis, as in channel-flow plots)."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     times = sorted({row[1] for row in table.rows})
-    for model in _models(table):
-        style = _style(model)
-        for k, t in enumerate(times):
-            rows = table.select(model=model, t=t)
-            if not rows:
-                continue
-            y = np.array([r[2] for r in rows])
-            u = np.array([r[3] for r in rows])
-            order = np.argsort(y)
-            ax.plot(u[order], y[order], label=f"{model}" if k == 0 else None, **style)
+    for model, k, t, y, u in _curves_by_model_and_time(table):
+        ax.plot(u, y, label=f"{model}" if k == 0 else None, **_style(model))
     ax.set_xlabel("u [m/s]")
     ax.set_ylabel(y_label)
     ax.set_title(title or f"velocity profiles at t = {', '.join(f'{t:g}' for t in times)} s",
