@@ -39,6 +39,8 @@ import numpy as np
 
 from analytic import viscosity_scalar
 
+from .equations import morris_split
+
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
            "wall_forces", "WallSet"]
 
@@ -237,14 +239,11 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
                 radial = (rx[k] * gx + ry[k] * gy) / r2 if r2 > 0.0 else 0.0
                 factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
                 compact = (eta[i] + wall_eta[w]) / (rho[i] * rho0) * radial * factor
-                ei = eta[i] * ai
-                ew = wall_eta[w] * aw
-                wxx = ei * grad_v[i, 0] + ew * wall_grad[w, 0]
-                wxy = ei * grad_v[i, 1] + ew * wall_grad[w, 1]
-                wyx = ei * grad_v[i, 2] + ew * wall_grad[w, 2]
-                wyy = ei * grad_v[i, 3] + ew * wall_grad[w, 3]
-                ax += morris_fraction * (compact * (v[i, 0] - wall_v[w, 0]) - (wxx * gx + wxy * gy))
-                ay += morris_fraction * (compact * (v[i, 1] - wall_v[w, 1]) - (wyx * gx + wyy * gy))
+                morris_x, morris_y = morris_split(compact, v[i, 0] - wall_v[w, 0], v[i, 1] - wall_v[w, 1],
+                                                  eta[i] * ai, grad_v, i, wall_eta[w] * aw, wall_grad, w,
+                                                  gx, gy)
+                ax += morris_fraction * morris_x
+                ay += morris_fraction * morris_y
             acceleration[i, 0] += repulsion * rx[k] + wall_mass[w] * ax
             acceleration[i, 1] += repulsion * ry[k] + wall_mass[w] * ay
         else:

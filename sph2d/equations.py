@@ -255,6 +255,21 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
     return dt_viscous
 
 
+@numba.njit(cache=True, inline="always")
+def morris_split(compact, dvx, dvy, weight_i, grad_i, i, weight_j, grad_j, j, tx, ty):
+    """Pair acceleration (per unit partner mass) that swaps eq. (14)'s two-pass
+    div(eta grad v) for Morris et al. (1997)'s compact operator:
+    ``compact * v_ij - (weight_i grad v_i + weight_j grad v_j) . t``, where
+    ``weight = eta / rho^2`` and ``t`` the (corrected) kernel gradient; ``grad_i[i]`` and
+    ``grad_j[j]`` are velocity-gradient rows (xx, xy, yx, yy). Used by the fluid-fluid
+    and fluid-wall sums alike. Returns (ax, ay)."""
+    wxx = weight_i * grad_i[i, 0] + weight_j * grad_j[j, 0]
+    wxy = weight_i * grad_i[i, 1] + weight_j * grad_j[j, 1]
+    wyx = weight_i * grad_i[i, 2] + weight_j * grad_j[j, 2]
+    wyy = weight_i * grad_i[i, 3] + weight_j * grad_j[j, 3]
+    return compact * dvx - (wxx * tx + wxy * ty), compact * dvy - (wyx * tx + wyy * ty)
+
+
 @numba.njit(cache=True)
 def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
                   div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
@@ -325,14 +340,10 @@ def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_
             r2 = rx[k] * rx[k] + ry[k] * ry[k]
             radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
             compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
-            ei = eta[i] * ai
-            ej = eta[j] * aj
-            wxx = ei * grad_v[i, 0] + ej * grad_v[j, 0]
-            wxy = ei * grad_v[i, 1] + ej * grad_v[j, 1]
-            wyx = ei * grad_v[i, 2] + ej * grad_v[j, 2]
-            wyy = ei * grad_v[i, 3] + ej * grad_v[j, 3]
-            ax += morris_fraction * (compact * (v[i, 0] - v[j, 0]) - (wxx * tx + wxy * ty))
-            ay += morris_fraction * (compact * (v[i, 1] - v[j, 1]) - (wyx * tx + wyy * ty))
+            morris_x, morris_y = morris_split(compact, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1],
+                                              eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
+            ax += morris_fraction * morris_x
+            ay += morris_fraction * morris_y
         if alpha > 0.0:
             vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
             if vdotr < 0.0:
