@@ -34,7 +34,7 @@ Discretisation (FiPy 4, cell-centred finite volumes on a uniform 1D grid):
   ``LinearLUSolver(tolerance=1e-12)``: FiPy's default tolerance silently stalls
   transient runs (NOTES.md section 4).
 
-Accuracy, measured by tests/analytic/startup_convergence_study.py (errors are max|u - ref|
+Accuracy, measured by benchmarks/startup_convergence.py (errors are max|u - ref|
 over the profile divided by the steady maximum velocity):
 
 * Newtonian layer (h = 1 cm, rho h^2/mu = 1 s) against its exact Fourier series: in

@@ -2,7 +2,7 @@
 
 Each FiPy run costs a few seconds (FiPy rebuilds its matrices in Python at every
 solve), so the cases are few and each checks several things. The convergence study
-behind the tolerances is tests/analytic/startup_convergence_study.py.
+behind the tolerances is benchmarks/startup_convergence.py.
 """
 import math
 

@@ -1,6 +1,6 @@
 """Convergence study of the FiPy start-up solver (not a test: run by hand, ~2-4 min).
 
-    .venv/bin/python tests/analytic/startup_convergence_study.py
+    python benchmarks/startup_convergence.py
 
 Prints max errors relative to the maximum steady velocity:
 1. Newtonian open channel vs the exact Fourier series, refining space (small dt) and
