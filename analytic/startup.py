@@ -142,6 +142,17 @@ def regularised_poiseuille_velocity(y, *, G, half_width, rheology: HerschelBulkl
     return _regularised_layer_velocity(distance, thickness=half_width, forcing=G, rheology=rheology, B=B)[()]
 
 
+def _layer_forcing(depth, slope, rho, g):
+    """Validated layer depth [m] and its driving stress gradient rho g sin(theta) [Pa/m]."""
+    depth = check.positive("depth", depth)
+    slope = check.bed_angle("slope", slope)
+    rho = check.positive("rho", rho)
+    g = check.positive("g", g)
+    if slope == 0.0:
+        raise ValueError("slope must be > 0: a horizontal layer has no driving force, got 0.0")
+    return depth, rho * g * math.sin(slope)
+
+
 def regularised_open_channel_velocity(z, *, depth, slope, rho, rheology: HerschelBulkley, B, g=9.81):
     """Steady Papanastasiou-regularised open-channel velocity [m/s], z from the bed.
 
@@ -149,16 +160,10 @@ def regularised_open_channel_velocity(z, *, depth, slope, rho, rheology: Hersche
     sin(theta)(h - z')) dz'. Unlike the exact HB law, a regularised layer creeps even
     below the arrest depth.
     """
-    depth = check.positive("depth", depth)
-    slope = check.bed_angle("slope", slope)
-    rho = check.positive("rho", rho)
-    g = check.positive("g", g)
+    depth, forcing = _layer_forcing(depth, slope, rho, g)
     rheology = check.herschel_bulkley("rheology", rheology)
     B = check.positive("B", B)
-    if slope == 0.0:
-        raise ValueError("slope must be > 0: a horizontal layer has no driving force, got 0.0")
     z = check.array_within("z", z, 0.0, depth)
-    forcing = rho * g * math.sin(slope)
     return _regularised_layer_velocity(z, thickness=depth, forcing=forcing, rheology=rheology, B=B)[()]
 
 
@@ -350,17 +355,12 @@ def startup_open_channel(z, t, *, depth, slope, rho, rheology: HerschelBulkley, 
     stress-free surface z = h (module docstring). Arguments as :func:`startup_poiseuille`;
     late times tend to :func:`regularised_open_channel_velocity`.
     """
-    depth = check.positive("depth", depth)
-    slope = check.bed_angle("slope", slope)
-    rho = check.positive("rho", rho)
-    g = check.positive("g", g)
-    if slope == 0.0:
-        raise ValueError("slope must be > 0: a horizontal layer has no driving force, got 0.0")
+    depth, forcing = _layer_forcing(depth, slope, rho, g)
     rheology, B, times, n_cells, dt, picard_tolerance, max_picard_sweeps = _startup_numerics(
         rheology, B, t, n_cells, dt, picard_tolerance, max_picard_sweeps)
     z = check.array_within("z", z, 0.0, depth)
     profiles = _solve_layer_startup(
-        np.atleast_1d(z), times, thickness=depth, forcing=rho * g * math.sin(slope), rho=rho, rheology=rheology,
+        np.atleast_1d(z), times, thickness=depth, forcing=forcing, rho=rho, rheology=rheology,
         B=B, n_cells=n_cells, dt=dt, picard_tolerance=picard_tolerance, max_picard_sweeps=max_picard_sweeps)
     return _shaped(profiles, z, t)
 
