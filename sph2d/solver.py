@@ -20,6 +20,36 @@ _REASONS = {1: "a non-finite value", 2: "a density deviation beyond max_density_
             3: "a particle leaving the domain"}
 
 
+_STATE_FIELDS = ("x", "v", "rho", "mass", "ids", "drho_dt", "acceleration", "p", "eta",
+                 "shear_rate", "strain_rate", "div_v")
+_DT_LIMITS = ("acoustic", "viscous", "boundary")
+
+
+class _ProgressBar:
+    """tqdm bar in simulated seconds, with dt, steps/s and the ETA tqdm computes."""
+
+    def __init__(self, sim, t_end):
+        import time as clock
+
+        from tqdm import tqdm
+        self._clock = clock.perf_counter
+        self.sim, self.start_step, self.start = sim, sim.step_count, self._clock()
+        self.bar = tqdm(total=t_end - sim.time, unit="s", desc="sph2d", unit_scale=False,
+                        bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")
+        self.last_postfix = 0.0
+
+    def update(self, dt):
+        self.bar.update(dt)
+        now = self._clock()
+        if now - self.last_postfix > 0.5:
+            rate = (self.sim.step_count - self.start_step) / max(now - self.start, 1e-9)
+            self.bar.set_postfix_str(f"dt={dt:.2e} s, {rate:.0f} steps/s", refresh=False)
+            self.last_postfix = now
+
+    def close(self):
+        self.bar.close()
+
+
 class SimulationUnstable(RuntimeError):
     """Raised when a step produces NaN, too large a density deviation or an escaped
     particle. Attributes ``time``, ``step``, ``particle`` (original index), ``position``;
@@ -313,10 +343,16 @@ class Simulation:
         self.fluid.v[:] = 0.0
         self.fluid.acceleration[:] = 0.0
 
-    def run(self, t_end: float, output_times=None, on_output=None, progress: bool = False):
+    def run(self, t_end: float, output_times=None, on_output=None, progress: bool = False,
+            on_step=None, emit_initial: bool = True):
         """Advance to ``t_end`` [s]. At each of ``output_times`` (reached exactly, by
         shortening the step) call ``on_output(sim)``; without a callback the snapshots
-        are collected and returned as a list of dicts."""
+        are collected and returned as a list of dicts.
+
+        ``on_step(sim)``, when given, is called after every step and its outputs (a safe
+        point to write a checkpoint). ``emit_initial=False`` skips the output times at or
+        before the current time: a run resumed from a checkpoint has emitted them already.
+        ``progress`` shows a tqdm bar in simulated seconds with dt and steps/s."""
         t_end = float(t_end)
         if not (math.isfinite(t_end) and t_end >= self.time):
             raise ValueError(f"t_end must be finite and >= the current time {self.time}, got {t_end!r}")
@@ -332,13 +368,11 @@ class Simulation:
             else:
                 collected.append(self.snapshot())
 
-        bar = None
-        if progress:
-            from tqdm import tqdm
-            bar = tqdm(total=t_end - self.time, unit="s", desc="sph2d")
+        bar = _ProgressBar(self, t_end) if progress else None
         k = 0
         while k < len(outputs) and outputs[k] <= self.time + 1e-12:
-            emit()
+            if emit_initial:
+                emit()
             k += 1
         tolerance = 1e-9 * max(t_end, 1.0)
         while self.time < t_end - tolerance:
@@ -354,6 +388,8 @@ class Simulation:
             while k < len(outputs) and outputs[k] <= self.time + tolerance:
                 emit()
                 k += 1
+            if on_step is not None:
+                on_step(self)
         if bar is not None:
             bar.close()
         return collected
@@ -362,6 +398,54 @@ class Simulation:
         """Take ``n_steps`` steps of eq. (19)'s dt (used by benchmarks and tests)."""
         for _ in range(int(n_steps)):
             self.step()
+
+    # ------------------------------------------------------------------ checkpoints
+    def state(self) -> dict:
+        """Everything that determines the rest of the run, as arrays (a checkpoint's body).
+
+        The fluid arrays are kept in their current (cell-sorted) order and the wall list
+        as it is now (e.g. without the gate), so that :meth:`restore` on a simulation
+        built with the same parameters continues bit for bit (see :mod:`sph2d.io`)."""
+        f = self.fluid
+        state = {name: np.array(getattr(f, name)) for name in _STATE_FIELDS
+                 if getattr(f, name) is not None}
+        state.update(
+            time=np.float64(self.time), step_count=np.int64(self.step_count),
+            dt_next=np.float64(self.dt_next),
+            dt_limits=np.array([self.dt_limits[k] for k in _DT_LIMITS]),
+            wall_names=np.array(list(self.walls.walls), dtype=str),
+        )
+        for name, wall in self.walls.walls.items():
+            state[f"wall_positions:{name}"] = np.array(wall.positions)
+        for key, values in self._diagnostics.items():
+            state[f"diagnostics:{key}"] = np.asarray(values, dtype=float)
+        return state
+
+    def restore(self, state: dict) -> None:
+        """Continue from :meth:`state` of a simulation with the same parameters and walls."""
+        missing = [k for k in ("x", "v", "rho", "mass", "ids", "time", "dt_next") if k not in state]
+        if missing:
+            raise ValueError(f"not an sph2d state: missing {missing}")
+        if state["x"].shape != self.fluid.x.shape:
+            raise ValueError(f"the state has {state['x'].shape[0]} fluid particles, this "
+                             f"simulation {self.fluid.n}: not the same case")
+        names = [str(n) for n in state["wall_names"]]
+        unknown = [n for n in names if n not in self.walls.walls]
+        if unknown:
+            raise ValueError(f"the state has walls {unknown} that this simulation lacks")
+        for name in [n for n in self.walls.walls if n not in names]:
+            del self.walls.walls[name]
+        for name in names:
+            self.walls.walls[name].positions = np.array(state[f"wall_positions:{name}"])
+        self.walls.rebuild()
+        self.fluid = FluidState(**{name: np.array(state[name]) for name in _STATE_FIELDS
+                                   if name in state})
+        self.time = float(state["time"])
+        self.step_count = int(state["step_count"])
+        self.dt_next = float(state["dt_next"])
+        self.dt_limits = dict(zip(_DT_LIMITS, (float(v) for v in state["dt_limits"])))
+        self._diagnostics = {key: [float(v) for v in state[f"diagnostics:{key}"]]
+                             for key in self._diagnostics}
 
     # ------------------------------------------------------------------ access
     def remove_wall(self, name: str) -> None:

@@ -1,29 +1,44 @@
-"""Command line: ``python -m verification list | show | run | report``.
+"""Command line: ``python -m verification list | show | run | report | animate``.
 
 ::
 
     python -m verification list
-    python -m verification show CASE                  # every parameter, unit, range
-    python -m verification run CASE [--dp DP] [--models sph,sw1d,analytic]
+    python -m verification show CASE [--set k=v] > case.toml   # the case as a TOML case file
+    python -m verification run CASE|FILE.toml [--dp DP] [--models sph,sw1d,analytic]
                                     [--set key=value ...] [--out DIR] [--overwrite]
-                                    [--quiet] [--no-figures] [--ci]
+                                    [--quiet] [--no-figures] [--ci] [--vtk]
+                                    [--checkpoint-minutes M]
+    python -m verification run --resume DIR [--quiet]
     python -m verification report [--full] [--out DIR] [--overwrite] [--quiet]
+    python -m verification animate DIR [--field speed] [--model sph-eq12] [--format gif|mp4]
+
+``python -m sph2d run FILE.toml`` and ``python -m sw1d run FILE.toml`` are ``run`` with
+the model fixed (:func:`main_single_model`).
 
 Exit status: 0 when every asserted metric passed, 1 when a metric failed, 2 for a usage
-error (unknown case/key/model, invalid value, output folder not empty). Usage errors
-are one line on stderr, never a traceback.
+error (unknown case/key/model, invalid value or case file, output folder not empty),
+3 when a model went unstable (its last good snapshot and checkpoint are kept), 130
+when stopped by Ctrl-C or SIGTERM (checkpoint written: ``--resume DIR`` continues).
+Usage errors are one line on stderr, never a traceback.
 """
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
 
+from .casefile import (CaseFileError, OutputOptions, case_file_text, is_case_file,
+                       load_case_file)
 from .cases import CASES, MODEL_NAMES, get_case
 from .overrides import apply_overrides
-from .parameters import describe_range, flatten, parameter_fields
+from .parameters import flatten
 from .output import prepare_output_folder, write_results
+from .runtime import LOGGER, RunContext, RunInterrupted, run_context
 
-__all__ = ["main", "run_case", "UsageError"]
+__all__ = ["main", "main_single_model", "run_case", "UsageError"]
+
+EXIT_UNSTABLE = 3
+EXIT_INTERRUPTED = 130
 
 
 class UsageError(ValueError):
@@ -45,13 +60,14 @@ def _parse_models(text, case) -> tuple:
     return models
 
 
-def resolve_parameters(case, dp=None, overrides=(), ci=False):
-    """Case defaults, then the CI overrides (if asked), then --dp, then --set items."""
+def resolve_parameters(case, dp=None, overrides=(), ci=False, base=None):
+    """Case defaults (or a case file's ``base``), then the CI overrides (if asked), then
+    --dp, then --set items."""
     items = list(case.ci_overrides) if ci else []
     if dp is not None:
         items.append(f"dp={dp}")
     items.extend(overrides)
-    return apply_overrides(case.parameters, items)
+    return apply_overrides(case.parameters if base is None else base, items)
 
 
 def run_case(case, params, models, out_dir, progress=True, draw_figures=True, log=print):
@@ -77,26 +93,96 @@ def _command_list(args) -> int:
 def _command_show(args) -> int:
     case = get_case(args.case)
     params = resolve_parameters(case, overrides=args.set or (), ci=args.ci)
-    print(f"# {case.name}: {case.title}")
-    fields = parameter_fields(params)
-    for key, value in flatten(params).items():
-        _, meta = fields[key]
-        print(f"{key} = {value!r}    # [{meta['unit']}] {meta['doc']}; allowed: "
-              f"{describe_range(meta)}")
+    sys.stdout.write(case_file_text(case, params))
     return 0
 
 
-def _command_run(args) -> int:
-    case = get_case(args.case)
-    models = _parse_models(args.models, case)
-    params = resolve_parameters(case, dp=args.dp, overrides=args.set or (), ci=args.ci)
-    out_dir = Path(args.out) if args.out else Path("verification-output") / case.name
-    prepare_output_folder(out_dir, overwrite=args.overwrite)
+def _fingerprint(case, params) -> str:
+    return json.dumps({"case": case.name, "parameters": flatten(params)}, sort_keys=True)
+
+
+def _load_run_request(args, forced_models):
+    """(case, params, models, output options, out_dir, resume) from the arguments."""
+    if args.resume:
+        given = [flag for flag, value in (("CASE", args.case), ("--set", args.set), ("--dp", args.dp),
+                                          ("--models", args.models), ("--out", args.out),
+                                          ("--vtk", args.vtk), ("--ci", args.ci),
+                                          ("--checkpoint-minutes", args.checkpoint_minutes))
+                 if value]
+        if given:
+            raise UsageError(f"--resume DIR continues a run exactly as it started (DIR/case.toml); "
+                             f"drop {', '.join(given)}")
+        out_dir = Path(args.resume)
+        if not (out_dir / "case.toml").is_file():
+            raise UsageError(f"--resume {str(out_dir)!r}: no case.toml there (not a run folder)")
+        request = load_case_file(out_dir / "case.toml")
+        case = get_case(request.case_name)
+        models = request.models or tuple(case.models)
+        return case, request.parameters, models, request.output, out_dir, True
+    if args.case is None:
+        raise UsageError("give a CASE (name or .toml file) or --resume DIR")
+    if is_case_file(args.case):
+        request = load_case_file(args.case)
+        case, base, output, file_models = (get_case(request.case_name), request.parameters,
+                                           request.output, request.models)
+    else:
+        case, base, output, file_models = get_case(args.case), None, OutputOptions(), None
+    params = resolve_parameters(case, dp=args.dp, overrides=args.set or (), ci=args.ci, base=base)
+    if forced_models is not None:
+        if args.models:
+            raise UsageError("this command runs one model; --models is for python -m verification")
+        if forced_models[0] not in case.models:
+            raise UsageError(f"case {case.name} has no {forced_models[0]!r} model; "
+                             f"its models: {', '.join(case.models)}")
+        models = forced_models
+    elif args.models is None and file_models is not None:
+        models = file_models
+    else:
+        models = _parse_models(args.models, case)
+    changes = {}
+    if args.vtk:
+        changes["vtk"] = True
+    if args.no_figures:
+        changes["figures"] = False
+    if args.checkpoint_minutes is not None:
+        changes["checkpoint_minutes"] = args.checkpoint_minutes
+    if changes:
+        output = OutputOptions(**{**flatten(output), **changes})
+    suffix = "" if forced_models is None else "-" + forced_models[0]
+    out_dir = Path(args.out) if args.out else Path("verification-output") / (case.name + suffix)
+    return case, params, models, output, out_dir, False
+
+
+def _command_run(args, forced_models=None) -> int:
+    case, params, models, output, out_dir, resume = _load_run_request(args, forced_models)
+    if not resume:
+        prepare_output_folder(out_dir, overwrite=args.overwrite)
+        (out_dir / "case.toml").write_text(case_file_text(case, params, output, models))
     log = (lambda *a, **k: None) if args.quiet else print
-    log(f"running {case.name} ({', '.join(models)}) into {out_dir}")
-    result = run_case(case, params, models, out_dir, progress=not args.quiet,
-                      draw_figures=not args.no_figures, log=log)
-    failures = result.failures()
+    ctx = RunContext(out_dir=out_dir, output=output, fingerprint=_fingerprint(case, params),
+                     resume=resume, progress=not args.quiet)
+    log(f"{'resuming' if resume else 'running'} {case.name} ({', '.join(models)}) in {out_dir}")
+    with run_context(ctx):
+        LOGGER.info("%s %s, models %s, parameters %s, output %s", "resume" if resume else "run",
+                    case.name, list(models), flatten(params), flatten(output))
+        try:
+            result = run_case(case, params, models, out_dir, progress=not args.quiet,
+                              draw_figures=output.figures, log=log)
+        except RunInterrupted as error:
+            LOGGER.warning("%s", error)
+            print(f"stopped: {error}. Continue with: python -m verification run --resume {out_dir}",
+                  file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Exception as error:
+            from sph2d import SimulationUnstable
+            if not isinstance(error, SimulationUnstable):
+                raise
+            print(f"error: {error}\nThe last good state is in {out_dir / 'snapshots'} (last_good.npz) "
+                  f"and {out_dir / 'checkpoints'}; see {out_dir / 'run.log'}.", file=sys.stderr)
+            return EXIT_UNSTABLE
+        failures = result.failures()
+        LOGGER.info("%s: wall time %.1f s; %d metric(s) failed", case.name,
+                    result.wall_time_s["total"], len(failures))
     if failures:
         print(f"{case.name}: {len(failures)} metric(s) failed: "
               + ", ".join(m.name for m in failures), file=sys.stderr)
@@ -116,20 +202,22 @@ def _command_report(args) -> int:
     return 0 if ok else 1
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m verification",
-                                     description="Shared verification cases of sph2d, sw1d, analytic.")
-    commands = parser.add_subparsers(dest="command", required=True)
-    commands.add_parser("list", help="name the cases")
-    show = commands.add_parser("show", help="print a case's parameters with units and ranges")
-    show.add_argument("case")
-    show.add_argument("--set", action="append", metavar="KEY=VALUE")
-    show.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides")
-    run = commands.add_parser("run", help="run every applicable model on a case")
-    run.add_argument("case")
+def _command_animate(args) -> int:
+    from .animate import animate
+
+    path = animate(Path(args.folder), field=args.field, model=args.model, fmt=args.format,
+                   out=args.out, fps=args.fps)
+    print(f"wrote {path}")
+    return 0
+
+
+def _add_run_arguments(run, single_model: bool) -> None:
+    run.add_argument("case", nargs="?", help="case file (.toml)" if single_model else
+                     "case name (see list) or case file (.toml)")
     run.add_argument("--dp", type=float, help="resolution [m]: SPH particle spacing "
                      "(sw1d cell size = dp / sw1d_refinement)")
-    run.add_argument("--models", help="comma-separated subset of the case's models")
+    if not single_model:
+        run.add_argument("--models", help="comma-separated subset of the case's models")
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
                      help="override a case parameter by dotted name, e.g. rheology.tau_c=40")
     run.add_argument("--out", help="output folder (default verification-output/CASE)")
@@ -137,24 +225,67 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bars, no log lines")
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     run.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides first")
+    run.add_argument("--vtk", action="store_true",
+                     help="also write SPH particle frames as .vtu + a .pvd collection (ParaView)")
+    run.add_argument("--checkpoint-minutes", type=float, metavar="M",
+                     help="wall time between SPH checkpoints (default 10)")
+    run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoints")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m verification",
+                                     description="Shared verification cases of sph2d, sw1d, analytic.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    commands.add_parser("list", help="name the cases")
+    show = commands.add_parser("show", help="print a case as a TOML case file (units, ranges)")
+    show.add_argument("case")
+    show.add_argument("--set", action="append", metavar="KEY=VALUE")
+    show.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides")
+    run = commands.add_parser("run", help="run every applicable model on a case")
+    _add_run_arguments(run, single_model=False)
     report = commands.add_parser("report", help="run every case and write report.md")
     report.add_argument("--full", action="store_true",
                         help="paper resolution (dp = 3 mm for laigle-a): long")
     report.add_argument("--out", help="output folder (default verification-output/report)")
     report.add_argument("--overwrite", action="store_true")
     report.add_argument("--quiet", action="store_true")
+    animate = commands.add_parser("animate", help="animate the SPH particle frames of a run folder")
+    animate.add_argument("folder", help="a run folder with snapshots/ (written by run)")
+    animate.add_argument("--field", default="speed",
+                         help="colour: speed, pressure, density, viscosity, shear_rate, vx, vy")
+    animate.add_argument("--model", help="which SPH run (e.g. sph-eq12) when there are several")
+    animate.add_argument("--format", choices=("gif", "mp4"), help="default: mp4 when ffmpeg is "
+                         "installed, else gif")
+    animate.add_argument("--fps", type=int, default=10)
+    animate.add_argument("--out", help="output file (default FOLDER/animation_MODEL_FIELD.gif|mp4)")
     return parser
+
+
+def _dispatch(handler, args) -> int:
+    try:
+        return handler(args)
+    except ValueError as error:  # UsageError, OverrideError, CaseFileError, parameter errors
+        print(f"error: {error}", file=sys.stderr)
+        return 2
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     handlers = {"list": _command_list, "show": _command_show, "run": _command_run,
-                "report": _command_report}
-    try:
-        return handlers[args.command](args)
-    except ValueError as error:  # UsageError, OverrideError, UnknownCaseError, parameter errors
-        print(f"error: {error}", file=sys.stderr)
-        return 2
+                "report": _command_report, "animate": _command_animate}
+    return _dispatch(handlers[args.command], args)
+
+
+def main_single_model(model: str, argv=None, prog=None) -> int:
+    """``python -m sph2d run`` / ``python -m sw1d run``: ``run`` with one model."""
+    parser = argparse.ArgumentParser(prog=prog or f"python -m {model}",
+                                     description=f"Run the {model} model of a case file.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help=f"run the {model} model of a case file")
+    _add_run_arguments(run, single_model=True)
+    args = parser.parse_args(argv)
+    args.models = None
+    return _dispatch(lambda a: _command_run(a, forced_models=(model,)), args)
 
 
 if __name__ == "__main__":

@@ -36,11 +36,19 @@ def test_list_names_every_case_in_a_subprocess():
 
 
 @pytest.mark.parametrize("name", CASE_NAMES)
-def test_show_prints_every_parameter_with_unit(name, capsys):
-    code, out, _ = run_cli(["show", name], capsys)
+def test_show_prints_a_case_file_that_rebuilds_the_case(name, capsys):
+    """``show CASE > case.toml`` is valid TOML, names every parameter with its unit, and
+    reads back (``verification.casefile``) to exactly the case's parameters."""
+    from verification.casefile import parse_case_text
+
+    code, out, _ = run_cli(["show", name, "--set", "rho=1234.5"], capsys)
     assert code == 0
+    parsed = parse_case_text(out)
+    assert parsed.case_name == name
+    assert parsed.parameters == apply_overrides(CASES[name].parameters, ["rho=1234.5"])
     for key in flatten(CASES[name].parameters):
-        assert f"{key} = " in out
+        leaf = key.rsplit(".", 1)[-1]
+        assert f"\n{'stations' if leaf == 'gauges' else leaf} = " in out
 
 
 def test_unknown_key_suggests_the_close_one(capsys):

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import ParameterSet, parameter
+from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
@@ -222,7 +223,8 @@ def _run_sph(params, reservoir, scales, times, result, progress):
             result.table("profiles").extend("sph", np.full(centres.size, s.time), centres, thickness)
         result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], params.dp))
 
-    sim.run(params.t_end, output_times=sorted(set(profile_times + front_times)), on_output=on_output,
+    run_sph("sph", sim, params.t_end, sorted(set(profile_times + front_times)), on_output,
+            {"profiles": result.table("profiles").rows, "front": result.table("front").rows},
             progress=progress)
     result.derived["sph_steps"] = int(sim.step_count)
 

@@ -50,6 +50,7 @@ import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
+from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
@@ -220,6 +221,8 @@ def _run_sph(params, geometry, momentum, result, progress):
     result.derived["sph_sound_speed_m_s"] = sph.sound_speed
     result.derived["sph_boundary_stiffness_m2_s2"] = sph.boundary_stiffness
     sim.relax(n_steps=params.relax_steps)
+    LOGGER.info("%s: %d damped relaxation steps (gate closed), dt limits %s", label,
+                params.relax_steps, sim.dt_limits)
     relaxed = sim.snapshot()
     result.derived[f"{label}_dt_limits_after_relaxation_s"] = dict(sim.dt_limits)
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
@@ -228,6 +231,7 @@ def _run_sph(params, geometry, momentum, result, progress):
         np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
     sim.remove_wall("gate")
     sim.time = 0.0
+    LOGGER.info("%s: gate removed at once; t = 0 s from here", label)
 
     samples = {"t": [], "h": [], "front": []}
     snapshots = {"relaxed": relaxed}
@@ -244,7 +248,8 @@ def _run_sph(params, geometry, momentum, result, progress):
 
     n_samples = int(round(params.t_end / params.sample_interval))
     times = sorted(set(np.linspace(0.0, params.t_end, n_samples + 1).tolist()) | set(snapshot_times))
-    sim.run(params.t_end, output_times=times, on_output=on_output, progress=progress)
+    run_sph(label, sim, params.t_end, times, on_output, {"samples": samples, "snapshots": snapshots},
+            progress=progress)
     t = np.asarray(samples["t"])
     h = np.asarray(samples["h"])
     gauges = result.table("gauges")

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..compare import Metric, relative_error, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, parameter
+from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, timed
 from .poiseuille_hb import _row_profile
@@ -198,7 +199,8 @@ def _run_sph(params, theta, law, B, times, progress):
         snap = s.snapshot()
         profiles[s.time] = _row_profile(snap["positions"][:, 1], snap["velocities"][:, 0], dp)
 
-    sim.run(params.t_end, output_times=times + [params.t_end], on_output=on_output, progress=progress)
+    run_sph("sph", sim, params.t_end, times + [params.t_end], on_output, {"profiles": profiles},
+            progress=progress)
     return {t: profiles[min(profiles, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
 
 

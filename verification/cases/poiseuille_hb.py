@@ -25,6 +25,7 @@ import numpy as np
 
 from ..compare import Metric, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, parameter
+from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import timed
 
@@ -163,7 +164,8 @@ def _run_sph(params, law, B, times, progress):
         snap = s.snapshot()
         snapshots[s.time] = _row_profile(snap["positions"][:, 1], snap["velocities"][:, 0], params.dp)
 
-    sim.run(params.t_end, output_times=times + [params.t_end], on_output=on_output, progress=progress)
+    run_sph("sph", sim, params.t_end, times + [params.t_end], on_output, {"snapshots": snapshots},
+            progress=progress)
     # key the profiles by the requested times (the run reaches them to round-off)
     return {t: snapshots[min(snapshots, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
 

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
 from ..parameters import ParameterSet, parameter
+from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 
@@ -218,8 +219,9 @@ def _run_sph(params, result, x_exact, progress):
                 result.table("profiles").extend("sph", np.full(centres.size, s.time), centres, thickness)
             result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
 
-        sim.run(params.t_end, output_times=sorted(set(times) | set(np.linspace(0, params.t_end, 21))),
-                on_output=on_output, progress=progress)
+        run_sph("sph", sim, params.t_end, sorted(set(times) | set(np.linspace(0, params.t_end, 21))),
+                on_output, {"profiles": result.table("profiles").rows,
+                            "front": result.table("front").rows}, progress=progress)
     result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count))
     rows = [r for r in result.table("profiles").select(model="sph") if abs(r[1] - params.t_end) < 1e-9]
     x_sph, h_sph = np.array([r[2] for r in rows]), np.array([r[3] for r in rows])

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..compare import Metric, max_relative_deviation
 from ..parameters import ParameterSet, RheologyParameters, parameter
+from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 
@@ -209,8 +210,8 @@ def _run_sph(params, result, progress):
         x = s.fluid.x
         result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
 
-    sim.run(params.sph_t_end, output_times=np.linspace(0.0, params.sph_t_end, 51).tolist(),
-            on_output=on_output, progress=progress)
+    run_sph("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, 51).tolist(), on_output,
+            {"front": result.table("front").rows}, progress=progress)
     result.derived.update(sph_dp_m=dp, sph_fluid_particles=int(fluid.shape[0]),
                           sph_steps=int(sim.step_count))
 
