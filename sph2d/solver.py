@@ -25,6 +25,28 @@ _STATE_FIELDS = ("x", "v", "rho", "mass", "ids", "drho_dt", "acceleration", "p",
 _DT_LIMITS = ("acoustic", "viscous", "boundary")
 
 
+WALL_OVERLAP_FRACTION = 0.25
+"""A fluid particle closer than this fraction of dp to a wall particle is an input error
+(lattices start dp/2 or more from the walls; the boundary force eq. (18) would blow up)."""
+
+
+def _check_fluid_clear_of_walls(fluid_x, walls, dp) -> None:
+    """Refuse a set-up whose fluid overlaps a wall (periodic images are not considered)."""
+    if walls.n == 0 or fluid_x.shape[0] == 0:
+        return
+    from scipy.spatial import cKDTree
+
+    distance, nearest = cKDTree(walls.x).query(fluid_x)
+    k = int(np.argmin(distance))
+    if distance[k] < WALL_OVERLAP_FRACTION * dp:
+        sizes = np.cumsum([len(w.positions) for w in walls.walls.values()])
+        name = list(walls.walls)[int(np.searchsorted(sizes, nearest[k], side="right"))]
+        raise ValueError(f"fluid particle {k} at {fluid_x[k]} lies {distance[k]:.3g} m from a "
+                         f"particle of wall {name!r} at {walls.x[nearest[k]]}, closer than "
+                         f"dp/4 = {WALL_OVERLAP_FRACTION * dp:.3g} m: the fluid overlaps the wall "
+                         "(move the fluid or the wall)")
+
+
 class _ProgressBar:
     """tqdm bar in simulated seconds, with dt, steps/s and the ETA tqdm computes."""
 
@@ -113,6 +135,7 @@ class Simulation:
                 k = outside[0]
                 raise ValueError(f"{label} {k} at {pts[k]} lies outside the domain "
                                  f"(xmin, xmax, ymin, ymax) = {self.bounds}")
+        _check_fluid_clear_of_walls(x, self.walls, params.dp)
         self.grid = neighbours.CellGrid.build(self.bounds, self.support, params.periodic_x, params.periodic_y)
         g = self.grid
         self._periodic = (g.periodic_x, g.x0, g.length_x, g.periodic_y, g.y0, g.length_y)

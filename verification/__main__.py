@@ -170,8 +170,8 @@ def _command_run(args, forced_models=None) -> int:
                               draw_figures=output.figures, log=log)
         except RunInterrupted as error:
             LOGGER.warning("%s", error)
-            print(f"stopped: {error}. Continue with: python -m verification run --resume {out_dir}",
-                  file=sys.stderr)
+            print(f"stopped: {error}. Continue with: {getattr(args, 'prog', 'python -m verification')} "
+                  f"run --resume {out_dir}", file=sys.stderr)
             return EXIT_INTERRUPTED
         except Exception as error:
             from sph2d import SimulationUnstable
@@ -284,7 +284,7 @@ def main_single_model(model: str, argv=None, prog=None) -> int:
     run = commands.add_parser("run", help=f"run the {model} model of a case file")
     _add_run_arguments(run, single_model=True)
     args = parser.parse_args(argv)
-    args.models = None
+    args.models, args.prog = None, parser.prog
     return _dispatch(lambda a: _command_run(a, forced_models=(model,)), args)
 
 

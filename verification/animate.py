@@ -84,20 +84,26 @@ def animate(folder, field: str = "speed", model: str | None = None, fmt: str | N
     values = [values_of(f) for f in frames]
     low = min(float(np.min(v)) for v in values)
     high = max(float(np.max(v)) for v in values)
-    every = np.concatenate([f["positions"] for f in frames] + [frames[0]["wall_positions"]])
-    (x0, y0), (x1, y1) = every.min(axis=0), every.max(axis=0)
-    aspect = max((y1 - y0) / max(x1 - x0, 1e-12), 0.08)
-    fig, ax = plt.subplots(figsize=(11, max(2.5, 11 * aspect + 1.2)), constrained_layout=True)
+    fluid_points = np.concatenate([f["positions"] for f in frames])
     walls = frames[0]["wall_positions"]
-    ax.scatter(walls[:, 0], walls[:, 1], s=1, c="0.5", label="boundary particles")
-    fluid = ax.scatter(frames[0]["positions"][:, 0], frames[0]["positions"][:, 1], s=2, c=values[0],
+    (x0, y0), (x1, y1) = fluid_points.min(axis=0), fluid_points.max(axis=0)
+    margin_x = 0.05 * (x1 - x0) + 1e-9
+    x0, x1 = x0 - margin_x, x1 + margin_x
+    y0 = min(y0, walls[:, 1].min()) - 0.05 * (y1 - y0)
+    y1 = y1 + 0.1 * (y1 - y0)
+    # thin layers on long flumes: exaggerate the vertical so that the plot is ~1:4
+    exaggeration = max(1.0, round((x1 - x0) / max(y1 - y0, 1e-9) / 4.0))
+    fig, ax = plt.subplots(figsize=(11, 4.2), constrained_layout=True)
+    near = (walls[:, 0] >= x0) & (walls[:, 0] <= x1) & (walls[:, 1] >= y0) & (walls[:, 1] <= y1)
+    ax.scatter(walls[near, 0], walls[near, 1], s=1, c="0.5", label="boundary particles (flume)")
+    fluid = ax.scatter(frames[0]["positions"][:, 0], frames[0]["positions"][:, 1], s=3, c=values[0],
                        cmap="viridis", vmin=low, vmax=high, label="mud (SPH particles)")
-    fig.colorbar(fluid, ax=ax, label=colour_label, shrink=0.8)
+    fig.colorbar(fluid, ax=ax, label=colour_label, shrink=0.9)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
-    ax.set_aspect("equal")
+    ax.set_aspect(exaggeration)
     ax.set_xlabel("x along the bed [m]")
-    ax.set_ylabel("y normal to the bed [m]")
+    ax.set_ylabel("y normal to the bed [m]" + (f"\n(vertical x{exaggeration:g})" if exaggeration > 1 else ""))
     ax.legend(loc="upper right", fontsize="small", markerscale=4)
     title = ax.set_title("")
     caption = _caption(folder, label)

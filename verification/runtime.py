@@ -136,7 +136,8 @@ class _Frames:
             if not self.written:
                 write_wall_vtu(self.vtk_dir / f"{self.label}_walls.vtu", snapshot["wall_positions"])
         self.written.append((float(sim.time), stem))
-        self.next_time = (math.floor(sim.time / self.interval + 1e-9) + 1) * self.interval
+        # the next multiple of the interval (an output time may sit a hair below one)
+        self.next_time = (math.floor(sim.time / self.interval + 1e-6) + 1) * self.interval
         if self.vtk:
             self.write_collection()
 
@@ -223,7 +224,7 @@ def run_sph(label: str, sim, t_end: float, output_times, on_output, keep: dict,
         if ctx.stop_signal is not None:
             write_checkpoint(False, signal.Signals(ctx.stop_signal).name)
             raise RunInterrupted(f"{label} stopped by {signal.Signals(ctx.stop_signal).name} at "
-                                 f"t = {s.time:.6g} s; checkpoint written, continue with --resume")
+                                 f"t = {s.time:.6g} s; checkpoint written")
         if time.perf_counter() - last_checkpoint >= interval_s:
             write_checkpoint(False, f"every {ctx.output.checkpoint_minutes:g} min")
             last_checkpoint = time.perf_counter()

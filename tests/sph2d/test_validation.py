@@ -62,6 +62,16 @@ def test_bad_particles():
         Simulation(p, x, walls=[Wall("bed", wall_segment((0, -1), (1, -1), 0.003))])
 
 
+def test_fluid_overlapping_a_wall_is_refused():
+    """A wall line through the fluid block: refused, naming the wall; dp/2 clearance is fine."""
+    p = params(domain=(-0.1, 1.0, -0.1, 1.0))
+    fluid = lattice_in_box(0.1, 0.2, 0.1, 0.2, 0.01)          # rows at y = 0.105 ... 0.195
+    with pytest.raises(ValueError, match="wall 'gate'.*overlaps the wall"):
+        Simulation(p, fluid, walls=[Wall("bed", wall_segment((0, 0.1), (1, 0.1), 0.003)),
+                                    Wall("gate", wall_segment((0.125, 0.0), (0.125, 0.3), 0.003))])
+    Simulation(p, fluid, walls=[Wall("bed", wall_segment((0, 0.1), (1, 0.1), 0.0025))])
+
+
 def test_remove_unknown_wall():
     p = params(domain=(-0.1, 1.0, -0.1, 1.0))
     sim = Simulation(p, lattice_in_box(0.1, 0.2, 0.1, 0.2, 0.01),
