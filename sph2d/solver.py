@@ -5,6 +5,7 @@ Each step: find neighbours -> strain rate & viscosity -> forces -> time step -> 
 """
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -19,6 +20,10 @@ __all__ = ["Simulation", "SimulationUnstable"]
 _REASONS = {1: "a non-finite value", 2: "a density deviation beyond max_density_deviation",
             3: "a particle leaving the domain"}
 
+
+LOGGER = logging.getLogger("sph2d")
+"""What a run decides (relaxation, walls removed) at INFO level; silent unless configured
+(the command lines send it to ``run.log``)."""
 
 _STATE_FIELDS = ("x", "v", "rho", "mass", "ids", "drho_dt", "acceleration", "p", "eta",
                  "shear_rate", "strain_rate", "div_v")
@@ -363,8 +368,12 @@ class Simulation:
         finally:
             self.walls.moving = moving
             self._relax_step = 0
+        speed = float(np.sqrt((self.fluid.v ** 2).sum(axis=1)).max())
         self.fluid.v[:] = 0.0
         self.fluid.acceleration[:] = 0.0
+        LOGGER.info("relaxation: %d damped steps (damping %g), max |v| %.3g m/s before zeroing, "
+                    "dt limits %s", n_steps, damping, speed,
+                    {k: float(f"{v:.3g}") for k, v in self.dt_limits.items()})
 
     def run(self, t_end: float, output_times=None, on_output=None, progress: bool = False,
             on_step=None, emit_initial: bool = True):
@@ -474,6 +483,7 @@ class Simulation:
     def remove_wall(self, name: str) -> None:
         """Remove a wall (e.g. open the gate)."""
         self.walls.remove(name)
+        LOGGER.info("wall %r removed at t = %.6g s (step %d)", name, self.time, self.step_count)
 
     def snapshot(self) -> dict:
         """Current fields in ORIGINAL particle order (see :mod:`sph2d.io` for the layout)."""

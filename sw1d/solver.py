@@ -398,6 +398,9 @@ def run(params: ShallowWaterParameters, grid: Grid, h0, q0=None, *, t_end: float
         record(t)
         if bar is not None:
             bar.update(dt)
+            if steps % 500 == 0:
+                rate = steps / max(bar.format_dict["elapsed"], 1e-9)
+                bar.set_postfix_str(f"dt={dt:.2e} s, {rate:.0f} steps/s", refresh=False)
         while next_output < outputs.size and outputs[next_output] <= t:
             profile_h.append(depth[first:last].copy())
             profile_q.append(discharge[first:last].copy())

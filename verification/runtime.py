@@ -18,7 +18,7 @@ Inside ``with run_context(ctx):`` (the command lines) it also
   frame_NNNNN.npz`` and, with ``vtk``, ``DIR/vtk/LABEL/frame_NNNNN.vtu``, the walls in
   ``DIR/vtk/LABEL_walls.vtu`` and the time collection ``DIR/vtk/LABEL.pvd`` for ParaView;
 * logs what the run decided (relaxation, gate opening, binding time-step limits,
-  checkpoints) to ``DIR/run.log`` through the ``muddy`` logger.
+  checkpoints) to ``DIR/run.log`` through the ``muddy`` and ``sph2d`` loggers.
 
 Checkpoints hold a pickle of the case's samples: they are trusted files written by
 this program, not an exchange format.
@@ -80,9 +80,11 @@ def run_context(ctx: RunContext):
     """Install ``ctx`` (signal handlers, ``run.log``) for the duration of a run."""
     out_dir = Path(ctx.out_dir)
     handler = logging.FileHandler(out_dir / "run.log", encoding="utf-8")
-    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
-    LOGGER.addHandler(handler)
-    LOGGER.setLevel(logging.INFO)
+    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+    loggers = (LOGGER, logging.getLogger("sph2d"))
+    for logger in loggers:
+        logger.addHandler(handler)
+        logger.setLevel(logging.INFO)
 
     def on_signal(number, frame):
         if ctx.stepping:          # stop at the end of the current step, after a checkpoint
@@ -99,7 +101,8 @@ def run_context(ctx: RunContext):
         _CURRENT.reset(token)
         for number, old in previous.items():
             signal.signal(number, old)
-        LOGGER.removeHandler(handler)
+        for logger in loggers:
+            logger.removeHandler(handler)
         handler.close()
 
 

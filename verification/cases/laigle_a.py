@@ -220,9 +220,8 @@ def _run_sph(params, geometry, momentum, result, progress):
     result.derived[f"{label}_lattice_area_m2"] = float(fluid.shape[0] * params.dp ** 2)
     result.derived["sph_sound_speed_m_s"] = sph.sound_speed
     result.derived["sph_boundary_stiffness_m2_s2"] = sph.boundary_stiffness
+    LOGGER.info("%s: damped start with the gate closed", label)
     sim.relax(n_steps=params.relax_steps)
-    LOGGER.info("%s: %d damped relaxation steps (gate closed), dt limits %s", label,
-                params.relax_steps, sim.dt_limits)
     relaxed = sim.snapshot()
     result.derived[f"{label}_dt_limits_after_relaxation_s"] = dict(sim.dt_limits)
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
@@ -231,7 +230,7 @@ def _run_sph(params, geometry, momentum, result, progress):
         np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
     sim.remove_wall("gate")
     sim.time = 0.0
-    LOGGER.info("%s: gate removed at once; t = 0 s from here", label)
+    LOGGER.info("%s: gate removed at once; the clock restarts at t = 0 s", label)
 
     samples = {"t": [], "h": [], "front": []}
     snapshots = {"relaxed": relaxed}
