@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 
 __all__ = ["half_drift", "kick", "health_and_summary", "stable_time_step"]
 

@@ -5,7 +5,6 @@ Units are SI throughout: lengths in m, velocities in m/s, densities in kg/m^3, a
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

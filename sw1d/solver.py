@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from analytic.validation import positive, real_number
+from analytic.validation import positive
 
 from .friction import FRICTION_METHOD_CODES, apply_friction
 from .gauges import deposit_summary, depth_at_stations, front_position

@@ -27,8 +27,7 @@ import sys
 import time
 from pathlib import Path
 
-from .casefile import (CaseFileError, OutputOptions, case_file_text, is_case_file,
-                       load_case_file)
+from .casefile import OutputOptions, case_file_text, is_case_file, load_case_file
 from .cases import CASES, MODEL_NAMES, get_case
 from .overrides import apply_overrides
 from .parameters import flatten

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compare import Metric, relative_error, relative_l1_error
+from ..compare import Metric, relative_l1_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed

@@ -21,7 +21,6 @@ exactly Ancey's initial state h = H (1 + x/L) on -L <= x <= 0.
   instants the flow is not shallow), its layer is quantised at dp, and its front is one
   particle layer: tolerances are loose and stated.
 """
-import math
 from dataclasses import dataclass
 
 import numpy as np
