@@ -9,7 +9,7 @@
                                     [--quiet] [--no-figures] [--ci] [--vtk]
                                     [--checkpoint-minutes M]
     python -m verification run --resume DIR [--quiet]
-    python -m verification report [--full] [--out DIR] [--overwrite] [--quiet]
+    python -m verification report [--full | --ci] [--cases a,b] [--out DIR] [--overwrite] [--quiet]
     python -m verification animate DIR [--field speed] [--model sph-eq12] [--format gif|mp4]
 
 ``python -m sph2d run FILE.toml`` and ``python -m sw1d run FILE.toml`` are ``run`` with
@@ -194,10 +194,13 @@ def _command_report(args) -> int:
     from .report import write_report
 
     out_dir = Path(args.out) if args.out else Path("verification-output") / (
-        "report-full" if args.full else "report")
+        "report-full" if args.full else ("report-ci" if args.ci else "report"))
     prepare_output_folder(out_dir, overwrite=args.overwrite)
-    ok = write_report(out_dir, full=args.full, progress=not args.quiet,
-                      log=(lambda *a, **k: None) if args.quiet else print)
+    names = None
+    if args.cases:
+        names = [get_case(name.strip()).name for name in args.cases.split(",") if name.strip()]
+    ok = write_report(out_dir, full=args.full, ci=args.ci, progress=not args.quiet,
+                      log=(lambda *a, **k: None) if args.quiet else print, case_names=names)
     return 0 if ok else 1
 
 
@@ -245,6 +248,8 @@ def build_parser() -> argparse.ArgumentParser:
     report = commands.add_parser("report", help="run every case and write report.md")
     report.add_argument("--full", action="store_true",
                         help="paper resolution (dp = 3 mm for laigle-a): long")
+    report.add_argument("--ci", action="store_true", help="the CI-sized runs of pytest verification/")
+    report.add_argument("--cases", help="comma-separated subset of the cases (default: all)")
     report.add_argument("--out", help="output folder (default verification-output/report)")
     report.add_argument("--overwrite", action="store_true")
     report.add_argument("--quiet", action="store_true")

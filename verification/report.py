@@ -15,18 +15,24 @@ from .output import prepare_output_folder
 __all__ = ["write_report"]
 
 
-def write_report(out_dir, full=False, progress=True, log=print, case_names=None) -> bool:
-    """Run the cases into ``out_dir/CASE`` and write ``out_dir/report.md``; True if all pass."""
+def write_report(out_dir, full=False, progress=True, log=print, case_names=None, ci=False) -> bool:
+    """Run the cases into ``out_dir/CASE`` and write ``out_dir/report.md``; True if all pass.
+
+    ``full``: each case's ``full_overrides`` (paper resolution); ``ci``: its ``ci_overrides``
+    (what ``pytest verification/`` runs); neither: the defaults."""
+    if full and ci:
+        raise ValueError("choose --full or --ci, not both")
     from .__main__ import run_case
 
     out_dir = Path(out_dir)
     lines = ["# Verification report", "",
-             f"Resolution: {'full (paper)' if full else 'default'}; generated "
+             f"Resolution: {'full (paper)' if full else ('CI' if ci else 'default')}; generated "
              f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.", ""]
     all_passed = True
     for name in case_names or CASES:
         case = CASES[name]
-        params = apply_overrides(case.parameters, case.full_overrides if full else ())
+        overrides = case.full_overrides if full else (case.ci_overrides if ci else ())
+        params = apply_overrides(case.parameters, overrides)
         folder = prepare_output_folder(out_dir / name, overwrite=True)
         log(f"== {name}")
         start = time.perf_counter()
@@ -41,7 +47,8 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None)
         wall = time.perf_counter() - start
         all_passed &= result.passed
         lines += [f"## {name}: {case.title}", "",
-                  f"Models: {', '.join(case.models)}; dp = {params.dp:g} m; wall time {wall:.1f} s "
+                  f"Models: {', '.join(case.models)}; dp = {params.dp:g} m"
+                  f"{' (' + ', '.join(overrides) + ')' if overrides else ''}; wall time {wall:.1f} s "
                   f"({', '.join(f'{k} {v:.1f} s' for k, v in result.wall_time_s.items())}); "
                   f"{'all metrics passed' if result.passed else 'FAILED'}.", "",
                   "| metric | value | must be | unit | passed | what |",
