@@ -16,6 +16,7 @@ __all__ = ["caption_text", "plot_profiles", "plot_gauge", "plot_front", "plot_ve
 
 MODEL_STYLE = {
     "analytic": dict(color="black", linestyle="-", linewidth=1.2),
+    "analytic-regularised": dict(color="tab:purple", linestyle="--", linewidth=1.2),
     "data": dict(color="black", linestyle="none", marker="o", markersize=2.5),
     "sw1d": dict(color="tab:blue", linestyle="--", linewidth=1.4),
     "sw1d-exact": dict(color="tab:blue", linestyle="--", linewidth=1.4),
@@ -54,10 +55,12 @@ def _models(table):
 
 
 def _curves_by_model_and_time(table):
-    """Yield (model, k, t, a, b) for each model and each stored time t (index k), with the
-    table's last two columns (a, b) as arrays sorted by a: h(x) or u(y) curves."""
+    """Yield (model, k, t, a, b, label) for each model and each stored time t (index k),
+    with the table's last two columns (a, b) as arrays sorted by a (h(x) or u(y) curves);
+    ``label`` is the model name on its first curve, None after (one legend entry each)."""
     times = sorted({row[1] for row in table.rows})
     for model in _models(table):
+        label = model
         for k, t in enumerate(times):
             rows = table.select(model=model, t=t)
             if not rows:
@@ -65,7 +68,8 @@ def _curves_by_model_and_time(table):
             a = np.array([r[2] for r in rows])
             b = np.array([r[3] for r in rows])
             order = np.argsort(a)
-            yield model, k, t, a[order], b[order]
+            yield model, k, t, a[order], b[order], label
+            label = None
 
 
 def plot_profiles(path, table, caption: str, title: str = "", x_label="x [m]", h_label="h [m]"):
@@ -73,9 +77,9 @@ def plot_profiles(path, table, caption: str, title: str = "", x_label="x [m]", h
     fig, ax = plt.subplots(figsize=(7, 4))
     times = sorted({row[1] for row in table.rows})
     shades = np.linspace(0.35, 1.0, max(len(times), 1))
-    for model, k, t, x, h in _curves_by_model_and_time(table):
+    for model, k, t, x, h, label in _curves_by_model_and_time(table):
         style_k = dict(_style(model), alpha=float(shades[k]))
-        ax.plot(x, h, label=f"{model}" if k == len(times) - 1 else None, **style_k)
+        ax.plot(x, h, label=label, **style_k)
     ax.set_xlabel(x_label)
     ax.set_ylabel(h_label)
     ax.set_title(title or f"profiles at t = {', '.join(f'{t:g}' for t in times)}", fontsize=9)
@@ -121,8 +125,8 @@ def plot_velocity_profiles(path, table, caption: str, title: str = "", y_label="
     """Velocity profiles u(y) (u on the horizontal axis, as in channel-flow plots)."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     times = sorted({row[1] for row in table.rows})
-    for model, k, t, y, u in _curves_by_model_and_time(table):
-        ax.plot(u, y, label=f"{model}" if k == 0 else None, **_style(model))
+    for model, k, t, y, u, label in _curves_by_model_and_time(table):
+        ax.plot(u, y, label=label, **_style(model))
     ax.set_xlabel("u [m/s]")
     ax.set_ylabel(y_label)
     ax.set_title(title or f"velocity profiles at t = {', '.join(f'{t:g}' for t in times)} s",
