@@ -16,11 +16,32 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   overshoots the data by 5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards
   the data, and the threshold (0.1 vs 1 mm) moves it by a few percent.
 * ``sph``: the lock released in a tank (bed and back wall, gate removed after the damped
-  start), regularised HB with B = ``rheology.B``; its viscous time step is ~2.4e-4 s at
-  dp = 6 mm (~4e3 steps per simulated second, ~15 s of wall time each), so SPH runs only to
-  ``sph_t_end`` (default 0.8 s; CI 0.6 s: a run to 3 s stopped unstable at t = 1.04 s, a
-  density deviation of a near-bed particle at x = 0.045 m, reported to sph2d)
-  and is compared with the data over [``sph_compare_from``, sph_t_end].
+  start), regularised HB with B = ``rheology.B``, dp = 6 mm by default (462 particles),
+  momentum eq. (14) and half the paper's viscous time step (``viscous_dt_factor`` =
+  0.05): ~7.5e3 steps per simulated second, 25 s in ~5 min on 2 shared cores
+  (``benchmarks/viscous_lock_sph.py``). Compared with the data over
+  [``sph_compare_from``, ``sph_t_end``] (default 3 s, CI 0.6 s, ``report --full`` 25 s).
+
+  Why these two departures. With the paper's set-up (eq. 12, 0.1 rho h^2 / eta, CFL 0.5)
+  runs stopped unstable at t = 0.5-1.8 s, wherever the particles had become disordered
+  (near the bed, mid-depth, the free surface; t and place change with any setting, even
+  the output times). The failing particle oscillates in velocity with period two steps,
+  growing ~3-7 % per step at constant density: a viscous time-step instability, not an
+  acoustic one. sph2d's kick uses the predicted velocity v_n + dt/2 a_(n-1), which is
+  stable for a viscous mode a = -lambda v only for lambda dt <= 1, half the range of
+  an explicit Euler kick; the velocity Jacobian of eq. (12) measured along the run has
+  max lambda dt = 1.04-1.12 (0.80 on the initial lattice) at the paper's step, 0.49-0.59
+  with ``viscous_dt_factor`` = 0.05. Eq. (14) is softer (0.37-0.77 at 0.1, but at
+  t = 10 s a complex wall-tip mode, lambda dt = 0.66 - 0.95i, grows 36 % per step;
+  0.29-0.39 and no growing mode at 0.05). Eq. (14) is also the accurate viscous operator
+  (eq. 12 under-estimates the shear Laplacian at h = 1.3 dp, see ``sph2d``): eq. (12)
+  overshoots the data by 13.5 % at 3 s and the gap grows, eq. (14) by 1.5 %.
+  CFL 0.25 gives the same step as ``viscous_dt_factor`` = 0.05 here (viscous-limited)
+  and was stable too (eq. 12, to 1.5 s); Ma = 0.1, 3000 damped steps, gradient
+  correction off, K_b x 4 or 3 wall layers with the no-slip surface did not cure eq. (12)
+  at the paper's step (K_b / 4 let a particle through the bed).
+  Guard: ``sph_max_speed`` asserts that no particle outruns the frictionless (Ritter)
+  front speed 2 sqrt(g H) = 1.82 m/s; the unstable modes reached 2.5-9 m/s.
 """
 import math
 import os
@@ -35,7 +56,7 @@ from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 
-__all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data"]
+__all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data", "build_sph", "sph_output_times"]
 
 DATA_FILE = Path("data") / "birnbaum2021_dambreak_MVI4776" / "front_position_MVI4776_enkf.csv"
 
@@ -90,12 +111,21 @@ class ViscousLockParameters(ParameterSet):
     compare_from: float = parameter(1.0, unit="s", minimum=0.0, doc="start of the compared window")
     sph_coarsening: int = parameter(3, unit="-", minimum=1, maximum=20,
                                     doc="SPH spacing = dp * sph_coarsening")
-    sph_t_end: float = parameter(0.8, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
-                                 doc="end time of the SPH run (viscous dt ~2e-5 s)")
+    sph_t_end: float = parameter(3.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                                 doc="end time of the SPH run (~7.5e3 steps per simulated s at 6 mm)")
     sph_compare_from: float = parameter(0.3, unit="s", minimum=0.0,
                                         doc="start of the SPH compared window")
     relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
                                  doc="SPH damped steps with the gate closed")
+    momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"),
+                              doc="SPH momentum form (eq. 14 default, see module doc)")
+    mach: float = parameter(0.2, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                            doc="SPH Mach number U_ref / c, U_ref = 2 sqrt(g H)")
+    cfl: float = parameter(0.5, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                           doc="CFL number of eq. (19)")
+    viscous_dt_factor: float = parameter(0.05, unit="-", minimum=0.0, maximum=1.0,
+                                         exclusive_minimum=True,
+                                         doc="eq. (19)'s viscous limit factor (paper 0.1; see module doc)")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -135,6 +165,14 @@ def run(params: ViscousLockParameters, models, progress=False) -> CaseResult:
         x_sph = np.array([r[2] for r in rows])
         deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
                                            t_min=params.sph_compare_from, t_max=params.sph_t_end)
+        speed = result.derived["sph_max_speed_m_s"] / (2.0 * math.sqrt(GRAVITY * params.gate_depth))
+        result.add_metric(Metric(
+            "sph_max_speed", speed, 1.0, "-",
+            "max particle speed after the gate opens / 2 sqrt(g H) (Ritter's frictionless front "
+            "speed, an upper bound for any physical velocity of this dam break)",
+            "the viscous period-two instability of eq. (12) at the paper's step threw particles "
+            "at 2.5-9 m/s (1.4-5x the bound) before the run stopped; the physical maximum here is "
+            "~0.5 m/s"))
         result.add_metric(Metric(
             "sph_front_vs_data", deviation, 0.2, "-",
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
@@ -181,10 +219,17 @@ def _run_sw1d(params, dx, progress):
                     front_threshold=params.front_threshold, progress=progress)
 
 
-def _run_sph(params, result, progress):
-    from sph2d import SPHParameters, Simulation, Wall
+def build_sph(params: ViscousLockParameters):
+    """(SPHParameters, fluid positions, walls) of the lock in its tank, gate closed.
+
+    Fluid: cell-centred lattice of spacing dp = params.dp * sph_coarsening filling the
+    lock [-L, 0] x [0, H]. Walls: single lines of boundary particles at dp/3 (the paper's):
+    the bed (y = 0, from the back wall to the channel end), the back wall and the gate
+    (x = -L - dp/2 and x = dp/2, 1.5 H high). Sound speed c = U_ref / mach with
+    U_ref = 2 sqrt(g H); K_b = g H (eq. 18).
+    """
+    from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_box, wall_segment
-    from sph2d.gauges import front_position
 
     dp = params.dp * params.sph_coarsening
     spacing = dp / 3.0
@@ -197,10 +242,26 @@ def _run_sph(params, result, progress):
     ]
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
-                        u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=0.2, gravity=(0.0, -GRAVITY),
-                        cfl=0.5, boundary_stiffness=GRAVITY * depth,
+                        u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=params.mach,
+                        gravity=(0.0, -GRAVITY), momentum=params.momentum, cfl=params.cfl,
+                        viscous_dt_factor=params.viscous_dt_factor,
+                        boundary_stiffness=GRAVITY * depth,
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * depth + margin))
+    return sph, fluid, walls
+
+
+def sph_output_times(params: ViscousLockParameters):
+    """Front sampling times [s]: every 0.05 s (at least 51 samples) from 0 to sph_t_end."""
+    n = max(51, int(round(params.sph_t_end / 0.05)) + 1)
+    return np.linspace(0.0, params.sph_t_end, n).tolist()
+
+
+def _run_sph(params, result, progress):
+    from sph2d import Simulation
+    from sph2d.gauges import front_position
+
+    sph, fluid, walls = build_sph(params)
     sim = Simulation(sph, fluid, walls=walls)
     sim.relax(n_steps=params.relax_steps)
     sim.remove_wall("gate")
@@ -208,12 +269,13 @@ def _run_sph(params, result, progress):
 
     def on_output(s):
         x = s.fluid.x
-        result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
+        result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], sph.dp))
 
-    run_sph("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, 51).tolist(), on_output,
+    run_sph("sph", sim, params.sph_t_end, sph_output_times(params), on_output,
             {"front": result.table("front").rows}, progress=progress)
-    result.derived.update(sph_dp_m=dp, sph_fluid_particles=int(fluid.shape[0]),
-                          sph_steps=int(sim.step_count))
+    result.derived.update(sph_dp_m=sph.dp, sph_fluid_particles=int(fluid.shape[0]),
+                          sph_steps=int(sim.step_count),
+                          sph_max_speed_m_s=float(sim.diagnostics["max_speed"].max()))
 
 
 CASE = Case(
