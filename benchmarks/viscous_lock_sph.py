@@ -20,10 +20,19 @@ start, gate removed at t = 0) with any ``--set`` override of the case, and print
   evaluates the forces of its initial state) per perturbed velocity component, so it
   costs ~2N force evaluations (~5-20 s at N = 462).
 
-Measured (2 shared cores, noisy; dp = 6 mm, N = 462; see the case docstring):
+Measured (2 shared cores, noisy; dp = 6 mm, N = 462 unless said; see the case docstring):
 
-    .venv/bin/python benchmarks/viscous_lock_sph.py --set momentum=eq12 --set sph_t_end=1.5
+    # the paper's step with eq. (12): max Re(z) 1.04 / 1.05 at t = 0.2 / 0.4 s, 3-4
+    # growing modes, a particle at 2.8 m/s (the slump's maximum is 0.48 m/s)
+    .venv/bin/python benchmarks/viscous_lock_sph.py --set momentum=eq12 \
+        --set viscous_dt_factor=0.1 --set sph_t_end=0.4 --stability-every 0.2
+    # the case's defaults (eq. 14, factor 0.05) to 25 s: completed, 188131 steps, 191 s
+    # (984 steps/s, 7.65 s per simulated s), max Re(z) 0.29-0.40 at t = 5, 10, 20, 25 s,
+    # front vs data 17.5 % (at t = 0.34 s), front at 25 s 0.5595 m (data 0.5214 m)
     .venv/bin/python benchmarks/viscous_lock_sph.py --set sph_t_end=25 --stability-every 5
+    # cost at finer spacing, 0.35 s: dp = 3 mm (N = 1876) 11765 steps, 428 steps/s, 78 s per
+    # simulated s (25 s: ~33 min); dp = 4 mm (N = 1050) 672 steps/s, 28 s per simulated s
+    .venv/bin/python benchmarks/viscous_lock_sph.py --set dp=0.001 --set sph_t_end=0.35
 """
 from __future__ import annotations
 
@@ -72,8 +81,8 @@ def velocity_jacobian(sim, delta=1e-6):
     return jacobian, x
 
 
-def stability_report(sim):
-    jacobian, x = velocity_jacobian(sim)
+def stability_report(sim, delta=1e-6):
+    jacobian, x = velocity_jacobian(sim, delta)
     mu, vectors = np.linalg.eig(jacobian)
     z = -mu * sim.dt_next
     growth = verlet_amplification(z)
@@ -106,6 +115,8 @@ def main():
                         help="override a viscous-lock parameter (as `verification run --set`)")
     parser.add_argument("--stability-every", type=float, default=0.0, metavar="S",
                         help="velocity-Jacobian stability check every S simulated seconds (0: off)")
+    parser.add_argument("--stability-delta", type=float, default=1e-6, metavar="DV",
+                        help="velocity perturbation of the finite differences [m/s] (default 1e-6)")
     args = parser.parse_args()
     params = apply_overrides(CASE.parameters, args.set)
     sph, fluid, walls = build_sph(params)
@@ -122,7 +133,7 @@ def main():
     def on_output(s):
         fronts.append((s.time, front_position(s.fluid.x[:, 0], s.fluid.x[:, 1], sph.dp)))
         if args.stability_every > 0 and s.time >= next_check[0] - 1e-9:
-            checks.append(stability_report(s))
+            checks.append(stability_report(s, args.stability_delta))
             print(json.dumps({"stability": checks[-1]}), flush=True)
             next_check[0] += args.stability_every
 

@@ -18,9 +18,16 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
 * ``sph``: the lock released in a tank (bed and back wall, gate removed after the damped
   start), regularised HB with B = ``rheology.B``, dp = 6 mm by default (462 particles),
   momentum eq. (14) and half the paper's viscous time step (``viscous_dt_factor`` =
-  0.05): ~7.5e3 steps per simulated second, 25 s in ~5 min on 2 shared cores
-  (``benchmarks/viscous_lock_sph.py``). Compared with the data over
-  [``sph_compare_from``, ``sph_t_end``] (default 3 s, CI 0.6 s, ``report --full`` 25 s).
+  0.05): 7.5e3 steps per simulated second, 6-8 s of wall time per simulated second on
+  2 shared cores (25 s: 150-190 s; at dp = 4 mm 28 s and at dp = 3 mm 78 s of wall per
+  simulated second, measured over 0.35 s; ``benchmarks/viscous_lock_sph.py``). Compared
+  with the data over [``sph_compare_from``, ``sph_t_end``] (default 3 s, CI 0.6 s,
+  ``report --full`` 25 s at dp = 6 mm). Measured at 6 mm to 25 s: max deviation 17.5 %
+  at t = 0.34 s (the SPH front lags by up to 17.5 % over [0.3, 1] s, is within 2.4 % over
+  [1, 3] s and leads by 1.8-4.4 % over [3, 10] s and 3.5-7.3 % over [10, 25] s). The
+  early lag is not explained: the data's first sample is already 25 mm past the gate at
+  t = 8.6 ms, so its t = 0 is probably not the SPH's instantaneous gate removal (the SPH
+  front reaches 25 mm at ~0.085 s).
 
   Why these two departures. With the paper's set-up (eq. 12, 0.1 rho h^2 / eta, CFL 0.5)
   runs stopped unstable at t = 0.5-1.8 s, wherever the particles had become disordered
@@ -33,9 +40,15 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   max lambda dt = 1.04-1.12 (0.80 on the initial lattice) at the paper's step, 0.49-0.59
   with ``viscous_dt_factor`` = 0.05. Eq. (14) is softer (0.37-0.77 at 0.1, but at
   t = 10 s a complex wall-tip mode, lambda dt = 0.66 - 0.95i, grows 36 % per step;
-  0.29-0.39 and no growing mode at 0.05). Eq. (14) is also the accurate viscous operator
+  and the run to 25 s had one tip particle flung at 1.34 m/s at t = 4.7 s; at 0.05:
+  0.29-0.40 at t = 5, 10, 20, 25 s and no particle faster than the slump's 0.48 m/s over
+  25 s). Complex tip modes (t = 10 s at 0.1; t = 15 s at 0.05: z = 1.41 - 4.26i) depend
+  on the finite-difference step (1e-4 m/s instead of 1e-6: z = 1.50 - 1.92i), so they
+  are not linear modes; our reading, not proven: the tip is nearly at rest (max speed
+  0.015 m/s at 15 s) where eta(gamma_dot) of eq. (16) with n > 1 is not differentiable
+  (d eta / d gamma_dot ~ gamma_dot^(n - 2)). Eq. (14) is also the accurate viscous operator
   (eq. 12 under-estimates the shear Laplacian at h = 1.3 dp, see ``sph2d``): eq. (12)
-  overshoots the data by 13.5 % at 3 s and the gap grows, eq. (14) by 1.5 %.
+  overshoots the data by 13.5 % at 3 s and the gap grows, eq. (14) by 1.8 %.
   CFL 0.25 gives the same step as ``viscous_dt_factor`` = 0.05 here (viscous-limited)
   and was stable too (eq. 12, to 1.5 s); Ma = 0.1, 3000 damped steps, gradient
   correction off, K_b x 4 or 3 wall layers with the no-slip surface did not cure eq. (12)
@@ -285,5 +298,5 @@ CASE = Case(
     models=("analytic", "sw1d", "sph"),
     run=run,
     ci_overrides=("sph_t_end=0.6",),
-    full_overrides=("dp=0.001", "sph_coarsening=3", "sph_t_end=3.0"),
+    full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
 )
