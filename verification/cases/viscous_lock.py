@@ -28,6 +28,12 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   early lag is not explained: the data's first sample is already 25 mm past the gate at
   t = 8.6 ms, so its t = 0 is probably not the SPH's instantaneous gate removal (the SPH
   front reaches 25 mm at ~0.085 s).
+  Resolution and walls (eq. 14, factor 0.05, front at 3 s; data 0.272 m): the case's
+  single-line walls give 0.277 / 0.269 / 0.267 m at dp = 6 / 4 / 3 mm (max deviation
+  over [0.3, 3] s 17.5 / 15.6 / 13.4 %, all from the early lag); 3 layers of wall
+  particles at dp with the Morris no-slip surface give 0.233 / 0.244 / 0.248 m (21.4 /
+  17.2 / 16.9 %). The two wall models still differ by 7 % at 3 mm: the close match of the
+  single line at 3 s is not evidence that its wall stress is right.
 
   Why these two departures. With the paper's set-up (eq. 12, 0.1 rho h^2 / eta, CFL 0.5)
   runs stopped unstable at t = 0.5-1.8 s, wherever the particles had become disordered
