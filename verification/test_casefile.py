@@ -98,6 +98,8 @@ def malformed_case_files(draw):
     cut short."""
     lines = _lines_of(draw(st.sampled_from(CASE_NAMES)))
     for _ in range(draw(st.integers(1, 3))):
+        if not lines:                      # an earlier edit emptied the file
+            lines = [""]
         edit = draw(st.sampled_from(["value", "insert", "delete", "truncate"]))
         k = draw(st.integers(0, len(lines) - 1))
         if edit == "value":
@@ -125,6 +127,7 @@ def malformed_case_files(draw):
 @example(text='case = "laigle-a"\n[numerics]\ndp = 1e999\n')
 @example(text='case = "laigle-a"\n[output]\nsnapshot_interval = -1\n')
 @example(text="\x00")
+@example(text="")
 def test_malformed_case_files_never_traceback_and_never_run(text, tmp_path_factory, monkeypatch):
     """Either the file is valid (every value finite and in range: it may run), or the
     command line prints one line ``error: ...`` and exits 2 without starting a run."""
