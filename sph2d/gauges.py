@@ -35,6 +35,22 @@ downstream particle) of the downstream-most segment that holds at least
 ``min_particles`` (default 4): droplets ahead of a dry gap are ignored, and so is a thin residue left behind (e.g. upstream in a reservoir)
 when the layer breaks.
 
+Volume front (a definition common to particles and depth profiles)
+-------------------------------------------------------------------
+:func:`volume_front` gives the x beyond which a fraction ``fraction`` (default 5 %) of
+the fluid volume lies. Each particle's volume m_i / rho0 (equal volumes by default) is
+spread uniformly over its cell [x_i - dp/2, x_i + dp/2], so the downstream volume
+
+    D(x) = sum_i V_i clip((x_i + dp/2 - x) / dp, 0, 1)
+
+is continuous and piecewise linear in x, and the front x_q solves D(x_q) = q sum_i V_i.
+A shallow-water profile is the same thing with cells [x_j - dx/2, x_j + dx/2] of volume
+h_j dx, so the one function :func:`downstream_volume_front` serves both models with the
+same definition. Unlike the thickness-threshold front it does not depend on whether a
+one-particle sheet passes a threshold: a particle moving by dx moves x_q by at most
+dx (V_i / sum V) / (local volume per length), so x_q(t) is continuous when the sheet
+breaks up. It is not the tip: it measures where the leading ``fraction`` of the mass is.
+
 Deposit
 -------
 :func:`thickness_profile` gives the layer thickness at stations ``dp`` apart over the
@@ -42,10 +58,15 @@ whole extent of the fluid (window 1.5 dp): the final deposit when called on a ru
 """
 import numpy as np
 
-__all__ = ["layer_thickness", "thickness_profile", "front_position", "DEFAULT_GAP_FACTOR"]
+__all__ = ["layer_thickness", "thickness_profile", "front_position", "volume_front",
+           "downstream_volume_front", "DEFAULT_GAP_FACTOR", "DEFAULT_VOLUME_FRACTION"]
 
 DEFAULT_GAP_FACTOR = 2.0
 """A vertical gap larger than this many spacings separates the layer from spray."""
+
+
+DEFAULT_VOLUME_FRACTION = 0.05
+"""The volume front's fraction: x beyond which 5 % of the volume lies (see module doc)."""
 
 
 def _check(x, y, dp):
@@ -146,3 +167,62 @@ def front_position(x, y, dp, *, threshold=None, bed_y=0.0, gap_factor=DEFAULT_GA
         main = [int(np.argmax(weights))]
     last = segments[main[-1]][-1]
     return float(x[index == last].max() + 0.5 * dp)
+
+
+def downstream_volume_front(lower, upper, volume, fraction=DEFAULT_VOLUME_FRACTION):
+    """x [m] beyond which ``fraction`` of the total volume lies, volume ``volume[k]`` spread
+    uniformly over the interval [lower[k], upper[k]] (see module doc).
+
+    Model-agnostic: particles (``lower, upper = x -+ dp/2``, :func:`volume_front`) or
+    finite-volume cells (faces, ``h dx``). Returns nan when the total volume is 0.
+    """
+    lower = np.asarray(lower, dtype=float).ravel()
+    upper = np.asarray(upper, dtype=float).ravel()
+    volume = np.asarray(volume, dtype=float).ravel()
+    if not (lower.shape == upper.shape == volume.shape):
+        raise ValueError(f"lower, upper and volume must have equal lengths, got "
+                         f"{lower.shape}, {upper.shape} and {volume.shape}")
+    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(np.isfinite(volume))):
+        raise ValueError("lower, upper and volume must be finite")
+    if np.any(upper <= lower):
+        raise ValueError("every interval needs upper > lower")
+    if np.any(volume < 0.0):
+        raise ValueError("volumes must be >= 0")
+    if not (0.0 < fraction < 1.0):
+        raise ValueError(f"fraction must lie in (0, 1), got {fraction!r}")
+    total = float(volume.sum())
+    if total <= 0.0:
+        return float("nan")
+    density = volume / (upper - lower)                 # volume per unit x of each interval
+    edges = np.concatenate([lower, upper])
+    change = np.concatenate([density, -density])       # d(line density)/dx steps at the edges
+    order = np.argsort(edges, kind="stable")
+    edges, change = edges[order], change[order]
+    line_density = np.cumsum(change)[:-1]              # on [edges[k], edges[k + 1])
+    segment_volume = line_density * np.diff(edges)
+    downstream = np.concatenate([np.cumsum(segment_volume[::-1])[::-1], [0.0]])   # D(edges[k])
+    target = fraction * total
+    k = int(np.nonzero(downstream >= target)[0][-1])  # D(edges[k]) >= target > D(edges[k + 1])
+    if k >= line_density.size or line_density[k] <= 0.0:
+        return float(edges[k])
+    return float(edges[k] + (downstream[k] - target) / line_density[k])
+
+
+def volume_front(x, dp, fraction=DEFAULT_VOLUME_FRACTION, *, volume=None):
+    """x [m] beyond which ``fraction`` of the particles' volume lies (see module doc).
+
+    ``x`` [m] particle positions along the bed, ``dp`` [m] the spacing (each particle's
+    volume is spread over [x - dp/2, x + dp/2]), ``volume`` [m^2] per particle (default:
+    equal, e.g. m_i / rho0 on a uniform lattice). Returns nan when there is no fluid.
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise ValueError(f"x must be a 1D array, got shape {x.shape}")
+    if not (np.isfinite(dp) and dp > 0):
+        raise ValueError(f"dp must be positive and finite, got {dp!r}")
+    if x.size == 0:
+        return float("nan")
+    volume = np.ones(x.size) if volume is None else np.asarray(volume, dtype=float)
+    if volume.shape != x.shape:
+        raise ValueError(f"volume must have the shape of x {x.shape}, got {volume.shape}")
+    return downstream_volume_front(x - 0.5 * dp, x + 0.5 * dp, volume, fraction)

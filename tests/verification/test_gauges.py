@@ -4,12 +4,18 @@ A block of particles on a square lattice of spacing dp, centres at (i + 1/2) dp,
 free surface exactly at its top edge: layer_thickness must return the block height to
 round-off (1e-12 relative), whatever dp and the station; anything else is a bug in the
 window or free-surface criterion, not a resolution effect.
+
+The volume front x_q (x beyond which a fraction q of the volume lies, each particle's
+volume spread over its cell) is exact for a block: its volume is uniform over [x0, x0 + L],
+so x_q = x0 + (1 - q) L to round-off; for a wedge-shaped profile the particle and the cell
+versions agree with the exact L (1 - sqrt(q)) to the resolution (one cell).
 """
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from sph2d.gauges import front_position, layer_thickness, thickness_profile
+from sph2d.gauges import (downstream_volume_front, front_position, layer_thickness,
+                          thickness_profile, volume_front)
 
 
 def block(x0, length, height, dp):
@@ -93,3 +99,60 @@ def test_bad_input_is_a_clear_error():
         layer_thickness([0.0], [0.0], -1.0, [0.0])
     with pytest.raises(ValueError, match="non-finite"):
         layer_thickness([np.nan], [0.0], 0.01, [0.0])
+
+
+@given(dp=st.floats(1e-3, 2e-2), layers=st.integers(1, 10), columns=st.integers(2, 200),
+       fraction=st.floats(0.001, 0.5), x0=st.floats(-2.0, 2.0))
+def test_volume_front_of_a_block_is_exact(dp, layers, columns, fraction, x0):
+    x, _ = block(x0, columns * dp, layers * dp, dp)
+    expected = x0 + (1.0 - fraction) * columns * dp
+    assert volume_front(x, dp, fraction) == pytest.approx(expected, rel=1e-12, abs=1e-12)
+
+
+@given(cells=st.integers(20, 400), fraction=st.floats(0.01, 0.5))
+def test_volume_front_of_a_wedge_profile_particles_and_cells_agree_with_exact(cells, fraction):
+    """h(x) = H (1 - x / L) on [0, L]: the volume beyond x is (1 - x/L)^2 of the total,
+    so x_q = L (1 - sqrt(q)). Cells of width dx with their mean depth (what a finite-volume
+    profile holds) give D(x) exactly at the faces and linear in between: error < dx.
+    Particles: the same wedge filled with columns of particles (count proportional to h,
+    rounded), error < 2 dx (rounding of the column counts)."""
+    length, height = 1.0, 0.1
+    faces = np.linspace(0.0, length, cells + 1)
+    dx = length / cells
+    mean_depth = height * (1.0 - 0.5 * (faces[:-1] + faces[1:]) / length)
+    exact = length * (1.0 - np.sqrt(fraction))
+    x_cells = downstream_volume_front(faces[:-1], faces[1:], mean_depth * dx, fraction)
+    assert abs(x_cells - exact) < dx
+    per_column = np.rint(mean_depth / dx).astype(int)
+    x_particles = np.repeat(0.5 * (faces[:-1] + faces[1:]), per_column)
+    if per_column.sum() >= 50:
+        assert abs(volume_front(x_particles, dx, fraction) - exact) < 2.0 * dx
+
+
+@given(dp=st.floats(1e-3, 2e-2), columns=st.integers(20, 100), which=st.integers(0, 10**6),
+       shift=st.floats(0.0, 5.0))
+def test_volume_front_moves_little_and_never_backwards_when_one_particle_runs_ahead(
+        dp, columns, which, shift):
+    """A particle leaving a one-layer sheet (the sheet breaking up) moves downstream by
+    ``shift`` m: x_q never decreases, and moves by at most dp (the particle's share of the
+    fraction spread over one column of the sheet: 1 particle / 1 particle per dp), unlike the
+    tip front, which jumps with it."""
+    x, _ = block(0.0, columns * dp, dp, dp)
+    before = volume_front(x, dp, 0.1)
+    moved = x.copy()
+    moved[which % x.size] += shift
+    after = volume_front(moved, dp, 0.1)
+    assert after >= before - 1e-12
+    assert after - before <= dp * (1.0 + 1e-9)
+
+
+def test_volume_front_bad_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="fraction"):
+        volume_front([0.0, 1.0], 0.01, 1.5)
+    with pytest.raises(ValueError, match="dp"):
+        volume_front([0.0], 0.0)
+    with pytest.raises(ValueError, match="upper > lower"):
+        downstream_volume_front([0.0], [0.0], [1.0])
+    with pytest.raises(ValueError, match=">= 0"):
+        downstream_volume_front([0.0], [1.0], [-1.0])
+    assert np.isnan(volume_front([], 0.01))

@@ -17,7 +17,7 @@ import numpy as np
 
 from .common import GRAVITY
 
-__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume"]
+__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows"]
 
 
 @dataclass(frozen=True)
@@ -58,14 +58,22 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
-                    boundary_stiffness, artificial_viscosity=0.0, u_ref=None):
+                    boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
+                    bed_layer_spacing=None):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
-    at rho0. Walls: single lines of boundary particles at dp/3: the bed from one dp behind
-    the wedge tip to ``flume_length``, an upstream end wall, and the gate ("gate") at x = 0,
-    1.25 h_g high. Sound speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_g), the
-    frictionless front-speed scale (or ``u_ref`` [m/s] when given).
+    at rho0 (first row at y = dp/2). Walls: single lines of boundary particles at dp/3 (the
+    paper's boundary, its eq. 18 text): an upstream end wall and the gate ("gate") at x = 0,
+    1.25 h_g high; the bed runs from one dp behind the wedge tip to ``flume_length``.
+    Sound speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_g), the frictionless
+    front-speed scale (or ``u_ref`` [m/s] when given).
+
+    The bed (see :func:`bed_rows`): ``bed_layers`` = 1 is the paper's single line at y = 0;
+    ``bed_layers`` = n > 1 adds rows below it at ``bed_layer_spacing`` [m] (default dp/3),
+    so that the wall fills more of the kernel support of the fluid above it, with Morris
+    et al. (1997)'s extrapolated no-slip velocity on the surface y = 0 (our departure from
+    the paper, for the bed-friction question of issue 5).
     """
     from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_polygon, wall_segment
@@ -77,7 +85,7 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     x_back = -reservoir.length - dp
     wall_height = 1.25 * reservoir.normal_depth
     walls = [
-        Wall("bed", wall_segment((x_back, 0.0), (flume_length, 0.0), spacing)),
+        bed_rows(x_back, flume_length, dp, bed_layers, bed_layer_spacing),
         Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
         Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
     ]
@@ -93,3 +101,33 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
                 reservoir.normal_depth + 0.5 + margin),
     )
     return sph, fluid, walls
+
+
+def bed_rows(x_start, x_end, dp, layers=1, layer_spacing=None, beta=3.0):
+    """The bed wall ("bed"): ``layers`` rows of boundary particles at spacing dp/beta along x.
+
+    * ``layers`` = 1: the paper's single line on the bed surface y = 0; each particle
+      stands for dp^2/beta (one fluid layer of thickness dp, :class:`sph2d.Wall`'s default).
+    * ``layers`` = n > 1: rows at y = 0, -s, ..., -(n - 1) s with s = ``layer_spacing`` [m]
+      (default dp/beta); each particle stands for (dp/beta) s, so the rows have the fluid's
+      density over a band n s deep (with s = dp/3 and n = 3 the same mass per bed length as
+      the single line; n s >= 2h fills the kernel support). The no-slip surface is y = 0:
+      a row at depth d_w below it sees the relative velocity times min(4, 1 + d_w / d_i)
+      (Morris et al. 1997, :func:`sph2d.boundaries.no_slip_factor`); the top row (d_w = 0)
+      acts as the single line does.
+    """
+    from sph2d import Wall
+    from sph2d.cases import wall_segment
+
+    if not (isinstance(layers, (int, np.integer)) and layers >= 1):
+        raise ValueError(f"bed_layers must be an integer >= 1, got {layers!r}")
+    spacing = dp / beta
+    line = wall_segment((x_start, 0.0), (x_end, 0.0), spacing)
+    if layers == 1:
+        return Wall("bed", line)
+    row_spacing = spacing if layer_spacing is None else float(layer_spacing)
+    if not (math.isfinite(row_spacing) and row_spacing > 0.0):
+        raise ValueError(f"bed_layer_spacing must be positive and finite, got {layer_spacing!r}")
+    rows = [line - np.array([0.0, k * row_spacing]) for k in range(int(layers))]
+    return Wall("bed", np.concatenate(rows), particle_volume=spacing * row_spacing,
+                no_slip_surface=((0.0, 0.0), (0.0, 1.0)))

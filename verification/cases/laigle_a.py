@@ -43,6 +43,7 @@ sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured o
 fluid particles). The paper resolution is ``--dp 0.003`` (``report --full`` also runs to
 t_end = 3 s on a 6 m flume).
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -50,11 +51,16 @@ import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
-from .base import Case, CaseResult
+from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
 
-__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry"]
+__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry", "volume_front_table"]
+
+
+def volume_front_table() -> Table:
+    """``volume_front.csv``: model, t [s], x_q [m] (the volume front, both models)."""
+    return Table(("model", "t", "x_front"))
 
 
 @dataclass(frozen=True)
@@ -90,6 +96,15 @@ class LaigleParameters(ParameterSet):
                                  doc="damped steps with the gate closed (paper: ~3000)")
     sample_interval: float = parameter(0.01, unit="s", minimum=1e-5, maximum=1.0,
                                        doc="SPH gauge/front sampling interval")
+    front_volume_fraction: float = parameter(0.05, unit="-", minimum=0.0, maximum=0.5,
+                                             exclusive_minimum=True,
+                                             doc="volume front: x beyond which this fraction of "
+                                                 "the volume lies (SPH and sw1d alike)")
+    bed_layers: int = parameter(1, unit="-", minimum=1, maximum=20,
+                                doc="SPH bed: rows of boundary particles (1: the paper's line)")
+    bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
+                                         exclusive_minimum=True,
+                                         doc="SPH bed: spacing of the rows below the bed line")
     snapshot_times: tuple[float, ...] = parameter((0.15, 0.6), unit="s", minimum=0.0,
                                                   doc="particle figures after opening (paper "
                                                       "Figs. 3-4); later than t_end: skipped")
@@ -125,7 +140,9 @@ def run(params: LaigleParameters, models, progress=False) -> CaseResult:
         for method, label in (("exact", "sw1d-exact"), ("coussot1994", "sw1d-coussot")):
             with timed(result, label):
                 runs[label] = _run_sw1d(params, geometry, method, progress)
-            add_sw1d_run(result, label, runs[label])
+            result.tables.setdefault("volume_front", volume_front_table()).extend(
+                label, *_sw1d_volume_fronts(params, runs[label]))
+            add_sw1d_run(result, label, _at_snapshot_times(params, runs[label]))
         _sw1d_metrics(params, geometry, runs, result)
     if "sph" in models:
         for form in _sph_forms(params):
@@ -137,13 +154,46 @@ def run(params: LaigleParameters, models, progress=False) -> CaseResult:
 
 
 # ----------------------------------------------------------------------------- sw1d
+def _sample_times(params):
+    """The output times of the front/gauge series: every ``sample_interval`` from 0 to t_end."""
+    n_samples = int(round(params.t_end / params.sample_interval))
+    return np.linspace(0.0, params.t_end, n_samples + 1)
+
+
+def _profile_times(params):
+    return sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+
+
 def _run_sw1d(params, geometry, method, progress):
-    output_times = sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+    """sw1d with profiles at every sample time (for the volume front) and snapshot time."""
+    output_times = sorted(set(np.round(_sample_times(params), 12).tolist())
+                          | set(np.round(_profile_times(params), 12).tolist()))
     return run_sw1d_flume(geometry, dx=params.dp / params.sw1d_refinement,
                           flume_length=params.flume_length, rho=params.rho,
                           friction_law=params.rheology.law(), friction_method=method,
                           t_end=params.t_end, output_times=output_times, gauges=params.gauges,
                           front_threshold=params.front_threshold, progress=progress)
+
+
+def _sw1d_volume_fronts(params, run_):
+    """(t, x_q): the volume front of :func:`sph2d.gauges.downstream_volume_front` on the
+    cells' volumes h dx at every output time (the SPH front's definition, cell for particle)."""
+    from sph2d.gauges import downstream_volume_front
+
+    fronts = [downstream_volume_front(run_.faces[:-1], run_.faces[1:], h * run_.dx,
+                                      params.front_volume_fraction) for h in run_.h]
+    return np.asarray(run_.times, float), np.asarray(fronts)
+
+
+def _at_snapshot_times(params, run_):
+    """The run with its profiles cut to the snapshot times and t_end (profiles.csv)."""
+    keep = np.isin(np.round(run_.times, 12), np.round(_profile_times(params), 12))
+    return dataclasses.replace(run_, times=run_.times[keep], h=run_.h[keep], q=run_.q[keep])
+
+
+def _volume_front_series(result, model):
+    rows = result.tables["volume_front"].select(model=model)
+    return np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
 
 
 def _gauge_series(result, model, gauge):
@@ -204,12 +254,14 @@ def _build_sph(params, geometry, momentum):
     return build_sph_flume(geometry, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
                            law=params.rheology.law(), B=params.rheology.B, mach=params.mach,
                            cfl=params.cfl, momentum=momentum,
-                           boundary_stiffness=GRAVITY * params.gate_depth)
+                           boundary_stiffness=GRAVITY * params.gate_depth,
+                           bed_layers=params.bed_layers,
+                           bed_layer_spacing=params.bed_layer_spacing * params.dp)
 
 
 def _run_sph(params, geometry, momentum, result, progress):
     from sph2d import Simulation
-    from sph2d.gauges import front_position, layer_thickness, thickness_profile
+    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front
 
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
@@ -229,7 +281,7 @@ def _run_sph(params, geometry, momentum, result, progress):
     sim.remove_wall("gate")
     sim.time = 0.0
 
-    samples = {"t": [], "h": [], "front": []}
+    samples = {"t": [], "h": [], "front": [], "volume_front": []}
     snapshots = {"relaxed": relaxed}
     snapshot_times = [t for t in params.snapshot_times if t <= params.t_end]
 
@@ -238,6 +290,8 @@ def _run_sph(params, geometry, momentum, result, progress):
         samples["t"].append(s.time)
         samples["h"].append(layer_thickness(snap_x[:, 0], snap_x[:, 1], params.dp, params.gauges))
         samples["front"].append(front_position(snap_x[:, 0], snap_x[:, 1], params.dp))
+        samples["volume_front"].append(volume_front(snap_x[:, 0], params.dp, params.front_volume_fraction,
+                                                    volume=s.fluid.mass / params.rho))
         for t in snapshot_times + [params.t_end]:
             if abs(s.time - t) < 1e-9 and t not in snapshots:
                 snapshots[t] = s.snapshot()
@@ -251,6 +305,8 @@ def _run_sph(params, geometry, momentum, result, progress):
     for k, station in enumerate(params.gauges):
         gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
     result.table("front").extend(label, t, np.asarray(samples["front"]))
+    result.tables.setdefault("volume_front", volume_front_table()).extend(
+        label, t, np.asarray(samples["volume_front"]))
     for time_ in sorted(k for k in snapshots if k != "relaxed"):
         px = snapshots[time_]["positions"]
         centres, thickness = thickness_profile(px[:, 0], px[:, 1], params.dp)
@@ -285,17 +341,37 @@ def _sph_metrics(params, runs, result):
             "the flume must be long enough that nothing leaves before t_end (issue 5)"))
         if "sw1d-exact" not in runs:
             continue
+        percent = f"{100 * params.front_volume_fraction:g} %"
+        t_v, x_v = _volume_front_series(result, label)
+        x_v_sw = np.interp(t_v, *_volume_front_series(result, "sw1d-exact"))
+        late = t_v >= 0.5 * params.t_end - 1e-9
+        deviation = np.abs(x_v[late] - x_v_sw[late]) / x_v_sw[late]
+        result.derived[f"{label}_volume_front_t_end_m"] = float(x_v[-1])
+        result.derived[f"{label}_volume_front_t_end_vs_sw1d"] = float(x_v[-1] / x_v_sw[-1] - 1.0)
+        result.add_metric(Metric(
+            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), 0.15, "-",
+            f"max over the outputs t in [t_end/2, t_end] of |x_q(SPH) - x_q(sw1d exact)| / "
+            f"x_q(sw1d), x_q = the x beyond which {percent} of the volume lies (same definition "
+            "for both models: sph2d.gauges.downstream_volume_front on particles and on cells)",
+            "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
+            "Papanastasiou B = 10 s) vs 1D shallow water with the uniform-flow bed stress; the "
+            "long-wave assumption fails near the gate in the first ~0.2 s (before t_end/2) and at "
+            "the front. 15 % is the agreement the paper reports between its SPH and the "
+            "measurements/1D model (Fig. 5 shows ~10-20 %). The volume front does not depend on "
+            "a thickness threshold that a one-particle sheet passes or not (issue 5)",
+            asserted=True))
         front_sph = _front_at(result, label, params.t_end)
         front_sw = _front_at(result, "sw1d-exact", params.t_end)
         result.derived[f"{label}_front_t_end_m"] = front_sph
         result.add_metric(Metric(
             f"{label}_vs_sw1d_front", relative_error(front_sph, front_sw), 0.15, "-",
-            "|x_front(SPH) - x_front(sw1d exact)| / x_front(sw1d) at t_end",
-            "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
-            "Papanastasiou B = 10 s, front = one particle layer) vs 1D shallow water with the "
-            "uniform-flow bed stress; the long-wave assumption fails near the gate in the first "
-            "~0.2 s and at the front. 15 % is the agreement the paper reports between its SPH and "
-            "the measurements/1D model (Fig. 5 shows ~10-20 %)", asserted=True))
+            "|x_front(SPH) - x_front(sw1d exact)| / x_front(sw1d) at t_end, SPH front = end of "
+            "the main body one particle layer thick, sw1d = depth > front_threshold "
+            "(informational)",
+            "the thickness-threshold front: at dp = 8 mm it tracks a one-particle sheet that "
+            "passes the threshold or not, and its t_end value moves by about +-10 % with the output "
+            "times or relax_steps (issue 5); the asserted front is the volume front",
+            asserted=False))
         rows_s, rows_w = result.table("front").select(model=label), result.table("front").select(model="sw1d-exact")
         t_s = np.array([r[1] for r in rows_s])
         window = t_s >= min(0.3, 0.5 * params.t_end)
@@ -328,10 +404,10 @@ def _sph_metrics(params, runs, result):
                 asserted=False))
     forms = [k for k in runs if k.startswith("sph-")]
     if len(forms) == 2:
-        a, b = (_front_at(result, f, params.t_end) for f in forms)
+        a, b = (_volume_front_series(result, f)[1][-1] for f in forms)
         result.add_metric(Metric(
             "sph_eq12_vs_eq14_front", relative_error(b, a), 0.05, "-",
-            "relative difference of the SPH fronts of the two momentum forms at t_end",
+            "relative difference of the SPH volume fronts x_q of the two momentum forms at t_end",
             "eq. (12) and eq. (14) discretise the same stress divergence; they differ by the "
             "(2/3) eta div v term and the discretisation error, O(few %) at these resolutions"))
 
@@ -349,6 +425,10 @@ def _figures(params, models, result, runs):
         result.figures[f"gauge{gauge + 1}"] = draw_gauge(gauge)
     result.figures["front"] = lambda path: plots.plot_front(path, result.table("front"), text,
                                                             title="front position after gate opening")
+    if "volume_front" in result.tables:
+        result.figures["volume_front"] = lambda path: plots.plot_front(
+            path, result.tables["volume_front"], text,
+            title=f"volume front: x beyond which {100 * params.front_volume_fraction:g} % of the volume lies")
     result.figures["profiles"] = lambda path: plots.plot_profiles(
         path, result.table("profiles"), text, x_label="x along the bed from the gate [m]",
         h_label="bed-normal thickness h [m]")
