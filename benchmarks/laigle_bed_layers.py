@@ -51,7 +51,6 @@ def sheet_statistics(x, y, v, mass, acceleration, eta, shear_rate, g_along, dp, 
 
 def main():
     from analytic.uniform_flow import bed_shear_stress_exact_scalar
-    from sph2d import Simulation
     from sph2d.gauges import downstream_volume_front, front_position, volume_front
     from sw1d.gauges import front_position as sw1d_front
     from verification.cases import laigle_a
@@ -65,6 +64,8 @@ def main():
     parser.add_argument("--bed-layer-spacing", type=float, default=1.0 / 3.0, help="in dp")
     parser.add_argument("--relax-steps", type=int, default=1000)
     parser.add_argument("--t-end", type=float, default=1.5)
+    parser.add_argument("--relax-B", type=float, default=0.0,
+                        help="Papanastasiou B [s] of the damped start (0: the material's)")
     parser.add_argument("--boundary-stiffness-factor", type=float, default=1.0,
                         help="K_b = factor * g H_v")
     args = parser.parse_args()
@@ -73,7 +74,7 @@ def main():
     params = apply_overrides(case.parameters, [
         f"dp={args.dp}", f"t_end={args.t_end}", f"relax_steps={args.relax_steps}",
         f"bed_layers={args.bed_layers}", f"bed_layer_spacing={args.bed_layer_spacing}",
-        f"momentum={args.momentum}"])
+        f"momentum={args.momentum}", f"relax_B={args.relax_B}"])
     geometry = laigle_a.reservoir_geometry(params)
     dp, rho = params.dp, params.rho
     law = params.rheology.law()
@@ -99,9 +100,7 @@ def main():
         import dataclasses
         sph = dataclasses.replace(sph, boundary_stiffness=args.boundary_stiffness_factor
                                   * sph.boundary_stiffness)
-    sim = Simulation(sph, fluid, walls=walls)
-    sim.relax(n_steps=params.relax_steps)
-    relaxed = sim.snapshot()
+    sim, relaxed, _ = laigle_a._damped_start(params, sph, fluid, walls)
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
     hydrostatic = geometry.hydrostatic_pressure(x, y, rho)
     pressure_error = float(np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
@@ -137,7 +136,7 @@ def main():
     t = np.asarray(series["t"])
 
     print(f"# dp={dp:g} m {args.momentum} bed_layers={args.bed_layers} "
-          f"spacing={args.bed_layer_spacing:.3g} dp relax={params.relax_steps} t_end={params.t_end:g} "
+          f"spacing={args.bed_layer_spacing:.3g} dp relax={params.relax_steps} (B {args.relax_B:g}) t_end={params.t_end:g} "
           f"K_b x{args.boundary_stiffness_factor:g}: {fluid.shape[0]} fluid, "
           f"{sum(len(w.positions) for w in walls)} wall particles, {sim.step_count} steps, "
           f"wall {wall_sph:.0f} s SPH + {wall_sw1d:.0f} s sw1d")

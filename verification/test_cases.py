@@ -65,4 +65,10 @@ def test_laigle_sph_eq14_runs_and_agrees_with_sw1d():
     for metric in result.metrics:
         print(metric.line())
     assert any(m.name.startswith("sph-eq14") for m in result.metrics)
+    # the asserted front is the volume front, checked at t = 0 against the exact wedge for
+    # both models (issue 5); the 1-dp thickness front is informational
+    asserted = {m.name for m in result.metrics if m.asserted}
+    assert {"sph-eq14_vs_sw1d_volume_front", "sph-eq14_initial_volume_front",
+            "sw1d-exact_initial_volume_front"} <= asserted
+    assert "sph-eq14_vs_sw1d_front" not in asserted
     assert_passed(result)

@@ -24,7 +24,10 @@ Models
 * ``sph`` (sph2d), the paper's set-up: boundary particles at dp/3 on the bed, the
   upstream end and the gate; fluid on a square lattice of spacing ``dp`` inside the
   wedge at rho0; ``relax_steps`` damped steps (Monaghan 1994) with the gate closed to
-  build the hydrostatic pressure; then the gate is removed at once (t = 0).
+  build the hydrostatic pressure (with the material's B, or ``relax_B`` when > 0, see
+  ``_damped_start``); then the gate is removed at once (t = 0). ``bed_layers`` > 1 puts
+  rows of boundary particles below the bed line (:func:`~verification.cases.flume.bed_rows`;
+  not the paper's, which is one line at dp/3).
   Material A, Papanastasiou B = ``rheology.B`` = 10 s, Ma = ``mach`` = 0.2 with the
   reference speed U_ref = 2 sqrt(g cos(theta) h_g) (the frictionless front-speed scale,
   2.34 m/s: sound speed c = 11.7 m/s), K_b = g H_v (= g H_g of the paper, with the 14 cm
@@ -32,9 +35,32 @@ Models
 
 Gauges: bed-normal layer thickness at ``gauges`` (m downstream of the gate), from
 :func:`sph2d.gauges.layer_thickness` (window 2 dp, free surface = top of the
-contiguous particle stack + dp/2) and from the sw1d cell depths; front position (sw1d:
-depth threshold ``front_threshold``; SPH: :func:`sph2d.gauges.front_position`, one
-particle layer).
+contiguous particle stack + dp/2) and from the sw1d cell depths.
+
+Fronts (issue 5):
+
+* the asserted one is the **volume front** x_q(t), the x beyond which a fraction
+  q = ``front_volume_fraction`` (5 %) of the volume lies, with one definition for both
+  models (:func:`sph2d.gauges.downstream_volume_front`: each particle's volume spread over
+  its dp-wide cell, each sw1d cell's h dx over the cell), sampled every
+  ``sample_interval`` (``volume_front.csv``); the metric is its largest relative difference
+  from sw1d-exact over t in [t_end/2, t_end]. At t = 0 both models are checked against the
+  exact wedge value L (sqrt(1 - q) - 1).
+* the thickness front (``front.csv``; sw1d: depth > ``front_threshold``; SPH:
+  :func:`sph2d.gauges.front_position`, one particle layer) is informational: with eq. (12)
+  it tracks the tip of a sheet one particle thick that passes the threshold or not, so
+  its value jumps by up to 0.5 m between samples.
+
+Why eq. (12) runs ahead (measured, ``benchmarks/laigle_bed_layers.py``): the leading
+~5 % of its volume is a sheet one particle thick that floats where eq. (18)'s repulsion
+balances its weight, 1.55 dp above the bed line at dp = 8 mm and 1.64 dp at 5 mm (a lone
+particle's equilibrium for K_b = g H_v; it rises with refinement because K_b does not
+scale with dp). There the Cleary wall term of eq. (12) passes only ~0.18 (8 mm) / 0.12
+(5 mm) of the shear stress eta u / d of a linear profile to the sheet, so the sheet's net
+resistance (7-17 Pa) is below tau_c while the HB law at its own shear rate gives ~36 Pa.
+A thicker bed (``bed_layers``) does not change this: it does not lower the stand-off by
+much and rows further down couple even more weakly. Eq. (14) carries the wall particle's
+own stress and has no such sheet.
 
 Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
 sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
@@ -94,6 +120,9 @@ class LaigleParameters(ParameterSet):
                            doc="CFL number of eq. (19) (paper: 0.5)")
     relax_steps: int = parameter(3000, unit="-", minimum=0, maximum=10**6,
                                  doc="damped steps with the gate closed (paper: ~3000)")
+    relax_B: float = parameter(0.0, unit="s", minimum=0.0, maximum=1e4,
+                               doc="Papanastasiou B during the damped start only (0: the "
+                                   "material's rheology.B, the paper's choice)")
     sample_interval: float = parameter(0.01, unit="s", minimum=1e-5, maximum=1.0,
                                        doc="SPH gauge/front sampling interval")
     front_volume_fraction: float = parameter(0.05, unit="-", minimum=0.0, maximum=0.5,
@@ -148,7 +177,7 @@ def run(params: LaigleParameters, models, progress=False) -> CaseResult:
         for form in _sph_forms(params):
             with timed(result, f"sph-{form}"):
                 runs[f"sph-{form}"] = _run_sph(params, geometry, form, result, progress)
-        _sph_metrics(params, runs, result)
+        _sph_metrics(params, geometry, runs, result)
     _figures(params, models, result, runs)
     return result
 
@@ -189,6 +218,22 @@ def _at_snapshot_times(params, run_):
     """The run with its profiles cut to the snapshot times and t_end (profiles.csv)."""
     keep = np.isin(np.round(run_.times, 12), np.round(_profile_times(params), 12))
     return dataclasses.replace(run_, times=run_.times[keep], h=run_.h[keep], q=run_.q[keep])
+
+
+def _wedge_volume_front(geometry, fraction):
+    """Exact volume front of the wedge at rest: h grows linearly from 0 at x = -L to h_g at
+    the gate, so the volume beyond x is 1 - ((x + L) / L)^2 of the total and
+    x_q = L (sqrt(1 - q) - 1) [m] (-0.0172 m for q = 5 %)."""
+    return geometry.length * (math.sqrt(1.0 - fraction) - 1.0)
+
+
+def _add_initial_volume_front_metric(params, geometry, result, model, spacing, what):
+    t, x_q = _volume_front_series(result, model)
+    exact = _wedge_volume_front(geometry, params.front_volume_fraction)
+    result.add_metric(Metric(
+        f"{model}_initial_volume_front", abs(float(x_q[0]) - exact), spacing, "m",
+        f"|x_q(t = 0) - L (sqrt(1 - q) - 1)|: the volume front of the wedge at rest vs exact",
+        f"checks the volume front's definition on this model's discretisation at t = 0: {what}"))
 
 
 def _volume_front_series(result, model):
@@ -247,6 +292,9 @@ def _sw1d_metrics(params, geometry, runs, result):
     result.derived.update(sw1d_exact_front_t_end_m=front_e, sw1d_coussot_front_t_end_m=front_c)
     result.add_metric(Metric("sw1d_coussot_vs_exact_front", relative_error(front_c, front_e), 0.05,
                              "-", "relative difference of the fronts at t_end", justification))
+    _add_initial_volume_front_metric(params, geometry, result, "sw1d-exact", params.dp / params.sw1d_refinement,
+                                     "sw1d.sloping_reservoir's cell depths follow the wedge to O(dx) "
+                                     "(measured 0.8 mm at dx = 2 mm); tolerance one cell dx")
 
 
 # ----------------------------------------------------------------------------- sph
@@ -259,21 +307,50 @@ def _build_sph(params, geometry, momentum):
                            bed_layer_spacing=params.bed_layer_spacing * params.dp)
 
 
+def _damped_start(params, sph, fluid, walls):
+    """(Simulation at rest with the gate closed, its snapshot, the dt limits of the last damped
+    step) after ``relax_steps`` damped
+    steps (Monaghan 1994, :meth:`sph2d.Simulation.relax`).
+
+    With ``relax_B`` > 0 the damped steps use that Papanastasiou B instead of the
+    material's, and the run continues from the relaxed positions, densities and masses
+    with the material's B. The state at rest does not depend on B (the regularised law
+    has no yield at rest: eta_0 = B tau_c), but the damped steps do: they run at the viscous
+    limit of eq. (19), dt ~ 0.1 rho h^2 / (B tau_c), and with B = 10 s (eta_0 = 190 Pa s)
+    the over-pressure of the damped start decays slowly (measured at dp = 8 mm, eq12:
+    mean |p - p_hyd| / max p_hyd = 0.15 / 0.085 / 0.059 / 0.047 after 2804 / 7157 / 14472
+    / 29131 steps, pseudo-time 0.12 / 0.29 / 0.58 / 1.16 s; with B = 1 s during the
+    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps:
+    ``benchmarks/laigle_relaxation.py``).
+    """
+    from sph2d import Simulation
+
+    relax_sph = sph
+    if params.relax_B > 0.0 and params.relax_B != sph.B:
+        relax_sph = dataclasses.replace(sph, B=params.relax_B)
+    sim = Simulation(relax_sph, fluid, walls=walls)
+    sim.relax(n_steps=params.relax_steps)
+    relaxed = sim.snapshot()
+    dt_limits = dict(sim.dt_limits)
+    if relax_sph is not sph:
+        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
+                         fluid_masses=relaxed["mass"])
+    return sim, relaxed, dt_limits
+
+
 def _run_sph(params, geometry, momentum, result, progress):
     from sph2d import Simulation
     from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front
 
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
-    sim = Simulation(sph, fluid, walls=walls)
+    sim, relaxed, relax_dt_limits = _damped_start(params, sph, fluid, walls)
     result.derived[f"{label}_fluid_particles"] = int(fluid.shape[0])
     result.derived[f"{label}_wall_particles"] = int(sum(len(w.positions) for w in walls))
     result.derived[f"{label}_lattice_area_m2"] = float(fluid.shape[0] * params.dp ** 2)
     result.derived["sph_sound_speed_m_s"] = sph.sound_speed
     result.derived["sph_boundary_stiffness_m2_s2"] = sph.boundary_stiffness
-    sim.relax(n_steps=params.relax_steps)
-    relaxed = sim.snapshot()
-    result.derived[f"{label}_dt_limits_after_relaxation_s"] = dict(sim.dt_limits)
+    result.derived[f"{label}_dt_limits_after_relaxation_s"] = relax_dt_limits
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
     hydrostatic = geometry.hydrostatic_pressure(x, y, params.rho)
     result.derived[f"{label}_relaxed_pressure_error"] = float(
@@ -319,8 +396,12 @@ def _run_sph(params, geometry, momentum, result, progress):
     return {"snapshots": snapshots, "walls": relaxed["wall_positions"]}
 
 
-def _sph_metrics(params, runs, result):
+def _sph_metrics(params, geometry, runs, result):
     for label in [k for k in runs if k.startswith("sph-")]:
+        _add_initial_volume_front_metric(params, geometry, result, label, 0.5 * params.dp,
+                                         "the relaxed lattice of spacing dp fills the wedge "
+                                         "as a staircase, each particle standing for its dp x dp cell "
+                                         "(measured 1.5 mm at dp = 8 mm); tolerance dp/2")
         result.add_metric(Metric(
             f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
             0.1, "-", "mean |p - rho g (depth below the free surface)| / max hydrostatic p, after "
@@ -328,13 +409,14 @@ def _sph_metrics(params, runs, result):
             "informational, see the note: with B tau_c = 190 Pa s at rest the damped start does "
             "not reach hydrostatic equilibrium in relax_steps steps", asserted=False))
         result.notes.append(
-            f"{label}: after {params.relax_steps} damped steps the SPH pressure exceeds the "
-            f"hydrostatic rho g (depth) on average by {100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % "
-            "of its maximum. Measured at dp = 8 mm: 27/23/20/18 % after 500/1000/2000/3000 steps "
-            "for material A, but 4-5 % for a Newtonian 1 Pa s fluid in the same wedge; starting "
-            "from hydrostatic densities the error rises to 30 % in 500 steps and decays the same "
-            "way. The slow relaxation comes with the regularised HB viscosity (sph2d question, "
-            "reported).")
+            f"{label}: after {params.relax_steps} damped steps (B = "
+            f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
+            f"differs from the hydrostatic rho g (depth) on average by "
+            f"{100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % of its maximum (an "
+            "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
+            "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
+            "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
+            "up to 4524 (benchmarks/laigle_relaxation.py).")
         result.add_metric(Metric(
             f"{label}_stays_in_flume", result.derived[f"{label}_max_x_m"], params.flume_length, "m",
             "downstream-most fluid particle at t_end",
