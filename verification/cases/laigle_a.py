@@ -320,8 +320,12 @@ def _damped_start(params, sph, fluid, walls):
     the over-pressure of the damped start decays slowly (measured at dp = 8 mm, eq12:
     mean |p - p_hyd| / max p_hyd = 0.15 / 0.085 / 0.059 / 0.047 after 2804 / 7157 / 14472
     / 29131 steps, pseudo-time 0.12 / 0.29 / 0.58 / 1.16 s; with B = 1 s during the
-    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps:
-    ``benchmarks/laigle_relaxation.py``).
+    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps; with B = 1 s at
+    dp = 5 mm 0.033 / 0.030 after 965 / 1931 steps, at dp = 3 mm 0.038 / 0.024 after 2684 /
+    5367 steps (pseudo-time 0.145 / 0.29 s): ``benchmarks/laigle_relaxation.py``).
+    Proposed rule: relax_B = 1 s for a pseudo-time of half the reservoir's long-wave
+    crossing time L / sqrt(g cos(theta) h_g) = 0.58 s (not automated: ``Simulation.relax``
+    counts steps).
     """
     from sph2d import Simulation
 
@@ -401,7 +405,7 @@ def _sph_metrics(params, geometry, runs, result):
         _add_initial_volume_front_metric(params, geometry, result, label, 0.5 * params.dp,
                                          "the relaxed lattice of spacing dp fills the wedge "
                                          "as a staircase, each particle standing for its dp x dp cell "
-                                         "(measured 1.5 mm at dp = 8 mm); tolerance dp/2")
+                                         "(measured 1.5-2.0 mm at dp = 8 mm); tolerance dp/2")
         result.add_metric(Metric(
             f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
             0.1, "-", "mean |p - rho g (depth below the free surface)| / max hydrostatic p, after "
