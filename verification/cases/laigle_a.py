@@ -60,7 +60,10 @@ scale with dp). There the Cleary wall term of eq. (12) passes only ~0.18 (8 mm) 
 resistance (7-17 Pa) is below tau_c while the HB law at its own shear rate gives ~36 Pa.
 A thicker bed (``bed_layers``) does not change this: it does not lower the stand-off by
 much and rows further down couple even more weakly. Eq. (14) carries the wall particle's
-own stress and has no such sheet.
+own stress and has no such sheet; eq. (12) in the fluid with eq. (14)'s wall term (an
+experiment on a copy of sph2d, issue 5 report) brings the eq. (12) volume front to within
+6 % of sw1d at dp = 8 and 5 mm. The paper's own laigle-a results use eq. (14) (its text
+before Fig. 2).
 
 Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
 sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
