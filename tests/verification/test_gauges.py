@@ -109,24 +109,41 @@ def test_volume_front_of_a_block_is_exact(dp, layers, columns, fraction, x0):
     assert volume_front(x, dp, fraction) == pytest.approx(expected, rel=1e-12, abs=1e-12)
 
 
+def _wedge_cells(cells, length=1.0, height=0.1):
+    """Faces and mean depths of h(x) = H (1 - x / L) on [0, L] in ``cells`` cells."""
+    faces = np.linspace(0.0, length, cells + 1)
+    return faces, height * (1.0 - 0.5 * (faces[:-1] + faces[1:]) / length)
+
+
 @given(cells=st.integers(20, 400), fraction=st.floats(0.01, 0.5))
-def test_volume_front_of_a_wedge_profile_particles_and_cells_agree_with_exact(cells, fraction):
+def test_volume_front_of_a_wedge_profile_cells_and_particles_agree_with_exact(cells, fraction):
     """h(x) = H (1 - x / L) on [0, L]: the volume beyond x is (1 - x/L)^2 of the total,
     so x_q = L (1 - sqrt(q)). Cells of width dx with their mean depth (what a finite-volume
-    profile holds) give D(x) exactly at the faces and linear in between: error < dx.
-    Particles: the same wedge filled with columns of particles (count proportional to h,
-    rounded), error < 2 dx (rounding of the column counts)."""
-    length, height = 1.0, 0.1
-    faces = np.linspace(0.0, length, cells + 1)
-    dx = length / cells
-    mean_depth = height * (1.0 - 0.5 * (faces[:-1] + faces[1:]) / length)
-    exact = length * (1.0 - np.sqrt(fraction))
+    profile holds) give D(x) exactly at the faces and linear in between: error < dx. One
+    particle per column carrying the column's volume h dx is the same thing: equal to the
+    cells' result to round-off."""
+    faces, mean_depth = _wedge_cells(cells)
+    dx = faces[1] - faces[0]
+    exact = 1.0 - np.sqrt(fraction)
     x_cells = downstream_volume_front(faces[:-1], faces[1:], mean_depth * dx, fraction)
     assert abs(x_cells - exact) < dx
-    per_column = np.rint(mean_depth / dx).astype(int)
+    centres = 0.5 * (faces[:-1] + faces[1:])
+    assert volume_front(centres, dx, fraction, volume=mean_depth * dx) == \
+        pytest.approx(x_cells, rel=1e-12, abs=1e-12)
+
+
+@given(cells=st.integers(20, 400), fraction=st.floats(0.01, 0.5))
+def test_volume_front_of_a_wedge_of_equal_particles(cells, fraction):
+    """The wedge (L = 1 m, H = 0.1 m) filled with equal particles, columns dx apart, rows
+    dx/10 apart (rint(10 h / dx) per column). Rounding each column's depth by <= dx/20
+    changes the volume beyond x_q by <= (L - x_q) dx^2 / (20 dx) = sqrt(q) L dx / 20, and
+    the line density there is h(x_q) = H sqrt(q): x_q moves by <= L dx / (20 H) = dx / 2,
+    on top of the cells' error < dx. Tolerance 2 dx (measured worst 0.51 dx)."""
+    faces, mean_depth = _wedge_cells(cells)
+    dx = faces[1] - faces[0]
+    per_column = np.rint(10.0 * mean_depth / dx).astype(int)
     x_particles = np.repeat(0.5 * (faces[:-1] + faces[1:]), per_column)
-    if per_column.sum() >= 50:
-        assert abs(volume_front(x_particles, dx, fraction) - exact) < 2.0 * dx
+    assert abs(volume_front(x_particles, dx, fraction) - (1.0 - np.sqrt(fraction))) < 2.0 * dx
 
 
 @given(dp=st.floats(1e-3, 2e-2), columns=st.integers(20, 100), which=st.integers(0, 10**6),
