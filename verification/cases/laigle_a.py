@@ -24,7 +24,10 @@ Models
 * ``sph`` (sph2d), the paper's set-up: boundary particles at dp/3 on the bed, the
   upstream end and the gate; fluid on a square lattice of spacing ``dp`` inside the
   wedge at rho0; ``relax_steps`` damped steps (Monaghan 1994) with the gate closed to
-  build the hydrostatic pressure; then the gate is removed at once (t = 0).
+  build the hydrostatic pressure (with the material's B, or ``relax_B`` when > 0, see
+  ``_damped_start``); then the gate is removed at once (t = 0). ``bed_layers`` > 1 puts
+  rows of boundary particles below the bed line (:func:`~verification.cases.flume.bed_rows`;
+  not the paper's, which is one line at dp/3).
   Material A, Papanastasiou B = ``rheology.B`` = 10 s, Ma = ``mach`` = 0.2 with the
   reference speed U_ref = 2 sqrt(g cos(theta) h_g) (the frictionless front-speed scale,
   2.34 m/s: sound speed c = 11.7 m/s), K_b = g H_v (= g H_g of the paper, with the 14 cm
@@ -32,9 +35,35 @@ Models
 
 Gauges: bed-normal layer thickness at ``gauges`` (m downstream of the gate), from
 :func:`sph2d.gauges.layer_thickness` (window 2 dp, free surface = top of the
-contiguous particle stack + dp/2) and from the sw1d cell depths; front position (sw1d:
-depth threshold ``front_threshold``; SPH: :func:`sph2d.gauges.front_position`, one
-particle layer).
+contiguous particle stack + dp/2) and from the sw1d cell depths.
+
+Fronts (issue 5):
+
+* the asserted one is the **volume front** x_q(t), the x beyond which a fraction
+  q = ``front_volume_fraction`` (5 %) of the volume lies, with one definition for both
+  models (:func:`sph2d.gauges.downstream_volume_front`: each particle's volume spread over
+  its dp-wide cell, each sw1d cell's h dx over the cell), sampled every
+  ``sample_interval`` (``volume_front.csv``); the metric is its largest relative difference
+  from sw1d-exact over t in [t_end/2, t_end]. At t = 0 both models are checked against the
+  exact wedge value L (sqrt(1 - q) - 1).
+* the thickness front (``front.csv``; sw1d: depth > ``front_threshold``; SPH:
+  :func:`sph2d.gauges.front_position`, one particle layer) is informational: with eq. (12)
+  it tracks the tip of a sheet one particle thick that passes the threshold or not, so
+  its value jumps by up to 0.5 m between samples.
+
+Why eq. (12) runs ahead (measured, ``benchmarks/laigle_bed_layers.py``): the leading
+~5 % of its volume is a sheet one particle thick that floats where eq. (18)'s repulsion
+balances its weight, 1.55 dp above the bed line at dp = 8 mm and 1.64 dp at 5 mm (a lone
+particle's equilibrium for K_b = g H_v; it rises with refinement because K_b does not
+scale with dp). There the Cleary wall term of eq. (12) passes only ~0.18 (8 mm) / 0.12
+(5 mm) of the shear stress eta u / d of a linear profile to the sheet, so the sheet's net
+resistance (7-17 Pa) is below tau_c while the HB law at its own shear rate gives ~36 Pa.
+A thicker bed (``bed_layers``) does not change this: it does not lower the stand-off by
+much and rows further down couple even more weakly. Eq. (14) carries the wall particle's
+own stress and has no such sheet; eq. (12) in the fluid with eq. (14)'s wall term (an
+experiment on a copy of sph2d, issue 5 report) brings the eq. (12) volume front to within
+6 % of sw1d at dp = 8 and 5 mm. The paper's own laigle-a results use eq. (14) (its text
+before Fig. 2).
 
 Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
 sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
@@ -43,6 +72,7 @@ sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured o
 fluid particles). The paper resolution is ``--dp 0.003`` (``report --full`` also runs to
 t_end = 3 s on a 6 m flume).
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -51,11 +81,16 @@ import numpy as np
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult
+from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
 
-__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry"]
+__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry", "volume_front_table"]
+
+
+def volume_front_table() -> Table:
+    """``volume_front.csv``: model, t [s], x_q [m] (the volume front, both models)."""
+    return Table(("model", "t", "x_front"))
 
 
 @dataclass(frozen=True)
@@ -89,8 +124,20 @@ class LaigleParameters(ParameterSet):
                            doc="CFL number of eq. (19) (paper: 0.5)")
     relax_steps: int = parameter(3000, unit="-", minimum=0, maximum=10**6,
                                  doc="damped steps with the gate closed (paper: ~3000)")
+    relax_B: float = parameter(0.0, unit="s", minimum=0.0, maximum=1e4,
+                               doc="Papanastasiou B during the damped start only (0: the "
+                                   "material's rheology.B, the paper's choice)")
     sample_interval: float = parameter(0.01, unit="s", minimum=1e-5, maximum=1.0,
                                        doc="SPH gauge/front sampling interval")
+    front_volume_fraction: float = parameter(0.05, unit="-", minimum=0.0, maximum=0.5,
+                                             exclusive_minimum=True,
+                                             doc="volume front: x beyond which this fraction of "
+                                                 "the volume lies (SPH and sw1d alike)")
+    bed_layers: int = parameter(1, unit="-", minimum=1, maximum=20,
+                                doc="SPH bed: rows of boundary particles (1: the paper's line)")
+    bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
+                                         exclusive_minimum=True,
+                                         doc="SPH bed: spacing of the rows below the bed line")
     snapshot_times: tuple[float, ...] = parameter((0.15, 0.6), unit="s", minimum=0.0,
                                                   doc="particle figures after opening (paper "
                                                       "Figs. 3-4); later than t_end: skipped")
@@ -126,25 +173,76 @@ def run(params: LaigleParameters, models, progress=False) -> CaseResult:
         for method, label in (("exact", "sw1d-exact"), ("coussot1994", "sw1d-coussot")):
             with timed(result, label):
                 runs[label] = _run_sw1d(params, geometry, method, progress)
-            add_sw1d_run(result, label, runs[label])
+            result.tables.setdefault("volume_front", volume_front_table()).extend(
+                label, *_sw1d_volume_fronts(params, runs[label]))
+            add_sw1d_run(result, label, _at_snapshot_times(params, runs[label]))
         _sw1d_metrics(params, geometry, runs, result)
     if "sph" in models:
         for form in _sph_forms(params):
             with timed(result, f"sph-{form}"):
                 runs[f"sph-{form}"] = _run_sph(params, geometry, form, result, progress)
-        _sph_metrics(params, runs, result)
+        _sph_metrics(params, geometry, runs, result)
     _figures(params, models, result, runs)
     return result
 
 
 # ----------------------------------------------------------------------------- sw1d
+def _sample_times(params):
+    """The output times of the front/gauge series: every ``sample_interval`` from 0 to t_end."""
+    n_samples = int(round(params.t_end / params.sample_interval))
+    return np.linspace(0.0, params.t_end, n_samples + 1)
+
+
+def _profile_times(params):
+    return sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+
+
 def _run_sw1d(params, geometry, method, progress):
-    output_times = sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+    """sw1d with profiles at every sample time (for the volume front) and snapshot time."""
+    output_times = sorted(set(np.round(_sample_times(params), 12).tolist())
+                          | set(np.round(_profile_times(params), 12).tolist()))
     return run_sw1d_flume(geometry, dx=params.dp / params.sw1d_refinement,
                           flume_length=params.flume_length, rho=params.rho,
                           friction_law=params.rheology.law(), friction_method=method,
                           t_end=params.t_end, output_times=output_times, gauges=params.gauges,
                           front_threshold=params.front_threshold, progress=progress)
+
+
+def _sw1d_volume_fronts(params, run_):
+    """(t, x_q): the volume front of :func:`sph2d.gauges.downstream_volume_front` on the
+    cells' volumes h dx at every output time (the SPH front's definition, cell for particle)."""
+    from sph2d.gauges import downstream_volume_front
+
+    fronts = [downstream_volume_front(run_.faces[:-1], run_.faces[1:], h * run_.dx,
+                                      params.front_volume_fraction) for h in run_.h]
+    return np.asarray(run_.times, float), np.asarray(fronts)
+
+
+def _at_snapshot_times(params, run_):
+    """The run with its profiles cut to the snapshot times and t_end (profiles.csv)."""
+    keep = np.isin(np.round(run_.times, 12), np.round(_profile_times(params), 12))
+    return dataclasses.replace(run_, times=run_.times[keep], h=run_.h[keep], q=run_.q[keep])
+
+
+def _wedge_volume_front(geometry, fraction):
+    """Exact volume front of the wedge at rest: h grows linearly from 0 at x = -L to h_g at
+    the gate, so the volume beyond x is 1 - ((x + L) / L)^2 of the total and
+    x_q = L (sqrt(1 - q) - 1) [m] (-0.0172 m for q = 5 %)."""
+    return geometry.length * (math.sqrt(1.0 - fraction) - 1.0)
+
+
+def _add_initial_volume_front_metric(params, geometry, result, model, spacing, what):
+    t, x_q = _volume_front_series(result, model)
+    exact = _wedge_volume_front(geometry, params.front_volume_fraction)
+    result.add_metric(Metric(
+        f"{model}_initial_volume_front", abs(float(x_q[0]) - exact), spacing, "m",
+        "|x_q(t = 0) - L (sqrt(1 - q) - 1)|: the volume front of the wedge at rest vs exact",
+        f"checks the volume front's definition on this model's discretisation at t = 0: {what}"))
+
+
+def _volume_front_series(result, model):
+    rows = result.tables["volume_front"].select(model=model)
+    return np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
 
 
 def _gauge_series(result, model, gauge):
@@ -198,6 +296,9 @@ def _sw1d_metrics(params, geometry, runs, result):
     result.derived.update(sw1d_exact_front_t_end_m=front_e, sw1d_coussot_front_t_end_m=front_c)
     result.add_metric(Metric("sw1d_coussot_vs_exact_front", relative_error(front_c, front_e), 0.05,
                              "-", "relative difference of the fronts at t_end", justification))
+    _add_initial_volume_front_metric(params, geometry, result, "sw1d-exact", params.dp / params.sw1d_refinement,
+                                     "sw1d.sloping_reservoir's cell depths follow the wedge to O(dx) "
+                                     "(measured 0.8 mm at dx = 2 mm); tolerance one cell dx")
 
 
 # ----------------------------------------------------------------------------- sph
@@ -205,25 +306,59 @@ def _build_sph(params, geometry, momentum):
     return build_sph_flume(geometry, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
                            law=params.rheology.law(), B=params.rheology.B, mach=params.mach,
                            cfl=params.cfl, momentum=momentum,
-                           boundary_stiffness=GRAVITY * params.gate_depth)
+                           boundary_stiffness=GRAVITY * params.gate_depth,
+                           bed_layers=params.bed_layers,
+                           bed_layer_spacing=params.bed_layer_spacing * params.dp)
+
+
+def _damped_start(params, sph, fluid, walls):
+    """(Simulation at rest with the gate closed, its snapshot, the dt limits of the last damped
+    step) after ``relax_steps`` damped
+    steps (Monaghan 1994, :meth:`sph2d.Simulation.relax`).
+
+    With ``relax_B`` > 0 the damped steps use that Papanastasiou B instead of the
+    material's, and the run continues from the relaxed positions, densities and masses
+    with the material's B. The state at rest does not depend on B (the regularised law
+    has no yield at rest: eta_0 = B tau_c), but the damped steps do: they run at the viscous
+    limit of eq. (19), dt ~ 0.1 rho h^2 / (B tau_c), and with B = 10 s (eta_0 = 190 Pa s)
+    the over-pressure of the damped start decays slowly (measured at dp = 8 mm, eq12:
+    mean |p - p_hyd| / max p_hyd = 0.15 / 0.085 / 0.059 / 0.047 after 2804 / 7157 / 14472
+    / 29131 steps, pseudo-time 0.12 / 0.29 / 0.58 / 1.16 s; with B = 1 s during the
+    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps; with B = 1 s at
+    dp = 5 mm 0.033 / 0.030 after 965 / 1931 steps, at dp = 3 mm 0.038 / 0.024 after 2684 /
+    5367 steps (pseudo-time 0.145 / 0.29 s): ``benchmarks/laigle_relaxation.py``).
+    Proposed rule: relax_B = 1 s for a pseudo-time of half the reservoir's long-wave
+    crossing time L / sqrt(g cos(theta) h_g) = 0.58 s (not automated: ``Simulation.relax``
+    counts steps).
+    """
+    from sph2d import Simulation
+
+    relax_sph = sph
+    if params.relax_B > 0.0 and params.relax_B != sph.B:
+        relax_sph = dataclasses.replace(sph, B=params.relax_B)
+    sim = Simulation(relax_sph, fluid, walls=walls)
+    sim.relax(n_steps=params.relax_steps)
+    relaxed = sim.snapshot()
+    dt_limits = dict(sim.dt_limits)
+    if relax_sph is not sph:
+        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
+                         fluid_masses=relaxed["mass"])
+    return sim, relaxed, dt_limits
 
 
 def _run_sph(params, geometry, momentum, result, progress):
-    from sph2d import Simulation
-    from sph2d.gauges import front_position, layer_thickness, thickness_profile
+    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front
 
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
-    sim = Simulation(sph, fluid, walls=walls)
+    LOGGER.info("%s: damped start with the gate closed", label)
+    sim, relaxed, relax_dt_limits = _damped_start(params, sph, fluid, walls)
     result.derived[f"{label}_fluid_particles"] = int(fluid.shape[0])
     result.derived[f"{label}_wall_particles"] = int(sum(len(w.positions) for w in walls))
     result.derived[f"{label}_lattice_area_m2"] = float(fluid.shape[0] * params.dp ** 2)
     result.derived["sph_sound_speed_m_s"] = sph.sound_speed
     result.derived["sph_boundary_stiffness_m2_s2"] = sph.boundary_stiffness
-    LOGGER.info("%s: damped start with the gate closed", label)
-    sim.relax(n_steps=params.relax_steps)
-    relaxed = sim.snapshot()
-    result.derived[f"{label}_dt_limits_after_relaxation_s"] = dict(sim.dt_limits)
+    result.derived[f"{label}_dt_limits_after_relaxation_s"] = relax_dt_limits
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
     hydrostatic = geometry.hydrostatic_pressure(x, y, params.rho)
     result.derived[f"{label}_relaxed_pressure_error"] = float(
@@ -232,7 +367,7 @@ def _run_sph(params, geometry, momentum, result, progress):
     sim.time = 0.0
     LOGGER.info("%s: gate removed at once; the clock restarts at t = 0 s", label)
 
-    samples = {"t": [], "h": [], "front": []}
+    samples = {"t": [], "h": [], "front": [], "volume_front": []}
     snapshots = {"relaxed": relaxed}
     snapshot_times = [t for t in params.snapshot_times if t <= params.t_end]
 
@@ -241,6 +376,8 @@ def _run_sph(params, geometry, momentum, result, progress):
         samples["t"].append(s.time)
         samples["h"].append(layer_thickness(snap_x[:, 0], snap_x[:, 1], params.dp, params.gauges))
         samples["front"].append(front_position(snap_x[:, 0], snap_x[:, 1], params.dp))
+        samples["volume_front"].append(volume_front(snap_x[:, 0], params.dp, params.front_volume_fraction,
+                                                    volume=s.fluid.mass / params.rho))
         for t in snapshot_times + [params.t_end]:
             if abs(s.time - t) < 1e-9 and t not in snapshots:
                 snapshots[t] = s.snapshot()
@@ -255,6 +392,8 @@ def _run_sph(params, geometry, momentum, result, progress):
     for k, station in enumerate(params.gauges):
         gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
     result.table("front").extend(label, t, np.asarray(samples["front"]))
+    result.tables.setdefault("volume_front", volume_front_table()).extend(
+        label, t, np.asarray(samples["volume_front"]))
     for time_ in sorted(k for k in snapshots if k != "relaxed"):
         px = snapshots[time_]["positions"]
         centres, thickness = thickness_profile(px[:, 0], px[:, 1], params.dp)
@@ -267,8 +406,12 @@ def _run_sph(params, geometry, momentum, result, progress):
     return {"snapshots": snapshots, "walls": relaxed["wall_positions"]}
 
 
-def _sph_metrics(params, runs, result):
+def _sph_metrics(params, geometry, runs, result):
     for label in [k for k in runs if k.startswith("sph-")]:
+        _add_initial_volume_front_metric(params, geometry, result, label, 0.5 * params.dp,
+                                         "the relaxed lattice of spacing dp fills the wedge "
+                                         "as a staircase, each particle standing for its dp x dp cell "
+                                         "(measured 1.5-2.0 mm at dp = 8 mm); tolerance dp/2")
         result.add_metric(Metric(
             f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
             0.1, "-", "mean |p - rho g (depth below the free surface)| / max hydrostatic p, after "
@@ -276,30 +419,51 @@ def _sph_metrics(params, runs, result):
             "informational, see the note: with B tau_c = 190 Pa s at rest the damped start does "
             "not reach hydrostatic equilibrium in relax_steps steps", asserted=False))
         result.notes.append(
-            f"{label}: after {params.relax_steps} damped steps the SPH pressure exceeds the "
-            f"hydrostatic rho g (depth) on average by {100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % "
-            "of its maximum. Measured at dp = 8 mm: 27/23/20/18 % after 500/1000/2000/3000 steps "
-            "for material A, but 4-5 % for a Newtonian 1 Pa s fluid in the same wedge; starting "
-            "from hydrostatic densities the error rises to 30 % in 500 steps and decays the same "
-            "way. The slow relaxation comes with the regularised HB viscosity (sph2d question, "
-            "reported).")
+            f"{label}: after {params.relax_steps} damped steps (B = "
+            f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
+            f"differs from the hydrostatic rho g (depth) on average by "
+            f"{100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % of its maximum (an "
+            "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
+            "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
+            "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
+            "up to 4524 (benchmarks/laigle_relaxation.py).")
         result.add_metric(Metric(
             f"{label}_stays_in_flume", result.derived[f"{label}_max_x_m"], params.flume_length, "m",
             "downstream-most fluid particle at t_end",
             "the flume must be long enough that nothing leaves before t_end (issue 5)"))
         if "sw1d-exact" not in runs:
             continue
+        percent = f"{100 * params.front_volume_fraction:g} %"
+        t_v, x_v = _volume_front_series(result, label)
+        x_v_sw = np.interp(t_v, *_volume_front_series(result, "sw1d-exact"))
+        late = t_v >= 0.5 * params.t_end - 1e-9
+        deviation = np.abs(x_v[late] - x_v_sw[late]) / x_v_sw[late]
+        result.derived[f"{label}_volume_front_t_end_m"] = float(x_v[-1])
+        result.derived[f"{label}_volume_front_t_end_vs_sw1d"] = float(x_v[-1] / x_v_sw[-1] - 1.0)
+        result.add_metric(Metric(
+            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), 0.15, "-",
+            f"max over the outputs t in [t_end/2, t_end] of |x_q(SPH) - x_q(sw1d exact)| / "
+            f"x_q(sw1d), x_q = the x beyond which {percent} of the volume lies (same definition "
+            "for both models: sph2d.gauges.downstream_volume_front on particles and on cells)",
+            "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
+            "Papanastasiou B = 10 s) vs 1D shallow water with the uniform-flow bed stress; the "
+            "long-wave assumption fails near the gate in the first ~0.2 s (before t_end/2) and at "
+            "the front. 15 % is the agreement the paper reports between its SPH and the "
+            "measurements/1D model (Fig. 5 shows ~10-20 %). The volume front does not depend on "
+            "a thickness threshold that a one-particle sheet passes or not (issue 5)",
+            asserted=True))
         front_sph = _front_at(result, label, params.t_end)
         front_sw = _front_at(result, "sw1d-exact", params.t_end)
         result.derived[f"{label}_front_t_end_m"] = front_sph
         result.add_metric(Metric(
             f"{label}_vs_sw1d_front", relative_error(front_sph, front_sw), 0.15, "-",
-            "|x_front(SPH) - x_front(sw1d exact)| / x_front(sw1d) at t_end",
-            "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
-            "Papanastasiou B = 10 s, front = one particle layer) vs 1D shallow water with the "
-            "uniform-flow bed stress; the long-wave assumption fails near the gate in the first "
-            "~0.2 s and at the front. 15 % is the agreement the paper reports between its SPH and "
-            "the measurements/1D model (Fig. 5 shows ~10-20 %)", asserted=True))
+            "|x_front(SPH) - x_front(sw1d exact)| / x_front(sw1d) at t_end, SPH front = end of "
+            "the main body one particle layer thick, sw1d = depth > front_threshold "
+            "(informational)",
+            "the thickness-threshold front: at dp = 8 mm it tracks a one-particle sheet that "
+            "passes the threshold or not, and its t_end value moves by about +-10 % with the output "
+            "times or relax_steps (issue 5); the asserted front is the volume front",
+            asserted=False))
         rows_s, rows_w = result.table("front").select(model=label), result.table("front").select(model="sw1d-exact")
         t_s = np.array([r[1] for r in rows_s])
         window = t_s >= min(0.3, 0.5 * params.t_end)
@@ -332,10 +496,10 @@ def _sph_metrics(params, runs, result):
                 asserted=False))
     forms = [k for k in runs if k.startswith("sph-")]
     if len(forms) == 2:
-        a, b = (_front_at(result, f, params.t_end) for f in forms)
+        a, b = (_volume_front_series(result, f)[1][-1] for f in forms)
         result.add_metric(Metric(
             "sph_eq12_vs_eq14_front", relative_error(b, a), 0.05, "-",
-            "relative difference of the SPH fronts of the two momentum forms at t_end",
+            "relative difference of the SPH volume fronts x_q of the two momentum forms at t_end",
             "eq. (12) and eq. (14) discretise the same stress divergence; they differ by the "
             "(2/3) eta div v term and the discretisation error, O(few %) at these resolutions"))
 
@@ -353,6 +517,10 @@ def _figures(params, models, result, runs):
         result.figures[f"gauge{gauge + 1}"] = draw_gauge(gauge)
     result.figures["front"] = lambda path: plots.plot_front(path, result.table("front"), text,
                                                             title="front position after gate opening")
+    if "volume_front" in result.tables:
+        result.figures["volume_front"] = lambda path: plots.plot_front(
+            path, result.tables["volume_front"], text,
+            title=f"volume front: x beyond which {100 * params.front_volume_fraction:g} % of the volume lies")
     result.figures["profiles"] = lambda path: plots.plot_profiles(
         path, result.table("profiles"), text, x_label="x along the bed from the gate [m]",
         h_label="bed-normal thickness h [m]")
