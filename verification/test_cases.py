@@ -57,18 +57,21 @@ def test_open_channel_sph_layer():
     assert_passed(result)
 
 
-def test_laigle_sph_eq14_runs_and_agrees_with_sw1d():
-    """The other momentum form (eq. 14) on the paper's case, sw1d as the reference."""
+def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():
+    """The other momentum form (eq. 12; the case default is eq. 14, the paper's choice for
+    laigle-a) on the paper's case, sw1d as the reference. Up to the CI end time (1 s) the
+    eq. (12) sheet has not yet run far ahead (10.3 % over [0.5, 1] s at dp = 8 mm; at 1.5 s
+    it leads sw1d's volume front by ~23 %, see the case docstring), so the asserted metrics
+    pass here."""
     case = CASES["laigle-a"]
-    params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq14"])
+    params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq12"])
     result = case.run(params, ("sw1d", "sph"), progress=False)
     for metric in result.metrics:
         print(metric.line())
-    assert any(m.name.startswith("sph-eq14") for m in result.metrics)
     # the asserted front is the volume front, checked at t = 0 against the exact wedge for
     # both models (issue 5); the 1-dp thickness front is informational
     asserted = {m.name for m in result.metrics if m.asserted}
-    assert {"sph-eq14_vs_sw1d_volume_front", "sph-eq14_initial_volume_front",
+    assert {"sph-eq12_vs_sw1d_volume_front", "sph-eq12_initial_volume_front",
             "sw1d-exact_initial_volume_front"} <= asserted
-    assert "sph-eq14_vs_sw1d_front" not in asserted
+    assert "sph-eq12_vs_sw1d_front" not in asserted
     assert_passed(result)

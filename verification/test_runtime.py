@@ -2,7 +2,7 @@
 unstable runs, refusal to overwrite, and the ParaView / animation outputs.
 
 The resume tests run the real command line (``python -m sph2d run``) in subprocesses on
-a coarse laigle-a (dp = 2 cm, 0.6 s, about 800 SPH steps, a few seconds each), kill
+a coarse laigle-a (dp = 2 cm, 0.6 s, eq. 12, about 800 SPH steps, a few seconds each), kill
 them at a random step after the gate opens, resume, and compare every output file and
 every particle frame with an uninterrupted run, byte for byte / bit for bit. The step is
 drawn at random per run and printed in the failure message, so a failure can be replayed.
@@ -26,7 +26,8 @@ from verification.cases import CASES
 from verification.overrides import apply_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
-SMALL = ["dp=0.02", "t_end=0.6", "relax_steps=300"]
+SMALL = ["dp=0.02", "t_end=0.6", "relax_steps=300", "momentum=eq12"]
+LABEL = "sph-eq12"
 OUTPUTS = ("gauges.csv", "front.csv", "profiles.csv", "metrics.json")
 KILLER = textwrap.dedent("""
     import os, signal, sys
@@ -73,21 +74,21 @@ def uninterrupted(tmp_path_factory):
 def _assert_same_results(reference: Path, resumed: Path, context: str):
     for name in OUTPUTS:
         assert filecmp.cmp(reference / name, resumed / name, shallow=False), f"{name} differs ({context})"
-    frames = sorted((reference / "snapshots" / "sph-eq12").glob("frame_*.npz"))
+    frames = sorted((reference / "snapshots" / LABEL).glob("frame_*.npz"))
     assert len(frames) == 7    # t = 0, 0.1, ..., 0.6
     for frame in frames:
-        with np.load(frame) as a, np.load(resumed / "snapshots" / "sph-eq12" / frame.name) as b:
+        with np.load(frame) as a, np.load(resumed / "snapshots" / LABEL / frame.name) as b:
             assert a.files == b.files
             for key in a.files:
                 assert np.array_equal(a[key], b[key]), f"{frame.name}:{key} differs ({context})"
-    for vtu in sorted((reference / "vtk" / "sph-eq12").glob("*.vtu")):
-        assert filecmp.cmp(vtu, resumed / "vtk" / "sph-eq12" / vtu.name, shallow=False), context
+    for vtu in sorted((reference / "vtk" / LABEL).glob("*.vtu")):
+        assert filecmp.cmp(vtu, resumed / "vtk" / LABEL / vtu.name, shallow=False), context
 
 
 def _checkpoint_time(folder: Path) -> float:
     from sph2d.io import load_checkpoint
 
-    state, _, _ = load_checkpoint(folder / "checkpoints" / "sph-eq12.npz")
+    state, _, _ = load_checkpoint(folder / "checkpoints" / f"{LABEL}.npz")
     return float(state["time"])
 
 
@@ -107,7 +108,7 @@ def test_resume_after_sigkill_or_sigterm_equals_the_uninterrupted_run(how, unint
     assert 0.0 < stopped_at < 0.6, f"no mid-run checkpoint to resume from ({context})"
     resumed = _run(["-m", "sph2d", "run", "--resume", str(out), "--quiet"])
     assert resumed.returncode == 0, (context, resumed.stderr)
-    assert "resumed from sph-eq12.npz" in (out / "run.log").read_text()
+    assert f"resumed from {LABEL}.npz" in (out / "run.log").read_text()
     _assert_same_results(reference, out, context)
 
 
@@ -115,15 +116,15 @@ def test_vtk_output_opens_as_a_paraview_time_series(uninterrupted):
     import meshio
 
     _, run = uninterrupted
-    collection = ElementTree.parse(run / "vtk" / "sph-eq12.pvd").getroot()
+    collection = ElementTree.parse(run / "vtk" / f"{LABEL}.pvd").getroot()
     datasets = collection.find("Collection").findall("DataSet")
     assert [round(float(d.get("timestep")), 9) for d in datasets] == [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
     last = meshio.read(run / "vtk" / datasets[-1].get("file"))
-    with np.load(run / "snapshots" / "sph-eq12" / "frame_00006.npz") as snapshot:
+    with np.load(run / "snapshots" / LABEL / "frame_00006.npz") as snapshot:
         assert np.array_equal(last.points[:, :2], snapshot["positions"])
         assert np.array_equal(last.point_data["pressure"], snapshot["pressure"])
     assert {"velocity", "speed", "density", "pressure", "viscosity", "shear_rate", "mass"} <= set(last.point_data)
-    walls = meshio.read(run / "vtk" / "sph-eq12_walls.vtu")
+    walls = meshio.read(run / "vtk" / f"{LABEL}_walls.vtu")
     assert walls.points.shape[0] > 0
 
 

@@ -116,8 +116,9 @@ class LaigleParameters(ParameterSet):
                                      doc="sw1d cells per dp (dx = dp / sw1d_refinement)")
     front_threshold: float = parameter(1e-3, unit="m", minimum=0.0, exclusive_minimum=True,
                                        doc="depth that defines the sw1d front")
-    momentum: str = parameter("eq12", unit="-", choices=("eq12", "eq14", "both"),
-                              doc="SPH momentum form: eq. (12), eq. (14) or both")
+    momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14", "both"),
+                              doc="SPH momentum form: eq. (12), eq. (14) or both (paper's "
+                                  "laigle-a results: eq. 14)")
     mach: float = parameter(0.2, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
                             doc="Mach number U_ref / c (paper: 0.2)")
     cfl: float = parameter(0.5, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
@@ -549,6 +550,8 @@ CASE = Case(
     parameters=LaigleParameters(),
     models=("sw1d", "sph"),
     run=run,
-    ci_overrides=("dp=0.008", "t_end=0.6", "relax_steps=1000"),
+    # t_end = 1 s: the asserted window [t_end/2, t_end] then starts after the gate-removal
+    # transient (eq. 14 at dp = 8 mm: 14.7 % behind sw1d at 0.3 s, 9.2 % at 0.5 s, 7.3 % at 1 s)
+    ci_overrides=("dp=0.008", "t_end=1.0", "relax_steps=1000"),
     full_overrides=("dp=0.003", "t_end=3.0", "flume_length=6.0"),
 )
