@@ -247,7 +247,8 @@ class Simulation:
         dt_boundary = math.inf
         if wp.count:
             wall_tau, wall_eta, wall_grad = np.zeros((walls.n, 3)), np.zeros(walls.n), np.zeros((walls.n, 4))
-            if P.momentum == "eq14":
+            stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
+            if stress_form_walls:
                 boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
                                        walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
                                        law.tau_c, law.K, law.n, P.B, walls.n, wall_tau, wall_eta, wall_grad)
@@ -256,7 +257,7 @@ class Simulation:
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
                 wall_grad, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
                 walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
-                P.viscous_dt_factor, P.momentum == "eq14", acceleration)
+                P.viscous_dt_factor, stress_form_walls, acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)
         fluid.acceleration = acceleration
         # 4. time step eq. (19) for the next step

@@ -76,6 +76,13 @@ class SPHParameters:
         Morris et al. (1997)'s compact velocity-difference operator instead of eq. (14)'s
         two-pass sum (0 = the paper); damps the particle-row zig-zag that the two-pass sum
         cannot see (see :func:`sph2d.equations.momentum_eq14`). Ignored by eq. (12).
+    wall_stress_form : with eq. (12), take the fluid-wall viscous term in eq. (14)'s
+        stress form (the wall particle's own stress, :func:`sph2d.boundaries.wall_stress`)
+        instead of eq. (12)'s Cleary form (default False = the paper). A departure, for
+        thin layers over a single boundary line: a particle floating where eq. (18)'s
+        repulsion balances its weight (~1.6 dp above the line) receives only 0.08-0.18 of
+        the wall shear stress eta u / d through the Cleary form (laigle-a, dp = 3-8 mm).
+        Always the stress form with eq. (14).
     """
 
     dp: float
@@ -100,6 +107,7 @@ class SPHParameters:
     max_density_deviation: float = 0.2
     gradient_correction: str = "stress"
     morris_fraction: float = 1.0
+    wall_stress_form: bool = False
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -164,6 +172,8 @@ class SPHParameters:
         if not 0.0 <= fraction <= 1.0:
             raise ValueError(f"morris_fraction must lie in [0, 1], got {self.morris_fraction!r}")
         s(self, "morris_fraction", fraction)
+        if not isinstance(self.wall_stress_form, bool):
+            raise ValueError(f"wall_stress_form must be True or False, got {self.wall_stress_form!r}")
         if self.gradient_correction not in GRADIENT_CORRECTIONS:
             raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
                              f"got {self.gradient_correction!r}")

@@ -75,3 +75,26 @@ def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():
             "sw1d-exact_initial_volume_front"} <= asserted
     assert "sph-eq12_vs_sw1d_front" not in asserted
     assert_passed(result)
+
+
+LAIGLE_EQ12_TO_1_5_S = ["dp=0.008", "t_end=1.5", "relax_steps=1000", "momentum=eq12"]
+
+
+def test_laigle_eq12_with_the_stress_form_wall_term_agrees_at_1_5_s():
+    """eq. (12) in the fluid with eq. (14)'s stress form for the wall term (a departure,
+    ``wall_stress_form``): the front sheet feels the bed and the volume front stays within
+    15 % of sw1d to 1.5 s (measured 5.6 % at dp = 8 mm; 3.9 % at dp = 3 mm, issue 5)."""
+    case = CASES["laigle-a"]
+    params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S + ["wall_stress_form=true"])
+    assert_passed(case.run(params, ("sw1d", "sph"), progress=False))
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "the paper's eq. (12) with its Cleary wall term: the leading 5 % of the volume is a sheet "
+    "one particle thick floating ~1.6 dp above the bed line that receives only ~0.18 of the "
+    "wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over [0.75, 1.5] s at "
+    "dp = 8 mm (tolerance 15 %); see verification/cases/laigle_a.py"))
+def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
+    case = CASES["laigle-a"]
+    params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S)
+    assert_passed(case.run(params, ("sw1d", "sph"), progress=False))

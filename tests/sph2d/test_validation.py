@@ -28,6 +28,7 @@ def params(**kw):
     ("periodic_x", (0.0, 0.01), "periodic_x"), ("periodic_x", (1.0, 0.0), "periodic_x"),
     ("rheology", "water", "rheology"), ("domain", (0, 1, 1, 0), "domain"),
     ("rheology", HerschelBulkley(0.0, 1.0, 0.5), "infinite viscosity at rest"),
+    ("wall_stress_form", "yes", "wall_stress_form"),
 ])
 def test_bad_parameters(field, value, words):
     with pytest.raises(ValueError, match=words):

@@ -59,7 +59,7 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
                     boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
-                    bed_layer_spacing=None):
+                    bed_layer_spacing=None, wall_stress_form=False):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
@@ -96,7 +96,7 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         dp=dp, rho0=rho, rheology=law, B=B, u_ref=u_ref, mach=mach,
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
-        artificial_viscosity=artificial_viscosity,
+        artificial_viscosity=artificial_viscosity, wall_stress_form=wall_stress_form,
         domain=(x_back - margin, flume_length + margin, -margin,
                 reservoir.normal_depth + 0.5 + margin),
     )

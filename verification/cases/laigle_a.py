@@ -60,10 +60,11 @@ scale with dp). There the Cleary wall term of eq. (12) passes only ~0.18 (8 mm) 
 resistance (7-17 Pa) is below tau_c while the HB law at its own shear rate gives ~36 Pa.
 A thicker bed (``bed_layers``) does not change this: it does not lower the stand-off by
 much and rows further down couple even more weakly. Eq. (14) carries the wall particle's
-own stress and has no such sheet; eq. (12) in the fluid with eq. (14)'s wall term (an
-experiment on a copy of sph2d, issue 5 report) brings the eq. (12) volume front to within
-6 % of sw1d at dp = 8 and 5 mm. The paper's own laigle-a results use eq. (14) (its text
-before Fig. 2).
+own stress and has no such sheet; eq. (12) in the fluid with eq. (14)'s wall term
+(``wall_stress_form = true``, sph2d's ``SPHParameters.wall_stress_form``, a departure)
+brings the eq. (12) volume front to 5.6 % of sw1d at dp = 8 mm (21 % without, to 1.5 s;
+both in ``verification/test_cases.py``), 3.7 % at 5 mm and 3.9 % at 3 mm. The paper's own
+laigle-a results use eq. (14) (its text before Fig. 2), the case default.
 
 Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
 sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
@@ -134,6 +135,9 @@ class LaigleParameters(ParameterSet):
                                              exclusive_minimum=True,
                                              doc="volume front: x beyond which this fraction of "
                                                  "the volume lies (SPH and sw1d alike)")
+    wall_stress_form: bool = parameter(False, unit="-",
+                                       doc="eq. (12) only: fluid-wall viscous term in eq. (14)'s "
+                                           "stress form (a departure; see sph2d.SPHParameters)")
     bed_layers: int = parameter(1, unit="-", minimum=1, maximum=20,
                                 doc="SPH bed: rows of boundary particles (1: the paper's line)")
     bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
@@ -308,7 +312,7 @@ def _build_sph(params, geometry, momentum):
                            law=params.rheology.law(), B=params.rheology.B, mach=params.mach,
                            cfl=params.cfl, momentum=momentum,
                            boundary_stiffness=GRAVITY * params.gate_depth,
-                           bed_layers=params.bed_layers,
+                           bed_layers=params.bed_layers, wall_stress_form=params.wall_stress_form,
                            bed_layer_spacing=params.bed_layer_spacing * params.dp)
 
 
