@@ -56,7 +56,7 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         for m in result.metrics:
             lines.append(f"| {m.name} | {m.value:.4g} | {m.comparison} {m.tolerance:.3g} | {m.unit} | "
                          f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | "
-                         f"{m.description} |")
+                         f"{m.description.replace('|', '&#124;')} |")
         lines.append("")
         for note in result.notes:
             lines.append(f"- {note}")
