@@ -33,7 +33,7 @@ import pickle
 import signal
 import time
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = ["RunContext", "RunInterrupted", "ResumeError", "run_context", "run_sph", "LOGGER",
@@ -64,7 +64,6 @@ class RunContext:
     progress: bool = True
     stop_signal: int | None = None
     stepping: bool = False            # inside run_sph's loop: signals wait for a safe point
-    resumed_labels: list = field(default_factory=list)
 
     @property
     def checkpoint_dir(self) -> Path:
@@ -199,7 +198,8 @@ def run_sph(label: str, sim, t_end: float, output_times, on_output, keep: dict,
         _restore_samples(keep, saved["keep"])
         frames.restore(saved["frames"])
         binding.update(saved["binding"])
-        ctx.resumed_labels.append(label)
+        for stale in ctx.checkpoint_dir.glob(f".{label}.npz.*.tmp"):   # a write cut by SIGKILL
+            stale.unlink()
         LOGGER.info("%s: resumed from %s at t = %.6g s, step %d%s", label, checkpoint.name,
                     sim.time, sim.step_count, " (already finished)" if saved["finished"] else "")
         if saved["finished"]:
