@@ -270,12 +270,18 @@ def test_forward_law_is_open_channel_discharge_over_depth(tau_c, K, n, slope, rh
 
 @given(tau_c=yield_stresses, K=consistencies, n=flow_indices,
        U=st.floats(1e-6, 1e2), depth=st.floats(1e-4, 10.0))
+@example(tau_c=395.0, K=0.00390625, n=0.1875, U=1.0, depth=2.0)   # tau_b/tau_c - 1 = 7.3e-5 (CI)
 def test_forward_law_inverts_exact_bed_stress(tau_c, K, n, U, depth):
     """U(tau_b(U, h), h) = U: the closed form undoes the iterative inversion."""
     stress = bed_shear_stress_exact_scalar(U, depth, tau_c, K, n)
     # the inversion is accurate to 1e-13 in w = ln(tau_b/tau_c - 1) and U depends on w
-    # with log-slope at most 1 + 1/n <= 7.7: 1e-11 relative leaves a margin of ~10
-    assert mean_velocity_from_bed_stress_scalar(stress, depth, tau_c, K, n) == pytest.approx(U, rel=1e-11)
+    # with log-slope at most 1 + 1/n <= 7.7: 1e-11 relative leaves a margin of ~10. The
+    # forward law then subtracts tau_c from the stored tau_b once: relative error
+    # eps tau_b/(tau_b - tau_c) in the excess, raised to the power 1 + 1/n (as in the test
+    # above); it dominates near yield (e.g. 1.9e-11 at tau_b/tau_c - 1 = 7.3e-5, n = 0.1875)
+    cancellation = 2.2e-16 * stress / (stress - tau_c) * (1.0 + 1.0 / n)
+    assert mean_velocity_from_bed_stress_scalar(stress, depth, tau_c, K, n) == pytest.approx(
+        U, rel=1e-11 + 10.0 * cancellation)
 
 
 @given(tau_c=yield_stresses, K=consistencies, n=flow_indices, depth=st.floats(1e-4, 10.0),
