@@ -121,34 +121,34 @@ def save_diagnostics(path, sim) -> None:
     np.savez(path, **sim.diagnostics)
 
 
+def _write_point_cloud(path, positions, point_data=None) -> None:
+    """Positions (N, 2) as a ``.vtu`` of N vertices at (x, y, 0) (meshio), atomically."""
+    import meshio
+
+    n = positions.shape[0]
+    mesh = meshio.Mesh(np.column_stack([positions, np.zeros(n)]),
+                       [("vertex", np.arange(n).reshape(-1, 1))], point_data=point_data or {})
+    atomic_write(path, lambda temporary: meshio.write(temporary, mesh, file_format="vtu"))
+
+
 def write_vtu(path, snapshot: dict) -> None:
     """One snapshot (dict of :data:`SNAPSHOT_KEYS`) as a ``.vtu`` point cloud (meshio).
 
     Points are (x, y, 0); point data: velocity (3 components), speed, density, pressure,
     viscosity, shear_rate, mass, all SI. Walls are not included (see the ``walls.vtu``
     the runner writes once)."""
-    import meshio
-
     positions = np.asarray(snapshot["positions"], dtype=float)
-    n = positions.shape[0]
-    points = np.column_stack([positions, np.zeros(n)])
-    velocity = np.column_stack([np.asarray(snapshot["velocities"], dtype=float), np.zeros(n)])
+    velocity = np.column_stack([np.asarray(snapshot["velocities"], dtype=float),
+                                np.zeros(positions.shape[0])])
     point_data = {"velocity": velocity, "speed": np.hypot(velocity[:, 0], velocity[:, 1])}
     for key in ("density", "pressure", "viscosity", "shear_rate", "mass"):
         point_data[key] = np.asarray(snapshot[key], dtype=float)
-    mesh = meshio.Mesh(points, [("vertex", np.arange(n).reshape(-1, 1))], point_data=point_data)
-    atomic_write(path, lambda temporary: meshio.write(temporary, mesh, file_format="vtu"))
+    _write_point_cloud(path, positions, point_data)
 
 
 def write_wall_vtu(path, wall_positions) -> None:
     """Boundary particles as a ``.vtu`` point cloud (to draw the flume in ParaView)."""
-    import meshio
-
-    positions = np.asarray(wall_positions, dtype=float)
-    n = positions.shape[0]
-    mesh = meshio.Mesh(np.column_stack([positions, np.zeros(n)]),
-                       [("vertex", np.arange(n).reshape(-1, 1))])
-    atomic_write(path, lambda temporary: meshio.write(temporary, mesh, file_format="vtu"))
+    _write_point_cloud(path, np.asarray(wall_positions, dtype=float))
 
 
 def write_pvd(path, entries) -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 
 import numpy as np
 
@@ -56,18 +57,15 @@ class _ProgressBar:
     """tqdm bar in simulated seconds, with dt, steps/s and the ETA tqdm computes."""
 
     def __init__(self, sim, t_end):
-        import time as clock
-
         from tqdm import tqdm
-        self._clock = clock.perf_counter
-        self.sim, self.start_step, self.start = sim, sim.step_count, self._clock()
+        self.sim, self.start_step, self.start = sim, sim.step_count, time.perf_counter()
         self.bar = tqdm(total=t_end - sim.time, unit="s", desc="sph2d", unit_scale=False,
                         bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}{postfix}]")
         self.last_postfix = 0.0
 
     def update(self, dt):
         self.bar.update(dt)
-        now = self._clock()
+        now = time.perf_counter()
         if now - self.last_postfix > 0.5:
             rate = (self.sim.step_count - self.start_step) / max(now - self.start, 1e-9)
             self.bar.set_postfix_str(f"dt={dt:.2e} s, {rate:.0f} steps/s", refresh=False)

@@ -210,7 +210,6 @@ def run_sph(label: str, sim, t_end: float, output_times, on_output, keep: dict,
         payload = pickle.dumps({"keep": keep, "frames": frames.state(), "binding": dict(binding),
                                 "finished": finished})
         save_checkpoint(checkpoint, sim, payload, fingerprint)
-        frames.write_collection()
         LOGGER.info("%s: checkpoint (%s) at t = %.6g s, step %d", label, why, sim.time,
                     sim.step_count)
 
