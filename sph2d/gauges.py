@@ -55,10 +55,21 @@ Deposit
 -------
 :func:`thickness_profile` gives the layer thickness at stations ``dp`` apart over the
 whole extent of the fluid (window 1.5 dp): the final deposit when called on a run at rest.
+It is quantised at dp and flickers between columns of a disordered deposit (0.65-1.3 h_c
+between neighbouring stations of a 3.5-particle-thick deposit), so a deposit's
+thickness is better measured by :func:`volume_thickness_profile`, the volume per unit
+length with the volume-front convention (each particle's volume spread over its cell
+[x_i - dp/2, x_i + dp/2]) averaged over bins of width ``width`` (default 3 dp)::
+
+    h_bin = (volume inside the bin) / width = (D(x_left) - D(x_right)) / width
+
+the same quantity as a shallow-water cell's h, so the two models' deposits compare on
+one definition; the bins' sum times ``width`` is the total volume exactly.
 """
 import numpy as np
 
-__all__ = ["layer_thickness", "thickness_profile", "front_position", "volume_front",
+__all__ = ["layer_thickness", "thickness_profile", "volume_thickness_profile", "front_position",
+           "volume_front",
            "downstream_volume_front", "DEFAULT_GAP_FACTOR", "DEFAULT_VOLUME_FRACTION"]
 
 DEFAULT_GAP_FACTOR = 2.0
@@ -226,3 +237,38 @@ def volume_front(x, dp, fraction=DEFAULT_VOLUME_FRACTION, *, volume=None):
     if volume.shape != x.shape:
         raise ValueError(f"volume must have the shape of x {x.shape}, got {volume.shape}")
     return downstream_volume_front(x - 0.5 * dp, x + 0.5 * dp, volume, fraction)
+
+
+def volume_thickness_profile(x, dp, *, width=None, volume=None, x_min=None, x_max=None):
+    """Volume per unit bed length on bins of width ``width``: (bin centres [m], h [m]).
+
+    ``x`` [m] particle positions along the bed, ``dp`` [m] the spacing (each particle's
+    volume ``volume[i]`` [m^2], default dp^2, is spread over [x_i - dp/2, x_i + dp/2]);
+    ``width`` [m] defaults to 3 dp; the bins cover [x_min, x_max] (default: the
+    particles' cells). See the module doc. sum(h) * width equals the total volume when
+    the bins cover every particle's cell.
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise ValueError(f"x must be a 1D array, got shape {x.shape}")
+    if not (np.isfinite(dp) and dp > 0):
+        raise ValueError(f"dp must be positive and finite, got {dp!r}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("x must be finite")
+    width = 3.0 * dp if width is None else float(width)
+    if not (np.isfinite(width) and width > 0):
+        raise ValueError(f"width must be positive and finite, got {width!r}")
+    volume = np.full(x.size, dp * dp) if volume is None else np.asarray(volume, dtype=float)
+    if volume.shape != x.shape:
+        raise ValueError(f"volume must have the shape of x {x.shape}, got {volume.shape}")
+    if x.size == 0:
+        return np.zeros(0), np.zeros(0)
+    x_min = x.min() - 0.5 * dp if x_min is None else float(x_min)
+    x_max = x.max() + 0.5 * dp if x_max is None else float(x_max)
+    n_bins = max(int(np.ceil((x_max - x_min) / width - 1e-9)), 1)
+    edges = x_min + np.arange(n_bins + 1) * width
+    # volume of each particle's cell inside each bin (bins x particles, fine for 1e4 x 1e3)
+    lower = np.maximum(edges[:-1, None], (x - 0.5 * dp)[None, :])
+    upper = np.minimum(edges[1:, None], (x + 0.5 * dp)[None, :])
+    inside = np.clip(upper - lower, 0.0, None) / dp
+    return 0.5 * (edges[:-1] + edges[1:]), inside @ volume / width

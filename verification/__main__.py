@@ -46,7 +46,7 @@ class UsageError(ValueError):
 
 def _parse_models(text, case) -> tuple:
     if text is None:
-        return tuple(case.models)
+        return case.models_by_default
     models = tuple(m.strip() for m in text.split(",") if m.strip())
     if not models:
         raise UsageError("--models needs at least one of " + ", ".join(case.models))
@@ -84,8 +84,13 @@ def run_case(case, params, models, out_dir, progress=True, draw_figures=True, lo
 
 def _command_list(args) -> int:
     width = max(len(name) for name in CASES)
+    shown = {name: "[" + ",".join(m if m in case.models_by_default else f"({m})" for m in case.models) + "]"
+             for name, case in CASES.items()}  # (model): applicable, run only when named
+    models_width = max(len(text) for text in shown.values())
     for name, case in CASES.items():
-        print(f"{name:<{width}}  [{','.join(case.models)}]  {case.title}")
+        print(f"{name:<{width}}  {shown[name]:<{models_width}}  {case.title}")
+    if any(case.default_models for case in CASES.values()):
+        print("(model): applicable but run only when named, e.g. --models analytic,sw1d,sph")
     return 0
 
 
@@ -116,7 +121,7 @@ def _load_run_request(args, forced_models):
             raise UsageError(f"--resume {str(out_dir)!r}: no case.toml there (not a run folder)")
         request = load_case_file(out_dir / "case.toml")
         case = get_case(request.case_name)
-        models = request.models or tuple(case.models)
+        models = request.models or case.models_by_default
         return case, request.parameters, models, request.output, out_dir, True
     if args.case is None:
         raise UsageError("give a CASE (name or .toml file) or --resume DIR")

@@ -37,7 +37,8 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         log(f"== {name}")
         start = time.perf_counter()
         try:
-            result = run_case(case, params, case.models, folder, progress=progress, log=log)
+            models = case.models_by_default
+            result = run_case(case, params, models, folder, progress=progress, log=log)
         except Exception as error:  # a case that crashes is reported, the others still run
             all_passed = False
             lines += [f"## {name}: {case.title}", "", f"**crashed**: `{type(error).__name__}: "
@@ -47,7 +48,7 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         wall = time.perf_counter() - start
         all_passed &= result.passed
         lines += [f"## {name}: {case.title}", "",
-                  f"Models: {', '.join(case.models)}; dp = {params.dp:g} m"
+                  f"Models: {', '.join(models)}; dp = {params.dp:g} m"
                   f"{' (' + ', '.join(overrides) + ')' if overrides else ''}; wall time {wall:.1f} s "
                   f"({', '.join(f'{k} {v:.1f} s' for k, v in result.wall_time_s.items())}); "
                   f"{'all metrics passed' if result.passed else 'FAILED'}.", "",

@@ -20,7 +20,7 @@ from verification.overrides import apply_overrides
 def run_ci(name, models=None):
     case = CASES[name]
     params = apply_overrides(case.parameters, case.ci_overrides)
-    result = case.run(params, models or case.models, progress=False)
+    result = case.run(params, models or case.models_by_default, progress=False)
     for metric in result.metrics:
         print(metric.line())
     for note in result.notes:
@@ -34,7 +34,7 @@ def assert_passed(result):
 
 
 @pytest.mark.parametrize("name", ["ritter", "ideal-dambreak-slope", "viscous-lock", "deposit-slope",
-                                  "laigle-a", "poiseuille-hb"])
+                                  "deposit-slump", "laigle-a", "poiseuille-hb"])
 def test_case_agrees_at_ci_resolution(name):
     result = run_ci(name)
     assert result.metrics, f"{name} produced no metric"

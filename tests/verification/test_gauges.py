@@ -9,13 +9,17 @@ The volume front x_q (x beyond which a fraction q of the volume lies, each parti
 volume spread over its cell) is exact for a block: its volume is uniform over [x0, x0 + L],
 so x_q = x0 + (1 - q) L to round-off; for a wedge-shaped profile the particle and the cell
 versions agree with the exact L (1 - sqrt(q)) to the resolution (one cell).
+
+The volume thickness (volume per bed length on bins, same convention) of a block is its
+height on every bin that lies inside the block, to round-off, and the bins hold the
+total volume exactly whatever the bin width and the particles' disorder.
 """
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
 from sph2d.gauges import (downstream_volume_front, front_position, layer_thickness,
-                          thickness_profile, volume_front)
+                          thickness_profile, volume_front, volume_thickness_profile)
 
 
 def block(x0, length, height, dp):
@@ -173,3 +177,35 @@ def test_volume_front_bad_input_is_a_clear_error():
     with pytest.raises(ValueError, match=">= 0"):
         downstream_volume_front([0.0], [1.0], [-1.0])
     assert np.isnan(volume_front([], 0.01))
+
+
+@given(dp=st.floats(1e-3, 2e-2), layers=st.integers(1, 20), columns=st.integers(12, 200),
+       bins_per_dp=st.sampled_from([1.0, 2.0, 3.0]), x0=st.floats(-2.0, 2.0))
+def test_volume_thickness_of_a_block_is_its_height(dp, layers, columns, bins_per_dp, x0):
+    x, _ = block(x0, columns * dp, layers * dp, dp)
+    centres, h = volume_thickness_profile(x, dp, width=bins_per_dp * dp)
+    interior = (centres - 0.5 * bins_per_dp * dp >= x0 - 1e-12) & \
+               (centres + 0.5 * bins_per_dp * dp <= x0 + columns * dp + 1e-12)
+    assert interior.sum() >= 1
+    np.testing.assert_allclose(h[interior], layers * dp, rtol=1e-9)
+
+
+@given(n=st.integers(1, 300), width_dp=st.floats(0.3, 6.0), seed=st.integers(0, 2**31 - 1))
+def test_volume_thickness_holds_the_total_volume(n, width_dp, seed):
+    rng = np.random.default_rng(seed)
+    dp = 0.01
+    x = rng.uniform(-0.5, 0.5, n)
+    volume = rng.uniform(0.5, 1.5, n) * dp * dp
+    centres, h = volume_thickness_profile(x, dp, width=width_dp * dp, volume=volume)
+    assert np.all(h >= 0.0)
+    assert h.sum() * width_dp * dp == pytest.approx(volume.sum(), rel=1e-12)
+
+
+def test_volume_thickness_bad_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="width"):
+        volume_thickness_profile([0.0], 0.01, width=0.0)
+    with pytest.raises(ValueError, match="finite"):
+        volume_thickness_profile([np.nan], 0.01)
+    with pytest.raises(ValueError, match="shape"):
+        volume_thickness_profile([0.0, 1.0], 0.01, volume=[1.0])
+    assert volume_thickness_profile([], 0.01)[1].size == 0

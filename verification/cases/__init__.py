@@ -20,6 +20,7 @@ CASE_MODULES = (
     "ideal_dambreak_slope",
     "viscous_lock",
     "deposit_slope",
+    "deposit_slump",
     "laigle_a",
 )
 

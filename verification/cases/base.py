@@ -109,8 +109,17 @@ class Case:
     description: str = ""
     ci_overrides: tuple = ()
     full_overrides: tuple = ()
+    default_models: tuple = ()
+    """Models run when none are named (``run``, ``report``, CI); empty: all ``models``.
+    A model left out here can still be asked for with ``--models``."""
+
+    @property
+    def models_by_default(self) -> tuple:
+        return tuple(self.default_models) or tuple(self.models)
 
     def __post_init__(self):
         unknown = set(self.models) - set(MODEL_NAMES)
         if unknown:
             raise ValueError(f"case {self.name}: unknown models {sorted(unknown)}")
+        if not set(self.default_models) <= set(self.models):
+            raise ValueError(f"case {self.name}: default_models must be among its models")

@@ -24,9 +24,38 @@ same balance rho g h (sin(theta) + cos(theta) dh/dx) = tau_c as Coussot's profil
   the exact distance from the tip at which Coussot's profile has that depth; then the
   relative L1 difference over ``front_window`` lengths upslope of the tip.
 
-SPH is not run for this case yet (to rest takes ~10 s of simulated time at a viscous
-dt of ~2e-5 s: see the report).
+``sph`` (sph2d, the flume of ``laigle-a`` with a rectangular lock: lattice of spacing
+``sph_dp`` at rho0, single-line walls at dp/3, eq. (14), the paper's viscous step factor
+0.1, a damped start with the gate closed, then the gate removed) runs to ``sph_t_end``.
+The regularised law has no rest state: under the yield stress it creeps at a shear
+rate of at most gamma* ((tau_c + K gamma*^n)(1 - exp(-B gamma*)) = tau_c; 0.23 1/s for
+material A), so a deposit of thickness h is "at rest" when no particle is faster than
+gamma* h. Its deposit is measured by the volume thickness
+(``sph2d.gauges.volume_thickness_profile``, bins of 3 dp, the volume-front convention,
+the same quantity as a shallow-water h), and its body by the median over the bins
+between the 90 % and the 10 % volume fronts (tail and tip excluded):
+
+* at rest at ``sph_t_end``: max particle speed below gamma* times the deposit's max
+  thickness;
+* the body thickness vs h_c, bounded above by h_c + h (h = 1.3 dp, the smoothing
+  length): the velocity gradient is a kernel average over ~2h, so a yielded bed layer
+  thinner than about h is not resolved (its shear rate is smeared below 1/B and the
+  particles there see the plug's viscosity B tau_c): SPH arrests with up to ~h of
+  material too much on top of h_c, an error of first order in dp;
+* informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``.
+
+SPH is applicable here but not run by default (``--models analytic,sw1d,sph`` asks for
+it): this thin deposit is beyond an affordable resolution. At ``sph_dp`` = 2 mm,
+h_c = 6.7 mm is 3.3 particles and the lock 6; the viscous step is 5.0e-6 s (B tau_c =
+190 Pa s), 2.3e5 steps per simulated second (~160 s wall for 600 particles on this
+machine), and the lock hardly flows: measured front 22 mm at 1 s (sw1d's tip: 77 mm),
+thickness still 1.74 h_c and creeping at 7.6 mm/s (max) at 1.25 s, above the creep
+bound 2.7 mm/s. Its 5.3 mm yielded layer is ~2 smoothing lengths: resolving it with ~4
+would take dp <= 1 mm, 8x the cost per simulated second, for the ~16 s the release
+takes to stop (sw1d). The SPH deposit is verified on ``deposit-slump``
+(:mod:`verification.cases.deposit_slump`), a release SPH resolves.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -34,10 +63,11 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
-from .base import Case, CaseResult
+from ..runtime import run_sph
+from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 
-__all__ = ["DepositParameters", "CASE", "run"]
+__all__ = ["DepositParameters", "CASE", "run", "creep_shear_rate", "deposit_body"]
 
 
 @dataclass(frozen=True)
@@ -65,9 +95,37 @@ class DepositParameters(ParameterSet):
                                   doc="max |u| that counts as at rest")
     front_window: float = parameter(3.14, unit="-", minimum=0.5, maximum=20.0,
                                     doc="compared front length in units of the Coussot length scale")
+    quasi_static: bool = parameter(True, unit="-",
+                                   doc="the release arrests quasi-statically: assert sw1d's front vs "
+                                       "Coussot and its median vs h_c (false: inertial release, "
+                                       "informational)")
+    sph_dp: float = parameter(0.002, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
+                              doc="SPH particle spacing (lock_thickness and reservoir_length must be "
+                                  "multiples of it)")
+    sph_t_end: float = parameter(4.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                                 doc="end time of the SPH run (~2e5 steps per simulated s at 2 mm)")
+    relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
+                                 doc="SPH damped steps with the gate closed")
+    relax_B: float = parameter(1.0, unit="s", minimum=0.0, maximum=1e4,
+                               doc="Papanastasiou B of the damped start only (0: the material's; "
+                                   "see laigle-a)")
+    momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    mach: float = parameter(0.2, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                            doc="SPH Mach number U_ref / c, U_ref = 2 sqrt(g cos(theta) lock_thickness)")
+    cfl: float = parameter(0.5, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                           doc="CFL number of eq. (19)")
+    viscous_dt_factor: float = parameter(0.1, unit="-", minimum=0.0, maximum=1.0,
+                                         exclusive_minimum=True, doc="eq. (19)'s viscous limit factor")
+
+    def check_consistency(self):
+        for name in ("lock_thickness", "reservoir_length"):
+            cells = getattr(self, name) / self.sph_dp
+            if abs(cells - round(cells)) > 1e-6 or round(cells) < 2:
+                raise ValueError(f"{name} = {getattr(self, name):g} m must be a multiple (>= 2) of "
+                                 f"sph_dp = {self.sph_dp:g} m: the SPH lattice fills the lock exactly")
 
 
-def run(params: DepositParameters, models, progress=False) -> CaseResult:
+def run(params: DepositParameters, models, progress=False, case_name="deposit-slope") -> CaseResult:
     from analytic import arrest_depth
 
     result = CaseResult()
@@ -99,8 +157,9 @@ def run(params: DepositParameters, models, progress=False) -> CaseResult:
             "sw1d_median_thickness_over_arrest_depth", float(np.median(h_final[wet])) / h_c, 0.85,
             "-", "median deposit h / h_c (wet cells)",
             "the body of the deposit sits near h_c; inertia lets the tail thin below h_c before it "
-            "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85",
-            comparison=">="))
+            "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85; "
+            "informational for an inertial release (quasi_static = false)",
+            comparison=">=", asserted=params.quasi_static))
         x_tip, s, h_model, h_exact = _front_shape(sw.x, h_final, params, law, theta, scale)
         error = relative_l1_error(s, h_model, s, h_exact)
         result.derived.update(sw1d_tip_m=x_tip, sw1d_front_shape_l1=error)
@@ -112,10 +171,17 @@ def run(params: DepositParameters, models, progress=False) -> CaseResult:
             f"gradient); the profile is resolved by {params.front_window * scale / dx:.0f} cells but its "
             "sqrt(x) tip rises over ~3 cells that a cell average cannot follow, and the stopped "
             "state depends on the last time steps at the 2 % level (sw1d's test: 4.7 % at "
-            "dx = 2 mm): 8 %"))
+            "dx = 2 mm): 8 %; informational for an inertial release (quasi_static = false)",
+            asserted=params.quasi_static))
         if "analytic" in models:
             result.table("profiles").extend("analytic", np.full(s.size, params.t_end), x_tip - s, h_exact)
-    text = caption("deposit-slope", params, models)
+    if "sph" in models:
+        with timed(result, "sph"):
+            sph_run = _run_sph(params, theta, result, progress)
+        _sph_metrics(params, law, theta, h_c, sph_run, result, sw if "sw1d" in models else None)
+    text = caption(case_name, params, models)
+    if "sph" in models:
+        text += f" | SPH dp = {1e3 * params.sph_dp:g} mm, t = {params.sph_t_end:g} s"
 
     def draw_profiles(path):
         from ..plots import plot_profiles
@@ -138,9 +204,152 @@ def _run_sw1d(params, theta, law, dx, progress):
                                    boundary_left="wall", boundary_right="outflow")
     h0 = rectangular_lock(grid, x_gate=0.0, depth=params.lock_thickness,
                           x_start=-params.reservoir_length)
-    times = [t for t in (1.0, 4.0) if t < params.t_end] + [params.t_end]
+    times = sorted({t for t in (1.0, 4.0, params.sph_t_end) if t < params.t_end} | {params.t_end})
     return run_sw1d(model, grid, h0, t_end=params.t_end, output_times=times,
                     front_threshold=params.front_threshold, progress=progress)
+
+
+def creep_shear_rate(law, B: float) -> float:
+    """gamma* [1/s]: the regularised law's shear rate at the yield stress, the root of
+    (tau_c + K gamma^n)(1 - exp(-B gamma)) = tau_c (eqs. 16-17): below tau_c a
+    Papanastasiou material creeps no faster than this."""
+    from scipy.optimize import brentq
+
+    def excess(rate):
+        return (law.tau_c + law.K * rate ** law.n) * -math.expm1(-B * rate) - law.tau_c
+
+    upper = 1.0 / B
+    while excess(upper) < 0.0:
+        upper *= 2.0
+    return float(brentq(excess, 1e-14 * upper, upper, xtol=1e-14, rtol=1e-12))
+
+
+def build_sph(params: DepositParameters, theta: float):
+    """(SPHParameters, fluid positions, walls) of the lock on the slope, gate closed.
+
+    Bed-aligned frame (``verification.cases.flume``): fluid on a cell-centred lattice of
+    spacing ``sph_dp`` filling [-L, 0] x [0, lock_thickness]; single lines of boundary
+    particles at dp/3 (the paper's): the bed (y = 0, from x = -L to the flume end), the
+    upstream wall (x = -L) and the gate (x = 0), both 1.5 lock thicknesses high. Sound
+    speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_0) (the frictionless front
+    speed of the lock, an upper bound for any velocity of the release); K_b = g h_0.
+    """
+    from sph2d import SPHParameters, Wall
+    from sph2d.cases import lattice_in_box, wall_segment
+
+    dp, length, depth = params.sph_dp, params.reservoir_length, params.lock_thickness
+    spacing = dp / 3.0
+    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
+    walls = [
+        Wall("bed", wall_segment((-length, 0.0), (params.flume_length, 0.0), spacing)),
+        Wall("upstream", wall_segment((-length, spacing), (-length, 1.5 * depth), spacing)),
+        Wall("gate", wall_segment((0.0, spacing), (0.0, 1.5 * depth), spacing)),
+    ]
+    margin = 10 * dp
+    sph = SPHParameters(
+        dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
+        u_ref=2.0 * math.sqrt(GRAVITY * math.cos(theta) * depth), mach=params.mach,
+        gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
+        momentum=params.momentum, cfl=params.cfl, beta=3.0, viscous_dt_factor=params.viscous_dt_factor,
+        boundary_stiffness=GRAVITY * depth,
+        domain=(-length - margin, params.flume_length + margin, -margin, 3.0 * depth + margin))
+    return sph, fluid, walls
+
+
+def _run_sph(params, theta, result, progress):
+    """Damped start, gate removal, run to sph_t_end; samples every 0.05 s."""
+    from sph2d import Simulation
+    from sph2d.gauges import volume_front
+
+    sph, fluid, walls = build_sph(params, theta)
+    relax_sph = sph
+    if params.relax_B > 0.0 and params.relax_B != sph.B:
+        relax_sph = dataclasses.replace(sph, B=params.relax_B)
+    sim = Simulation(relax_sph, fluid, walls=walls)
+    sim.relax(n_steps=params.relax_steps)
+    relaxed = sim.snapshot()
+    if relax_sph is not sph:
+        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
+                         fluid_masses=relaxed["mass"])
+    sim.remove_wall("gate")
+    sim.time = 0.0
+    samples = {"t": [], "volume_front": [], "max_speed": []}
+    final = {}
+
+    def on_output(s):
+        x, v = s.fluid.x, s.fluid.v
+        samples["t"].append(s.time)
+        samples["volume_front"].append(volume_front(x[:, 0], sph.dp, volume=s.fluid.mass / params.rho))
+        samples["max_speed"].append(float(np.max(np.hypot(v[:, 0], v[:, 1]))))
+        if abs(s.time - params.sph_t_end) < 1e-9:
+            final.update(x=x.copy(), volume=s.fluid.mass / params.rho)
+
+    n = max(int(round(params.sph_t_end / 0.05)), 1)
+    run_sph("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, n + 1).tolist(),
+            on_output, {"samples": samples, "final": final}, progress=progress)
+    result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count),
+                          sph_smoothing_length_m=sph.h)
+    t = np.asarray(samples["t"])
+    result.tables.setdefault("volume_front", Table(("model", "t", "x_front"))).extend(
+        "sph", t, np.asarray(samples["volume_front"]))
+    return {"dp": sph.dp, "h": sph.h, "x": final["x"], "volume": final["volume"],
+            "max_speed": samples["max_speed"][-1]}
+
+
+def deposit_body(centres, thickness, width):
+    """Median thickness [m] over the bins between the 90 % and the 10 % volume fronts
+    (the deposit without its thin tail and tip), and those two fronts [m]."""
+    from sph2d.gauges import downstream_volume_front
+
+    lower, upper = centres - 0.5 * width, centres + 0.5 * width
+    volume = thickness * width
+    rear = downstream_volume_front(lower, upper, volume, 0.9)
+    tip = downstream_volume_front(lower, upper, volume, 0.1)
+    body = (centres >= rear) & (centres <= tip)
+    return float(np.median(thickness[body])), rear, tip
+
+
+def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
+    from sph2d.gauges import downstream_volume_front, volume_thickness_profile
+
+    dp, h = sph_run["dp"], sph_run["h"]
+    width = 3.0 * dp
+    x = sph_run["x"][:, 0]
+    centres, thickness = volume_thickness_profile(x, dp, width=width, volume=sph_run["volume"])
+    result.table("profiles").extend("sph", np.full(centres.size, params.sph_t_end), centres, thickness)
+    body, rear, tip = deposit_body(centres, thickness, width)
+    creep = creep_shear_rate(law, params.rheology.B)
+    creep_speed = creep * float(thickness.max())
+    result.derived.update(sph_creep_shear_rate_1_s=creep, sph_creep_speed_bound_m_s=creep_speed,
+                          sph_max_speed_at_end_m_s=sph_run["max_speed"],
+                          sph_body_thickness_m=body, sph_body_from_m=rear, sph_body_to_m=tip,
+                          sph_max_thickness_m=float(thickness.max()))
+    result.add_metric(Metric(
+        "sph_at_rest", sph_run["max_speed"] / creep_speed, 1.0, "-",
+        f"max particle speed at sph_t_end = {params.sph_t_end:g} s / (gamma* h_max), "
+        f"gamma* = {creep:.3g} 1/s",
+        "the regularised law (B finite) has no rest state: below tau_c it creeps at shear rates "
+        "<= gamma*, so a deposit h_max thick moves at <= gamma* h_max; a faster particle means "
+        "the release is still flowing"))
+    result.add_metric(Metric(
+        "sph_body_thickness_over_arrest_depth", body / h_c, 1.0 + h / h_c, "-",
+        f"median volume thickness of the SPH deposit between its 90 % and 10 % volume fronts / "
+        f"h_c, dp = {1e3 * dp:g} mm (h_c = {h_c / dp:.2g} dp)",
+        f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
+        "resolved, so SPH arrests with up to ~h too much on top of h_c (first order in dp; "
+        "module doc): 1 + h / h_c"))
+    if sw is not None:
+        edges = np.concatenate([sw.x - 0.5 * (sw.x[1] - sw.x[0]), [sw.x[-1] + 0.5 * (sw.x[1] - sw.x[0])]])
+        k = int(np.argmin(np.abs(np.asarray(sw.times) - params.sph_t_end)))
+        dx = edges[1] - edges[0]
+        sw_front = downstream_volume_front(edges[:-1], edges[1:], sw.h[k] * dx)
+        sph_front = downstream_volume_front(x - 0.5 * dp, x + 0.5 * dp, sph_run["volume"])
+        result.derived.update(sw1d_volume_front_at_sph_t_end_m=sw_front, sph_volume_front_m=sph_front)
+        result.add_metric(Metric(
+            "sph_vs_sw1d_volume_front", abs(sph_front - sw_front) / abs(sw_front), 0.0, "-",
+            f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(sw.times[k]):g} s",
+            "informational: 2D SPH (stiffer arrest at this dp, non-hydrostatic slump) vs the "
+            "depth-averaged model", asserted=False))
 
 
 def _front_shape(x, h, params, law, theta, scale):
@@ -164,6 +373,7 @@ CASE = Case(
     name="deposit-slope",
     title="HB mass released on a 21 % slope until rest vs arrest depth and Coussot's deposit front",
     parameters=DepositParameters(),
-    models=("analytic", "sw1d"),
+    models=("analytic", "sw1d", "sph"),
     run=run,
+    default_models=("analytic", "sw1d"),  # SPH only when asked for (module doc)
 )

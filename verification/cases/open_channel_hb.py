@@ -56,6 +56,8 @@ class OpenChannelParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq12", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    h_factor: float = parameter(1.3, unit="-", minimum=1.0, maximum=3.0,
+                                doc="SPH smoothing length h / dp")
     sph_wall_layers: int = parameter(0, unit="-", minimum=0, maximum=5,
                                      doc="bed: rows of wall particles at dp (Morris), 0 = the "
                                          "paper's single line at dp/3")
@@ -177,7 +179,10 @@ def _run_sph(params, theta, law, B, times, progress):
     h, dp = params.depth, params.dp
     n_layers = int(round(h / dp))
     # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
-    channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
+    # periodic length: >= 3 kernel supports (2 h each) and >= 10 dp
+    length_cells = max(10, math.ceil(6.0 * params.h_factor) + 1)
+    channel = poiseuille_channel(2 * n_layers, h, length_cells=length_cells,
+                                 wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
     bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume)
@@ -188,6 +193,7 @@ def _run_sph(params, theta, law, B, times, progress):
     x0, x1 = channel.periodic_x
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
                         gravity=(g_along, -g_normal), momentum=params.momentum, kernel="cubic_spline",
+                        h_factor=params.h_factor,
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
                         periodic_x=(x0, x1),
                         domain=(x0, x1, -6 * dp, 2.0 * h))
