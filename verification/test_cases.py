@@ -46,15 +46,22 @@ def test_open_channel_sw1d_uniform_discharge():
     assert_passed(result)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "sph2d's periodic free-surface HB layer, 10 particles deep, started from rest: the start-up "
-    "lags FiPy by 17.8 % (relative L2, max over t = 0.5, 1, 2 s; stated tolerance 15 %) while "
-    "the steady profile (10.1 %, tolerance 12 %) and the discharge (2.3 %, tolerance 15 %) "
-    "pass; earlier sph2d versions showed row-to-row zig-zag and a lagging bed row (steady "
-    "13-31 % across eq12/eq14 and wall types); reported to sph2d"))
 def test_open_channel_sph_layer():
+    """eq. (14) with 3 Morris wall rows (poiseuille-hb's discretisation), 20 layers."""
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
     assert_passed(result)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
+    "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "
+    "(tolerance 12 %), discharge 15.0 % (at its 15 % tolerance); 10 layers 10.1 / 2.3 %: the single line's "
+    "bed drag (O(dp)) and eq. (12)'s Cleary viscous term (a shear Laplacian x ~0.81 at "
+    "h = 1.3 dp, fixed in dp) err in opposite directions; see verification/cases/open_channel_hb.py"))
+def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
+    case = CASES["open-channel-hb"]
+    params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0"])
+    assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 
 def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():

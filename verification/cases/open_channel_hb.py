@@ -22,6 +22,19 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   free surface on top, gravity (g sin(theta), -g cos(theta)), started from rest; row-mean
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the exact discharge.
+
+The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp, 20
+layers by default. It converges (measured, relative L2 steady / discharge / start-up):
+8.8 / 7.2 / 18.9 % at 10 layers, 2.8 / 0.82 / 9.6 % at 20 (orders ~1.6 / 3 / 1). The
+paper's discretisation (eq. 12 and the single wall line at dp/3: ``momentum=eq12
+sph_wall_layers=0``) does not: 10.1 / 2.3 / 17.8 % at 10 layers, 13.7 / 15.0 / 7.8 % at
+20. Two errors of opposite sign: the single line drags the bed row to half the
+regularised velocity (an O(dp) effect: it dominates at 10 layers, where every row is
+slow), and eq. (12)'s Cleary viscous term under-estimates a shear Laplacian by a factor
+~0.81 at h = 1.3 dp that does not shrink with dp (``sph2d`` package doc), so the sheared
+rows over-shear and the plug overshoots by 14 % at 20 layers. That failure is a strict
+xfail in ``verification/test_cases.py``; eq. (14) on the single line is worse (25 / 21 /
+25 % at 10 layers: the single line's wall term, see laigle-a).
 """
 import math
 from dataclasses import dataclass
@@ -48,17 +61,15 @@ class OpenChannelParameters(ParameterSet):
                                      exclusive_minimum=True, doc="bed slope, tan(theta) * 100")
     depth: float = parameter(1.0, unit="m", minimum=0.0, maximum=1e3, exclusive_minimum=True,
                              doc="layer depth (bed-normal)")
-    dp: float = parameter(0.1, unit="m", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+    dp: float = parameter(0.05, unit="m", minimum=0.0, maximum=1.0, exclusive_minimum=True,
                           doc="SPH particle spacing (depth / dp particles across)")
     t_end: float = parameter(8.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
                              doc="end time of the SPH run (steady by then)")
     sample_times: tuple[float, ...] = parameter((0.5, 1.0, 2.0), unit="s", minimum=0.0,
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
-    momentum: str = parameter("eq12", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    h_factor: float = parameter(1.3, unit="-", minimum=1.0, maximum=3.0,
-                                doc="SPH smoothing length h / dp")
-    sph_wall_layers: int = parameter(0, unit="-", minimum=0, maximum=5,
+    momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    sph_wall_layers: int = parameter(3, unit="-", minimum=0, maximum=5,
                                      doc="bed: rows of wall particles at dp (Morris), 0 = the "
                                          "paper's single line at dp/3")
     relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
@@ -133,9 +144,9 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
         result.add_metric(Metric(
             "sph_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
-            "the same discretisation as poiseuille-hb at the same dp (measured ~10 % at 10 rows per "
-            "half-width there; sph2d's convergence study) plus a free surface, where the kernel "
-            "is truncated: 12 %"))
+            "the same discretisation as poiseuille-hb (eq. 14, 3 Morris wall rows) plus a free "
+            "surface, where the kernel is truncated; poiseuille-hb measured ~10 % at 10 rows per "
+            "half-width: 12 % (measured here 8.8 % at 10 layers, 2.8 % at 20)"))
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived["sph_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
@@ -179,10 +190,7 @@ def _run_sph(params, theta, law, B, times, progress):
     h, dp = params.depth, params.dp
     n_layers = int(round(h / dp))
     # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
-    # periodic length: >= 3 kernel supports (2 h each) and >= 10 dp
-    length_cells = max(10, math.ceil(6.0 * params.h_factor) + 1)
-    channel = poiseuille_channel(2 * n_layers, h, length_cells=length_cells,
-                                 wall_layers=params.sph_wall_layers)
+    channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
     bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume)
@@ -193,7 +201,6 @@ def _run_sph(params, theta, law, B, times, progress):
     x0, x1 = channel.periodic_x
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
                         gravity=(g_along, -g_normal), momentum=params.momentum, kernel="cubic_spline",
-                        h_factor=params.h_factor,
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
                         periodic_x=(x0, x1),
                         domain=(x0, x1, -6 * dp, 2.0 * h))
@@ -216,5 +223,5 @@ CASE = Case(
     parameters=OpenChannelParameters(),
     models=("analytic", "sw1d", "sph"),
     run=run,
-    full_overrides=("dp=0.05",),
+    full_overrides=("dp=0.025",),
 )
