@@ -41,7 +41,8 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
   length): the velocity gradient is a kernel average over ~2h, so a yielded bed layer
   thinner than about h is not resolved (its shear rate is smeared below 1/B and the
   particles there see the plug's viscosity B tau_c): SPH arrests with up to ~h of
-  material too much on top of h_c, an error of first order in dp;
+  material too much on top of h_c, an error expected of first order in dp (measured on
+  ``deposit-slump``: 0.163 h_c at dp = 6 mm, 0.043 h_c at 3 mm);
 * informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``.
 
 SPH is applicable here but not run by default (``--models analytic,sw1d,sph`` asks for
@@ -55,7 +56,6 @@ would take dp <= 1 mm, 8x the cost per simulated second, for the ~16 s the relea
 takes to stop (sw1d). The SPH deposit is verified on ``deposit-slump``
 (:mod:`verification.cases.deposit_slump`), a release SPH resolves.
 """
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -66,6 +66,7 @@ from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import damped_start
 
 __all__ = ["DepositParameters", "CASE", "run", "creep_shear_rate", "deposit_body"]
 
@@ -258,19 +259,10 @@ def build_sph(params: DepositParameters, theta: float):
 
 def _run_sph(params, theta, result, progress):
     """Damped start, gate removal, run to sph_t_end; samples every 0.05 s."""
-    from sph2d import Simulation
     from sph2d.gauges import volume_front
 
     sph, fluid, walls = build_sph(params, theta)
-    relax_sph = sph
-    if params.relax_B > 0.0 and params.relax_B != sph.B:
-        relax_sph = dataclasses.replace(sph, B=params.relax_B)
-    sim = Simulation(relax_sph, fluid, walls=walls)
-    sim.relax(n_steps=params.relax_steps)
-    relaxed = sim.snapshot()
-    if relax_sph is not sph:
-        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
-                         fluid_masses=relaxed["mass"])
+    sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
     sim.remove_wall("gate")
     sim.time = 0.0
     samples = {"t": [], "volume_front": [], "max_speed": []}
@@ -336,20 +328,19 @@ def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
         f"median volume thickness of the SPH deposit between its 90 % and 10 % volume fronts / "
         f"h_c, dp = {1e3 * dp:g} mm (h_c = {h_c / dp:.2g} dp)",
         f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
-        "resolved, so SPH arrests with up to ~h too much on top of h_c (first order in dp; "
-        "module doc): 1 + h / h_c"))
+        "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
+        "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"))
     if sw is not None:
-        edges = np.concatenate([sw.x - 0.5 * (sw.x[1] - sw.x[0]), [sw.x[-1] + 0.5 * (sw.x[1] - sw.x[0])]])
         k = int(np.argmin(np.abs(np.asarray(sw.times) - params.sph_t_end)))
-        dx = edges[1] - edges[0]
-        sw_front = downstream_volume_front(edges[:-1], edges[1:], sw.h[k] * dx)
+        sw_front = downstream_volume_front(sw.faces[:-1], sw.faces[1:], sw.h[k] * sw.dx)
         sph_front = downstream_volume_front(x - 0.5 * dp, x + 0.5 * dp, sph_run["volume"])
         result.derived.update(sw1d_volume_front_at_sph_t_end_m=sw_front, sph_volume_front_m=sph_front)
         result.add_metric(Metric(
-            "sph_vs_sw1d_volume_front", abs(sph_front - sw_front) / abs(sw_front), 0.0, "-",
-            f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(sw.times[k]):g} s",
-            "informational: 2D SPH (stiffer arrest at this dp, non-hydrostatic slump) vs the "
-            "depth-averaged model", asserted=False))
+            "sph_vs_sw1d_volume_front", abs(sph_front - sw_front) / abs(sw_front), 0.15, "-",
+            f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(sw.times[k]):g} s (informational)",
+            "laigle-a's SPH vs sw1d tolerance; informational: the models arrest at different "
+            "thicknesses (SPH at h_c + O(dp), sw1d below h_c by inertia) and for a given volume "
+            "the deposit length goes as 1 / thickness", asserted=False))
 
 
 def _front_shape(x, h, params, law, theta, scale):

@@ -10,6 +10,7 @@ gate is normal to the bed, so in the bed frame the reservoir is the wedge with v
 (-L, 0), (0, 0), (0, h_g), with L = H_v / sin(theta) along the bed and h_g = H_v / cos(theta)
 the bed-normal depth at the gate (Ancey et al. 2008's H = L tan(theta)); area L h_g / 2.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -17,7 +18,8 @@ import numpy as np
 
 from .common import GRAVITY
 
-__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows"]
+__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows",
+           "damped_start"]
 
 
 @dataclass(frozen=True)
@@ -131,3 +133,38 @@ def bed_rows(x_start, x_end, dp, layers=1, layer_spacing=None, beta=3.0):
     rows = [line - np.array([0.0, k * row_spacing]) for k in range(int(layers))]
     return Wall("bed", np.concatenate(rows), particle_volume=spacing * row_spacing,
                 no_slip_surface=((0.0, 0.0), (0.0, 1.0)))
+
+
+def damped_start(sph, fluid, walls, relax_steps: int, relax_B: float = 0.0):
+    """(Simulation at rest with the gate closed, its snapshot, the dt limits of the last
+    damped step) after ``relax_steps`` damped steps (Monaghan 1994,
+    :meth:`sph2d.Simulation.relax`).
+
+    With ``relax_B`` > 0 [s] the damped steps use that Papanastasiou B instead of the
+    material's, and the run continues from the relaxed positions, densities and masses
+    with the material's B. The state at rest does not depend on B (the regularised law
+    has no yield at rest: eta_0 = B tau_c), but the damped steps do: they run at the viscous
+    limit of eq. (19), dt ~ 0.1 rho h^2 / (B tau_c), and with B = 10 s (eta_0 = 190 Pa s)
+    the over-pressure of the damped start decays slowly (laigle-a, measured at dp = 8 mm,
+    eq12: mean |p - p_hyd| / max p_hyd = 0.15 / 0.085 / 0.059 / 0.047 after 2804 / 7157 /
+    14472 / 29131 steps, pseudo-time 0.12 / 0.29 / 0.58 / 1.16 s; with B = 1 s during the
+    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps; with B = 1 s at
+    dp = 5 mm 0.033 / 0.030 after 965 / 1931 steps, at dp = 3 mm 0.038 / 0.024 after 2684 /
+    5367 steps (pseudo-time 0.145 / 0.29 s): ``benchmarks/laigle_relaxation.py``).
+    Proposed rule: relax_B = 1 s for a pseudo-time of half the reservoir's long-wave
+    crossing time L / sqrt(g cos(theta) h_g) (0.58 s for laigle-a; not automated:
+    ``Simulation.relax`` counts steps).
+    """
+    from sph2d import Simulation
+
+    relax_sph = sph
+    if relax_B > 0.0 and relax_B != sph.B:
+        relax_sph = dataclasses.replace(sph, B=relax_B)
+    sim = Simulation(relax_sph, fluid, walls=walls)
+    sim.relax(n_steps=relax_steps)
+    relaxed = sim.snapshot()
+    dt_limits = dict(sim.dt_limits)
+    if relax_sph is not sph:
+        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
+                         fluid_masses=relaxed["mass"])
+    return sim, relaxed, dt_limits

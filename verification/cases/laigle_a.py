@@ -84,7 +84,7 @@ from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
+from .flume import build_sph_flume, damped_start, run_sw1d_flume, wedge_reservoir
 
 __all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry", "volume_front_table"]
 
@@ -316,48 +316,13 @@ def _build_sph(params, geometry, momentum):
                            bed_layer_spacing=params.bed_layer_spacing * params.dp)
 
 
-def _damped_start(params, sph, fluid, walls):
-    """(Simulation at rest with the gate closed, its snapshot, the dt limits of the last damped
-    step) after ``relax_steps`` damped
-    steps (Monaghan 1994, :meth:`sph2d.Simulation.relax`).
-
-    With ``relax_B`` > 0 the damped steps use that Papanastasiou B instead of the
-    material's, and the run continues from the relaxed positions, densities and masses
-    with the material's B. The state at rest does not depend on B (the regularised law
-    has no yield at rest: eta_0 = B tau_c), but the damped steps do: they run at the viscous
-    limit of eq. (19), dt ~ 0.1 rho h^2 / (B tau_c), and with B = 10 s (eta_0 = 190 Pa s)
-    the over-pressure of the damped start decays slowly (measured at dp = 8 mm, eq12:
-    mean |p - p_hyd| / max p_hyd = 0.15 / 0.085 / 0.059 / 0.047 after 2804 / 7157 / 14472
-    / 29131 steps, pseudo-time 0.12 / 0.29 / 0.58 / 1.16 s; with B = 1 s during the
-    damped start, 0.044 after 375 steps and 0.043-0.045 up to 4524 steps; with B = 1 s at
-    dp = 5 mm 0.033 / 0.030 after 965 / 1931 steps, at dp = 3 mm 0.038 / 0.024 after 2684 /
-    5367 steps (pseudo-time 0.145 / 0.29 s): ``benchmarks/laigle_relaxation.py``).
-    Proposed rule: relax_B = 1 s for a pseudo-time of half the reservoir's long-wave
-    crossing time L / sqrt(g cos(theta) h_g) = 0.58 s (not automated: ``Simulation.relax``
-    counts steps).
-    """
-    from sph2d import Simulation
-
-    relax_sph = sph
-    if params.relax_B > 0.0 and params.relax_B != sph.B:
-        relax_sph = dataclasses.replace(sph, B=params.relax_B)
-    sim = Simulation(relax_sph, fluid, walls=walls)
-    sim.relax(n_steps=params.relax_steps)
-    relaxed = sim.snapshot()
-    dt_limits = dict(sim.dt_limits)
-    if relax_sph is not sph:
-        sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
-                         fluid_masses=relaxed["mass"])
-    return sim, relaxed, dt_limits
-
-
 def _run_sph(params, geometry, momentum, result, progress):
     from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front
 
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
     LOGGER.info("%s: damped start with the gate closed", label)
-    sim, relaxed, relax_dt_limits = _damped_start(params, sph, fluid, walls)
+    sim, relaxed, relax_dt_limits = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
     result.derived[f"{label}_fluid_particles"] = int(fluid.shape[0])
     result.derived[f"{label}_wall_particles"] = int(sum(len(w.positions) for w in walls))
     result.derived[f"{label}_lattice_area_m2"] = float(fluid.shape[0] * params.dp ** 2)
