@@ -43,7 +43,9 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
   particles there see the plug's viscosity B tau_c): SPH arrests with up to ~h of
   material too much on top of h_c, an error expected of first order in dp (measured on
   ``deposit-slump``: 0.163 h_c at dp = 6 mm, 0.043 h_c at 3 mm);
-* informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``.
+* informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``, and the SPH
+  front vs Coussot's profile (the volume thickness behind the point where it falls
+  through dp/2, as sw1d's with its threshold).
 
 SPH is applicable here but not run by default (``--models analytic,sw1d,sph`` asks for
 it): this thin deposit is beyond an affordable resolution. At ``sph_dp`` = 2 mm,
@@ -161,7 +163,8 @@ def run(params: DepositParameters, models, progress=False, case_name="deposit-sl
             "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85; "
             "informational for an inertial release (quasi_static = false)",
             comparison=">=", asserted=params.quasi_static))
-        x_tip, s, h_model, h_exact = _front_shape(sw.x, h_final, params, law, theta, scale)
+        x_tip, s, h_model, h_exact = _front_shape(sw.x, h_final, params.front_threshold, params, law,
+                                                  theta, scale)
         error = relative_l1_error(s, h_model, s, h_exact)
         result.derived.update(sw1d_tip_m=x_tip, sw1d_front_shape_l1=error)
         result.add_metric(Metric(
@@ -307,7 +310,9 @@ def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
     dp, h = sph_run["dp"], sph_run["h"]
     width = 3.0 * dp
     x = sph_run["x"][:, 0]
-    centres, thickness = volume_thickness_profile(x, dp, width=width, volume=sph_run["volume"])
+    # one dry bin past the tip, for the front shape
+    centres, thickness = volume_thickness_profile(x, dp, width=width, volume=sph_run["volume"],
+                                                  x_max=x.max() + 0.5 * dp + width)
     result.table("profiles").extend("sph", np.full(centres.size, params.sph_t_end), centres, thickness)
     body, rear, tip = deposit_body(centres, thickness, width)
     creep = creep_shear_rate(law, params.rheology.B)
@@ -330,6 +335,16 @@ def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
         f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
         "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
         "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"))
+    scale = law.tau_c * math.cos(theta) / (params.rho * GRAVITY * math.sin(theta) ** 2)
+    x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
+    error = relative_l1_error(s, h_model, s, h_exact)
+    result.derived.update(sph_tip_m=x_tip, sph_front_shape_l1=error)
+    result.add_metric(Metric(
+        "sph_front_shape", error, 0.08, "-",
+        f"relative L1 of the SPH volume thickness over {params.front_window:g} Coussot lengths "
+        "behind its tip (where it falls through dp/2) vs Coussot, Proust & Ancey (1996) (informational)",
+        "sw1d's tolerance; informational: the SPH deposit stands h_c + O(dp) thick (measured on "
+        "deposit-slump 0.29 / 0.16 at dp = 6 / 3 mm: first order)", asserted=False))
     if sw is not None:
         k = int(np.argmin(np.abs(np.asarray(sw.times) - params.sph_t_end)))
         sw_front = downstream_volume_front(sw.faces[:-1], sw.faces[1:], sw.h[k] * sw.dx)
@@ -343,15 +358,18 @@ def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
             "the deposit length goes as 1 / thickness", asserted=False))
 
 
-def _front_shape(x, h, params, law, theta, scale):
-    """sw1d deposit behind its tip and Coussot's profile on the same upslope distances."""
+def _front_shape(x, h, threshold, params, law, theta, scale):
+    """A deposit profile h(x) behind its tip and Coussot's profile on the same upslope
+    distances: the tip is where h falls through ``threshold`` [m] (the last wet point must
+    have a dry one after it), shifted by the exact distance from Coussot's tip at which
+    his profile is ``threshold`` deep."""
     from analytic import deposit_front_profile
 
-    wet = np.nonzero(h > params.front_threshold)[0]
+    wet = np.nonzero(h > threshold)[0]
     k = wet[-1]
-    # where h crosses the threshold between cell centres k and k+1
-    x_cross = x[k] + (h[k] - params.front_threshold) / (h[k] - h[k + 1]) * (x[k + 1] - x[k])
-    H = params.rho * GRAVITY * params.front_threshold * math.sin(theta) / law.tau_c
+    # where h crosses the threshold between centres k and k+1
+    x_cross = x[k] + (h[k] - threshold) / (h[k] - h[k + 1]) * (x[k + 1] - x[k])
+    H = params.rho * GRAVITY * threshold * math.sin(theta) / law.tau_c
     tip_offset = scale * (-H - math.log1p(-H))  # exact distance from the tip where h = threshold
     x_tip = x_cross + tip_offset
     s = np.linspace(0.0, params.front_window * scale, 200)
