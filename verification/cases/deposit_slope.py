@@ -65,7 +65,7 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
-from ..runtime import run_sph
+from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, Table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import damped_start
@@ -265,7 +265,11 @@ def _run_sph(params, theta, result, progress):
     from sph2d.gauges import volume_front
 
     sph, fluid, walls = build_sph(params, theta)
-    sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
+    sim, _, dt_limits = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
+    dt = sph.cfl * min(sph.viscous_dt_factor * params.rho * sph.h ** 2 / (params.rheology.B * params.rheology.tau_c),
+                       dt_limits["acoustic"])
+    LOGGER.info("sph: %d particles, dt ~ %.3g s (viscous limit of B tau_c): ~%.3g steps to %g s",
+                fluid.shape[0], dt, params.sph_t_end / dt, params.sph_t_end)
     sim.remove_wall("gate")
     sim.time = 0.0
     samples = {"t": [], "volume_front": [], "max_speed": []}
