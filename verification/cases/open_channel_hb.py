@@ -24,8 +24,13 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   discharge sum(u_row dp) vs the exact discharge.
 
 The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp, 20
-layers by default. It converges (measured, relative L2 steady / discharge / start-up):
-8.8 / 7.2 / 18.9 % at 10 layers, 2.8 / 0.82 / 9.6 % at 20 (orders ~1.6 / 3 / 1). The
+layers by default. Measured (relative L2 steady / discharge / start-up): 8.8 / 7.2 /
+18.9 % at 10 layers, 2.8 / 0.82 / 9.6 % at 20, 2.9 / 1.25 / 9.6 % at 40: it improves
+from 10 to 20 layers and then stalls, on a plug that creeps ~30 % too little in the
+steady state (surface 0.488 vs 0.502 m/s at 40 layers) and a start-up that lags FiPy by
+~10 % at t = 1-2 s. poiseuille-hb, the same discretisation without a free surface,
+reaches 0.5 % at 40 across, so the stall comes with the free surface; its cause is not
+found. The
 paper's discretisation (eq. 12 and the single wall line at dp/3: ``momentum=eq12
 sph_wall_layers=0``) does not: 10.1 / 2.3 / 17.8 % at 10 layers, 13.7 / 15.0 / 7.8 % at
 20. Two errors of opposite sign: the single line drags the bed row to half the
@@ -146,7 +151,7 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
             "the same discretisation as poiseuille-hb (eq. 14, 3 Morris wall rows) plus a free "
             "surface, where the kernel is truncated; poiseuille-hb measured ~10 % at 10 rows per "
-            "half-width: 12 % (measured here 8.8 % at 10 layers, 2.8 % at 20)"))
+            "half-width: 12 % (measured here 8.8 / 2.8 / 2.9 % at 10 / 20 / 40 layers)"))
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived["sph_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
@@ -160,7 +165,9 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
             result.add_metric(Metric(
                 "sph_startup_vs_fipy_l2", worst, 0.15, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
-                "same regularised model, early profiles are thin bed boundary layers: 15 %"))
+                "same regularised model, early profiles are thin bed boundary layers: 15 % "
+                "(measured 18.9 / 9.6 / 9.6 % at 10 / 20 / 40 layers: a ~10 % lag that does not "
+                "fall with dp, see the module doc)"))
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(models)}"
 
     def draw(path):
