@@ -49,6 +49,7 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         all_passed &= result.passed
         lines += [f"## {name}: {case.title}", "",
                   f"Models: {', '.join(models)}; dp = {params.dp:g} m"
+                  f"{f' (SPH dp = {params.sph_dp:g} m)' if 'sph' in models and hasattr(params, 'sph_dp') else ''}"
                   f"{' (' + ', '.join(overrides) + ')' if overrides else ''}; wall time {wall:.1f} s "
                   f"({', '.join(f'{k} {v:.1f} s' for k, v in result.wall_time_s.items())}); "
                   f"{'all metrics passed' if result.passed else 'FAILED'}.", "",
