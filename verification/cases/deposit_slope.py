@@ -49,9 +49,9 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
 
 SPH is applicable here but not run by default (``--models analytic,sw1d,sph`` asks for
 it): this thin deposit is beyond an affordable resolution. At ``sph_dp`` = 2 mm,
-h_c = 6.7 mm is 3.3 particles and the lock 6; the viscous step is 5.0e-6 s (B tau_c =
-190 Pa s), 2.3e5 steps per simulated second (~160 s wall for 600 particles on this
-machine), and the lock hardly flows: measured front 22 mm at 1 s (sw1d's tip: 77 mm),
+h_c = 6.7 mm is 3.3 particles and the lock 6; the viscous limit of eq. (19) is 5.0e-6 s
+(B tau_c = 190 Pa s), measured 2.9e5 steps per simulated second (142 s wall for the first
+second, 600 particles, on this machine), and the lock hardly flows: measured front 22 mm at 1 s (sw1d's tip: 77 mm),
 thickness still 1.74 h_c and creeping at 7.6 mm/s (max) at 1.25 s, above the creep
 bound 2.7 mm/s. Its 5.3 mm yielded layer is ~2 smoothing lengths: resolving it with ~4
 would take dp <= 1 mm, 8x the cost per simulated second, for the ~16 s the release
@@ -106,7 +106,7 @@ class DepositParameters(ParameterSet):
                               doc="SPH particle spacing (lock_thickness and reservoir_length must be "
                                   "multiples of it)")
     sph_t_end: float = parameter(4.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
-                                 doc="end time of the SPH run (~2e5 steps per simulated s at 2 mm)")
+                                 doc="end time of the SPH run (~3e5 steps per simulated s at 2 mm)")
     relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
                                  doc="SPH damped steps with the gate closed")
     relax_B: float = parameter(1.0, unit="s", minimum=0.0, maximum=1e4,

@@ -26,14 +26,14 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
 The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp, 20
 layers by default. Measured (relative L2 steady / discharge / start-up): 8.8 / 7.2 /
 18.9 % at 10 layers, 2.8 / 0.82 / 9.6 % at 20, 2.9 / 1.25 / 9.6 % at 40: it improves
-from 10 to 20 layers and then stalls, on a plug that creeps ~30 % too little in the
-steady state (surface 0.488 vs 0.502 m/s at 40 layers) and a start-up that lags FiPy by
-~10 % at t = 1-2 s. poiseuille-hb, the same discretisation without a free surface,
-reaches 0.5 % at 40 across, so the stall comes with the free surface; its cause is not
-found. The
-paper's discretisation (eq. 12 and the single wall line at dp/3: ``momentum=eq12
-sph_wall_layers=0``) does not: 10.1 / 2.3 / 17.8 % at 10 layers, 13.7 / 15.0 / 7.8 % at
-20. Two errors of opposite sign: the single line drags the bed row to half the
+from 10 to 20 layers and then stalls: in the steady state the surface moves at 0.488 m/s
+against the regularised 0.502 (the unregularised law gives 0.458, so SPH recovers ~70 % of
+the regularisation's speed-up), and the start-up lags FiPy by ~10 % at t = 1-2 s.
+poiseuille-hb, the same discretisation without a free surface, reaches 0.5 % at 40
+across, so the stall comes with the free surface; its cause is not found. The paper's
+discretisation (eq. 12 and the single wall line at dp/3: ``momentum=eq12
+sph_wall_layers=0``) does not converge: 10.1 / 2.3 / 17.8 % at 10 layers, 13.7 / 15.0 /
+7.8 % at 20. Two errors of opposite sign: the single line drags the bed row to half the
 regularised velocity (an O(dp) effect: it dominates at 10 layers, where every row is
 slow), and eq. (12)'s Cleary viscous term under-estimates a shear Laplacian by a factor
 ~0.81 at h = 1.3 dp that does not shrink with dp (``sph2d`` package doc), so the sheared
