@@ -8,8 +8,8 @@ tolerances live with the metrics in the case modules, each with its justificatio
 Known disagreements are kept visible as strict xfails: if a model improves and the
 comparison starts to pass, the xfail fails and the marker must be removed.
 
-Wall time (2 shared cores): ``pytest verification/ tests/verification/`` took 2 min 54 s
-with an empty numba cache (NUMBA_CACHE_DIR=/tmp/numba_cold), 2 min 20 s warm.
+Wall time (2 shared cores): ``pytest verification/ tests/verification/`` took 2 min 57 s
+warm (2026-12-15, with deposit-slump's SPH, ~55 s, and open-channel-hb at 20 layers).
 """
 import pytest
 
