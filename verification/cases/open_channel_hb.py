@@ -200,7 +200,10 @@ def _run_sph(params, theta, law, B, times, progress):
     channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
-    bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume)
+    # the channel's bottom wall moved up by h; its Morris no-slip surface (rows only) with it
+    surface = None if bottom.no_slip_surface is None else ((0.0, 0.0), (0.0, 1.0))
+    bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume,
+               no_slip_surface=surface)
     g_along, g_normal = GRAVITY * math.sin(theta), GRAVITY * math.cos(theta)
     from analytic import open_channel_velocity
     u_max = float(open_channel_velocity(h, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
