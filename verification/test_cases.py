@@ -52,6 +52,31 @@ def test_open_channel_sph_layer():
     assert_passed(result)
 
 
+def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
+    """The same SPH layer with a Newtonian fluid (tau_c = 0, eta = 3 Pa s, rho = 1: viscous time
+    rho H^2 / eta = 0.33 s, steady long before t_end = 8 s), 20 layers, against the exact
+    u(z) = rho g sin(theta) (H z - z^2 / 2) / eta. The bed row (z_1 ~ dp/2) must move at the exact
+    velocity of its own height within 25 % (25 % of z_1 is a slip length of ~dp/8; measured
+    +12 %): the wall rows without their no-slip surface (a bug of this case, fixed) gave +130 %.
+    The whole profile within 5 % relative L2 (measured 2.95 %; SPH at 20 across is ~3 % accurate,
+    sph2d's channel study)."""
+    import math
+
+    import numpy as np
+
+    case = CASES["open-channel-hb"]
+    params = apply_overrides(case.parameters, ["rheology.tau_c=0", "rheology.K=3", "rheology.n=1",
+                                               "sample_times=[1.0]"])
+    result = case.run(params, ("sph",), progress=False)
+    rows = sorted((y, u) for model, t, y, u in result.table("velocity_profile").rows
+                  if model == "sph" and t == params.t_end)
+    z, u = np.array(rows).T
+    drive = 9.81 * math.sin(math.atan(params.slope_percent / 100.0)) * params.rho / params.rheology.K
+    exact = drive * (params.depth * z - 0.5 * z * z)
+    assert abs(u[0] / exact[0] - 1.0) <= 0.25, (z[0], u[0], exact[0])
+    assert np.linalg.norm(u - exact) / np.linalg.norm(exact) <= 0.05
+
+
 @pytest.mark.xfail(strict=True, reason=(
     "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
     "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "

@@ -23,14 +23,19 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the exact discharge.
 
-The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp, 20
-layers by default. Measured (relative L2 steady / discharge / start-up): 8.8 / 7.2 /
-18.9 % at 10 layers, 2.8 / 0.82 / 9.6 % at 20, 2.9 / 1.25 / 9.6 % at 40: it improves
-from 10 to 20 layers and then stalls: in the steady state the surface moves at 0.488 m/s
-against the regularised 0.502 (the unregularised law gives 0.458, so SPH recovers ~70 % of
-the regularisation's speed-up), and the start-up lags FiPy by ~10 % at t = 1-2 s.
-poiseuille-hb, the same discretisation without a free surface, reaches 0.5 % at 40
-across, so the stall comes with the free surface; its cause is not found. The paper's
+The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp (their
+no-slip surface at the bed, z = 0), 20 layers by default. Measured (relative L2 steady /
+discharge / start-up): 16.0 / 12.1 / 21.0 % at 10 layers, 8.3 / 5.0 / 12.6 % at 20, 5.9 /
+2.6 / 9.3 % at 40: it converges, slowly (orders ~0.5-1). SPH is slow everywhere (40
+layers, steady: the bed row at 0.46 of the regularised velocity, the layer above at
+0.88-0.95; start-up at t = 1-2 s 0.90-0.93 of FiPy). The same layer with a Newtonian
+fluid (eta = 3 Pa s) is within 2.95 % of the exact profile at 20 layers, its bed row +12 %
+(``test_open_channel_newtonian_layer_has_no_slip_at_the_bed``), so the slow HB layer comes
+from the HB law near the wall (steep, shear-thinning bed layer), as in poiseuille-hb at 20
+across (3.8 %), here with a free surface. (Until this was found, the bed wall had lost its
+no-slip surface, so the rows acted as zero-velocity particles below the bed, the bed row
+slid, and that error cancelled most of the slow-layer error: 2.8 / 0.8 / 9.6 % at 20 layers,
+not converging.) The paper's
 discretisation (eq. 12 and the single wall line at dp/3: ``momentum=eq12
 sph_wall_layers=0``) does not converge: 10.1 / 2.3 / 17.8 % at 10 layers, 13.7 / 15.0 /
 7.8 % at 20. Two errors of opposite sign: the single line drags the bed row to half the
@@ -151,7 +156,7 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
             "the same discretisation as poiseuille-hb (eq. 14, 3 Morris wall rows) plus a free "
             "surface, where the kernel is truncated; poiseuille-hb measured ~10 % at 10 rows per "
-            "half-width: 12 % (measured here 8.8 / 2.8 / 2.9 % at 10 / 20 / 40 layers)"))
+            "half-width: 12 % (measured here 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers)"))
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived["sph_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
@@ -166,8 +171,7 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
                 "sph_startup_vs_fipy_l2", worst, 0.15, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model, early profiles are thin bed boundary layers: 15 % "
-                "(measured 18.9 / 9.6 / 9.6 % at 10 / 20 / 40 layers: a ~10 % lag that does not "
-                "fall with dp, see the module doc)"))
+                "(measured 21.0 / 12.6 / 9.3 % at 10 / 20 / 40 layers)"))
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(models)}"
 
     def draw(path):
