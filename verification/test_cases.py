@@ -9,7 +9,8 @@ Known disagreements are kept visible as strict xfails: if a model improves and t
 comparison starts to pass, the xfail fails and the marker must be removed.
 
 Wall time (2 shared cores): ``pytest verification/ tests/verification/`` took 2 min 57 s
-warm (2026-12-15, with deposit-slump's SPH, ~55 s, and open-channel-hb at 20 layers).
+warm (2026-12-15, with deposit-slump's SPH, ~55 s, and open-channel-hb at 20 layers), before the
+Newtonian open-channel test (~19 s) was added.
 """
 import pytest
 
