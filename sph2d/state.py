@@ -255,6 +255,16 @@ class Wall:
                                  f"non-zero normal, got {self.no_slip_surface!r}")
             self.no_slip_surface = (tuple(point), tuple(normal / length))
 
+    def translated(self, offset, name: str | None = None) -> "Wall":
+        """A copy moved rigidly by ``offset`` (dx, dy) [m]: positions and the no-slip
+        surface's point move together; velocity and particle volume are kept."""
+        offset = np.asarray(offset, dtype=float).reshape(2)
+        surface = self.no_slip_surface
+        if surface is not None:
+            surface = (tuple(np.asarray(surface[0]) + offset), surface[1])
+        return Wall(self.name if name is None else name, self.positions + offset, self.velocity,
+                    self.particle_volume, surface)
+
 
 @dataclass
 class FluidState:

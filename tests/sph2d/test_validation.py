@@ -98,3 +98,15 @@ def test_unstable_run_reports_when_and_where_and_keeps_last_good_state():
     assert sim.time < err.time
     assert np.all(np.abs(sim.fluid.rho - 1000.0) / 1000.0 <= 0.05)
     assert np.isfinite(sim.fluid.x).all()
+
+
+def test_translated_wall_keeps_its_no_slip_surface():
+    rows = np.array([[0.0, -0.5], [1.0, -0.5], [0.0, -1.5]])
+    wall = Wall("bottom", rows, velocity=(0.1, 0.0), particle_volume=1.0,
+                no_slip_surface=((0.0, 0.0), (0.0, 2.0)))
+    moved = wall.translated((0.5, 3.0), name="bed")
+    assert moved.name == "bed" and wall.name == "bottom"
+    np.testing.assert_allclose(moved.positions, rows + [0.5, 3.0])
+    assert moved.no_slip_surface == ((0.5, 3.0), (0.0, 1.0))
+    assert moved.velocity == wall.velocity and moved.particle_volume == wall.particle_volume
+    assert Wall("line", rows).translated((0.0, 1.0)).no_slip_surface is None

@@ -195,7 +195,7 @@ def _run_sw1d(params, theta, law, progress):
 
 
 def _run_sph(params, theta, law, B, times, progress):
-    from sph2d import SPHParameters, Simulation, Wall
+    from sph2d import SPHParameters, Simulation
     from sph2d.cases import poiseuille_channel
 
     h, dp = params.depth, params.dp
@@ -204,10 +204,7 @@ def _run_sph(params, theta, law, B, times, progress):
     channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
-    # the channel's bottom wall moved up by h; its Morris no-slip surface (rows only) with it
-    surface = None if bottom.no_slip_surface is None else ((0.0, 0.0), (0.0, 1.0))
-    bed = Wall("bed", bottom.positions + np.array([0.0, h]), particle_volume=bottom.particle_volume,
-               no_slip_surface=surface)
+    bed = bottom.translated((0.0, h), name="bed")  # with its no-slip surface, now at z = 0
     g_along, g_normal = GRAVITY * math.sin(theta), GRAVITY * math.cos(theta)
     from analytic import open_channel_velocity
     u_max = float(open_channel_velocity(h, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
