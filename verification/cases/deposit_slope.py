@@ -66,7 +66,7 @@ import numpy as np
 from ..compare import Metric, relative_l1_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult, Table
+from .base import Case, CaseResult, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import damped_start
 
@@ -182,7 +182,7 @@ def run(params: DepositParameters, models, progress=False, case_name="deposit-sl
     if "sph" in models:
         with timed(result, "sph"):
             sph_run = _run_sph(params, theta, result, progress)
-        _sph_metrics(params, law, theta, h_c, sph_run, result, sw if "sw1d" in models else None)
+        _sph_metrics(params, law, theta, h_c, scale, sph_run, result, sw if "sw1d" in models else None)
     text = caption(case_name, params, models)
     if "sph" in models:
         text += f" | SPH dp = {1e3 * params.sph_dp:g} mm, t = {params.sph_t_end:g} s"
@@ -265,23 +265,21 @@ def _run_sph(params, theta, result, progress):
     from sph2d.gauges import volume_front
 
     sph, fluid, walls = build_sph(params, theta)
-    sim, _, dt_limits = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
-    dt = sph.cfl * min(sph.viscous_dt_factor * params.rho * sph.h ** 2 / (params.rheology.B * params.rheology.tau_c),
-                       dt_limits["acoustic"])
-    LOGGER.info("sph: %d particles, dt ~ %.3g s (viscous limit of B tau_c): ~%.3g steps to %g s",
-                fluid.shape[0], dt, params.sph_t_end / dt, params.sph_t_end)
+    sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
+    LOGGER.info("sph: %d particles, dt ~ %.3g s (eq. 19 at rest): ~%.3g steps to %g s",
+                fluid.shape[0], sim.dt_next, params.sph_t_end / sim.dt_next, params.sph_t_end)
     sim.remove_wall("gate")
     sim.time = 0.0
-    samples = {"t": [], "volume_front": [], "max_speed": []}
+    samples = {"t": [], "volume_front": []}
     final = {}
 
     def on_output(s):
         x, v = s.fluid.x, s.fluid.v
         samples["t"].append(s.time)
         samples["volume_front"].append(volume_front(x[:, 0], sph.dp, volume=s.fluid.mass / params.rho))
-        samples["max_speed"].append(float(np.max(np.hypot(v[:, 0], v[:, 1]))))
         if abs(s.time - params.sph_t_end) < 1e-9:
-            final.update(x=x.copy(), volume=s.fluid.mass / params.rho)
+            final.update(x=x.copy(), volume=s.fluid.mass / params.rho,
+                         max_speed=float(np.max(np.hypot(v[:, 0], v[:, 1]))))
 
     n = max(int(round(params.sph_t_end / 0.05)), 1)
     run_sph("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, n + 1).tolist(),
@@ -289,10 +287,9 @@ def _run_sph(params, theta, result, progress):
     result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count),
                           sph_smoothing_length_m=sph.h)
     t = np.asarray(samples["t"])
-    result.tables.setdefault("volume_front", Table(("model", "t", "x_front"))).extend(
+    result.tables.setdefault("volume_front", front_table()).extend(
         "sph", t, np.asarray(samples["volume_front"]))
-    return {"dp": sph.dp, "h": sph.h, "x": final["x"], "volume": final["volume"],
-            "max_speed": samples["max_speed"][-1]}
+    return dict(final, dp=sph.dp, h=sph.h)
 
 
 def deposit_body(centres, thickness, width):
@@ -308,7 +305,7 @@ def deposit_body(centres, thickness, width):
     return float(np.median(thickness[body])), rear, tip
 
 
-def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
+def _sph_metrics(params, law, theta, h_c, scale, sph_run, result, sw):
     from sph2d.gauges import downstream_volume_front, volume_thickness_profile
 
     dp, h = sph_run["dp"], sph_run["h"]
@@ -339,7 +336,6 @@ def _sph_metrics(params, law, theta, h_c, sph_run, result, sw):
         f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
         "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
         "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"))
-    scale = law.tau_c * math.cos(theta) / (params.rho * GRAVITY * math.sin(theta) ** 2)
     x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
     error = relative_l1_error(s, h_model, s, h_exact)
     result.derived.update(sph_tip_m=x_tip, sph_front_shape_l1=error)

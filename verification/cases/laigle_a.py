@@ -82,7 +82,7 @@ import numpy as np
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
 from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult, Table
+from .base import Case, CaseResult, Table, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, damped_start, run_sw1d_flume, wedge_reservoir
 
@@ -90,8 +90,9 @@ __all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry", "volume_fron
 
 
 def volume_front_table() -> Table:
-    """``volume_front.csv``: model, t [s], x_q [m] (the volume front, both models)."""
-    return Table(("model", "t", "x_front"))
+    """``volume_front.csv``: model, t [s], x_q [m] (the volume front, both models): the
+    columns of ``front.csv``."""
+    return front_table()
 
 
 @dataclass(frozen=True)
