@@ -192,7 +192,7 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
 @numba.njit(cache=True)
 def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v, inverse,
                 grad_v, morris_fraction, wall_tau, wall_eta, wall_grad, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
-                viscous_dt_factor, stress_form, acceleration):
+                viscous_dt_factor, stress_form, implicit_viscosity, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
 
     ``stress_form`` False (with eq. 12): the Cleary/Monaghan pair term with eta_iw = eta_i.
@@ -207,8 +207,14 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
     wrong force on the second fluid row (measured +0.75 instead of 0 in a steady HB
     channel). Our choice, not the paper's (which does not say).
 
+    ``implicit_viscosity``: the implicit step (:mod:`sph2d.implicit`) integrates the
+    pairwise part of the wall's viscous term (the Cleary term; or, in the stress form,
+    the whole compact term, so that here it keeps the weight ``morris_fraction - 1``).
+
     Adds to ``acceleration``; returns (boundary dt limit, viscous dt limit) of eq. (19).
     """
+    compact_shift = -1.0 if implicit_viscosity else 0.0
+    viscous_weight = 0.0 if implicit_viscosity else 1.0
     eps2 = 0.01 * h * h
     kb_beta = boundary_stiffness / beta
     v_floor = math.sqrt(boundary_stiffness)
@@ -235,21 +241,23 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
                 gx, gy = inverse[i, 0] * gx + inverse[i, 1] * gy, inverse[i, 1] * gx + inverse[i, 2] * gy
             ax = txx * gx + txy * gy
             ay = txy * gx + tyy * gy
-            if morris_fraction > 0.0:
+            if morris_fraction > 0.0 or implicit_viscosity:
                 radial = (rx[k] * gx + ry[k] * gy) / r2 if r2 > 0.0 else 0.0
                 factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
                 compact = (eta[i] + wall_eta[w]) / (rho[i] * rho0) * radial * factor
-                morris_x, morris_y = morris_split(compact, v[i, 0] - wall_v[w, 0], v[i, 1] - wall_v[w, 1],
+                dvx = v[i, 0] - wall_v[w, 0]
+                dvy = v[i, 1] - wall_v[w, 1]
+                morris_x, morris_y = morris_split(compact, dvx, dvy,
                                                   eta[i] * ai, grad_v, i, wall_eta[w] * aw, wall_grad, w,
                                                   gx, gy)
-                ax += morris_fraction * morris_x
-                ay += morris_fraction * morris_y
+                ax += morris_fraction * morris_x + compact_shift * compact * dvx
+                ay += morris_fraction * morris_y + compact_shift * compact * dvy
             acceleration[i, 0] += repulsion * rx[k] + wall_mass[w] * ax
             acceleration[i, 1] += repulsion * ry[k] + wall_mass[w] * ay
         else:
             factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
             vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
-            viscous = wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
+            viscous = viscous_weight * wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
             acceleration[i, 0] += (repulsion + viscous) * rx[k]
             acceleration[i, 1] += (repulsion + viscous) * ry[k]
         speed = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
@@ -276,9 +284,11 @@ class WallSet:
         self.rebuild()
 
     def add(self, wall, rebuild: bool = True) -> None:
+        """Add a copy of ``wall`` (a moving wall's positions change during the run; the
+        caller's Wall is left as it was, so it can build another simulation)."""
         if wall.name in self.walls:
             raise ValueError(f"two walls are named {wall.name!r}")
-        self.walls[wall.name] = wall
+        self.walls[wall.name] = wall.translated((0.0, 0.0))
         if rebuild:
             self.rebuild()
 

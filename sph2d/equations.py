@@ -201,7 +201,7 @@ def particle_fields(grad_v, rho, rho0, sound_speed, tau_c, K, n, B,
 
 @numba.njit(cache=True)
 def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
-                  sound_speed, alpha, viscous_dt_factor, acceleration):
+                  sound_speed, alpha, viscous_dt_factor, viscous_weight, acceleration):
     """Eq. (12): symmetric pressure term plus the Cleary/Monaghan viscous term,
 
         dv_i/dt = - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
@@ -211,6 +211,9 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
     factor 8 = 2 (d + 2) for d = 2; the 0.01 h^2 keeps the term finite at r -> 0 (standard,
     Monaghan 2005). Optional Monaghan artificial viscosity (``alpha > 0``):
     Pi_ij = -alpha c mu_ij / rho_bar, mu_ij = h v_ij.r_ij / (r^2 + 0.01 h^2) when v_ij.r_ij < 0.
+
+    ``viscous_weight`` multiplies the Cleary term: 1 (explicit), 0 when the implicit
+    step (:mod:`sph2d.implicit`) integrates it.
 
     Adds to ``acceleration`` (not zeroed) and returns the smallest viscous time-step
     limit of eq. (19) over the pairs, ``viscous_dt_factor * rho_ij h^2 / eta_ij``.
@@ -236,7 +239,7 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
         inv_sum = inv_eta[i] + inv_eta[j]
         # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
         viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
-        coef = viscous - (p_over_rho2[i] + p_over_rho2[j])
+        coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
         if alpha > 0.0 and vdotr < 0.0:
             mu = h * vdotr / (r2 + eps2)
             coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
@@ -273,7 +276,7 @@ def morris_split(compact, dvx, dvy, weight_i, grad_i, i, weight_j, grad_j, j, tx
 @numba.njit(cache=True)
 def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
                   div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
-                  acceleration):
+                  compact_shift, acceleration):
     """Eq. (14): divergence of the full stress, dv_i/dt = sum_j m_j (sigma_i/rho_i^2 +
     sigma_j/rho_j^2) . grad_i W_ij, with sigma = -p I + tau, tau = 2 eta D - (2/3) eta (div v) I
     (paper eq. 6/10 with the eta that the printed eq. 6 drops on the last term).
@@ -303,6 +306,10 @@ def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_
     each particle vanishes), which the compact operator damps. Both terms are
     antisymmetric in (i, j): linear momentum stays conserved. (r . g)/r^2 = F (r . M^-1 r)/r^2
     is finite as r -> 0, so no 0.01 h^2 is needed.
+
+    ``compact_shift``: 0 (explicit), or -1 when the implicit step (:mod:`sph2d.implicit`)
+    integrates the whole compact term: the explicit force then carries the compact term
+    with weight ``morris_fraction - 1`` (0 by default) and the two-pass remainder.
 
     Same artificial viscosity option and return value as :func:`momentum_eq12`
     (the viscous limit uses eq. 13's eta_ij here too).
@@ -336,14 +343,16 @@ def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_
         txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
         ax = txx * tx + txy * ty - pressure * gx
         ay = txy * tx + tyy * ty - pressure * gy
-        if morris_fraction > 0.0:
+        if morris_fraction > 0.0 or compact_shift != 0.0:
             r2 = rx[k] * rx[k] + ry[k] * ry[k]
             radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
             compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
-            morris_x, morris_y = morris_split(compact, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1],
+            dvx = v[i, 0] - v[j, 0]
+            dvy = v[i, 1] - v[j, 1]
+            morris_x, morris_y = morris_split(compact, dvx, dvy,
                                               eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
-            ax += morris_fraction * morris_x
-            ay += morris_fraction * morris_y
+            ax += morris_fraction * morris_x + compact_shift * compact * dvx
+            ay += morris_fraction * morris_y + compact_shift * compact * dvy
         if alpha > 0.0:
             vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
             if vdotr < 0.0:

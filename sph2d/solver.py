@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from . import boundaries, equations, integrator, neighbours
+from . import boundaries, equations, implicit, integrator, neighbours
 from .boundaries import WallSet
 from .kernels import get_kernel
 from .state import FluidState, SPHParameters, Wall, validate_positions
@@ -143,6 +143,9 @@ class Simulation:
         g = self.grid
         self._periodic = (g.periodic_x, g.x0, g.length_x, g.periodic_y, g.y0, g.length_y)
 
+        self.implicit = params.viscous_integration == "implicit"
+        self._colour_cells = implicit.cell_colour_schedule(g.nx, g.ny)[0]
+        self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
         self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
         self.fluid_pairs = neighbours.PairList(30 * n)
         self.wall_pairs = neighbours.PairList(10 * n)
@@ -222,6 +225,7 @@ class Simulation:
             inverse = np.empty((n, 3))
             equations.floored_inverse_moment(moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
             equations.correct_velocity_gradient(inverse, grad_v)      # L_i <- L_i M_i^-1
+        self._inverse = inverse
         stress_inverse = inverse if P.gradient_correction == "stress" else np.empty((0, 3))
         fluid.p, fluid.eta, fluid.shear_rate = np.empty(n), np.empty(n), np.empty(n)
         fluid.strain_rate, fluid.div_v = np.empty((n, 3)), np.empty(n)
@@ -232,20 +236,24 @@ class Simulation:
         acceleration = np.empty((n, 2))
         acceleration[:, 0] = P.gravity[0]
         acceleration[:, 1] = P.gravity[1]
+        implicit_step = self.implicit
         if P.momentum == "eq12":
             dt_viscous = equations.momentum_eq12(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
                                                  fluid.mass, fluid.p, fluid.eta, h, P.sound_speed,
-                                                 P.artificial_viscosity, P.viscous_dt_factor, acceleration)
+                                                 P.artificial_viscosity, P.viscous_dt_factor,
+                                                 0.0 if implicit_step else 1.0, acceleration)
         else:
             dt_viscous = equations.momentum_eq14(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
                                                  fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
                                                  fluid.div_v, stress_inverse, grad_v, P.morris_fraction, h,
                                                  P.sound_speed, P.artificial_viscosity,
-                                                 P.viscous_dt_factor, acceleration)
+                                                 P.viscous_dt_factor, -1.0 if implicit_step else 0.0,
+                                                 acceleration)
         dt_boundary = math.inf
+        stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
+        wall_eta = np.zeros(walls.n)
         if wp.count:
-            wall_tau, wall_eta, wall_grad = np.zeros((walls.n, 3)), np.zeros(walls.n), np.zeros((walls.n, 4))
-            stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
+            wall_tau, wall_grad = np.zeros((walls.n, 3)), np.zeros((walls.n, 4))
             if stress_form_walls:
                 boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
                                        walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
@@ -255,12 +263,121 @@ class Simulation:
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
                 wall_grad, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
                 walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
-                P.viscous_dt_factor, stress_form_walls, acceleration)
+                P.viscous_dt_factor, stress_form_walls, implicit_step, acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)
         fluid.acceleration = acceleration
-        # 4. time step eq. (19) for the next step
+        if implicit_step:      # the pair tensors of the backward-Euler viscous step (sph2d.implicit)
+            self._viscous_system = self._implicit_system(fluid, rho, stress_inverse, wall_eta,
+                                                         stress_form_walls)
+        # 4. time step eq. (19) for the next step (the implicit path drops the viscous limit)
         self.dt_limits = {"acoustic": h / P.sound_speed, "viscous": dt_viscous, "boundary": dt_boundary}
-        self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, dt_viscous, dt_boundary)
+        applied = dict(self.dt_limits)
+        if implicit_step:
+            applied["viscous"] = math.inf
+        self.binding_limit = min(applied, key=applied.get)
+        self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, applied["viscous"], dt_boundary)
+
+    def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls):
+        """Pair tensors, neighbour rows and wall terms of the implicit viscous operator at
+        the current viscosity (:mod:`sph2d.implicit`)."""
+        P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
+        n = fluid.mass.shape[0]
+        form = implicit.CLEARY_FORM if P.momentum == "eq12" else implicit.MORRIS_FORM
+        tensor = np.empty((fp.count, 3))
+        implicit.fluid_viscous_tensors(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho, fluid.mass,
+                                       fluid.eta, stress_inverse, self.h, form, tensor)
+        wall_tensor = np.empty((wp.count, 3))
+        wall_v = np.empty((wp.count, 2))
+        if wp.count:
+            implicit.wall_viscous_tensors(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, rho, fluid.eta,
+                                          stress_inverse, wall_eta, walls.sorted_mass, walls.sorted_normal,
+                                          walls.sorted_depth, P.rho0, self.h, stress_form_walls, wall_tensor)
+            wall_v[:] = walls.sorted_v[wp.second[:wp.count]]
+        diagonal, source, wall_offsets = implicit.wall_rows(wp.count, wp.first, wall_tensor, wall_v, n)
+        system = {"tensor": tensor, "wall_tensor": wall_tensor, "wall_v": wall_v, "diagonal": diagonal,
+                  "source": source, "wall_offsets": wall_offsets}
+        if P.implicit_solver == "cg":
+            offsets, partner, pair = implicit.neighbour_rows(fp.count, fp.first, fp.second, n)
+            coef = implicit.row_coefficients(offsets, partner, pair, tensor, fluid.mass, form == implicit.MORRIS_FORM)
+            system["rows"] = (offsets, partner, coef)
+        else:
+            g = self.grid
+            system["pair_offsets"] = implicit.pair_offsets_by_cell(fp.count, fp.first, self._cell_start, g.n_cells)
+        return system
+
+    def _correct_viscosity(self, fluid, x, v, rho):
+        """Picard corrector: the viscosity re-evaluated from the velocities ``v`` (positions and
+        densities of the step's mid-point, same pairs), and the implicit system rebuilt."""
+        P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
+        n = v.shape[0]
+        grad_v = np.empty((n, 4))
+        equations.velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho, fluid.mass, grad_v)
+        if wp.count:
+            boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
+                                             walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
+                                             walls.sorted_depth, grad_v)
+        if self._inverse.shape[0]:
+            equations.correct_velocity_gradient(self._inverse, grad_v)
+        law = P.rheology
+        fields = [np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3)), np.empty(n)]
+        equations.particle_fields(grad_v, rho, P.rho0, P.sound_speed, law.tau_c, law.K, law.n, P.B, *fields)
+        corrected = FluidState(x=x, v=v, rho=rho, mass=fluid.mass, ids=fluid.ids, eta=fields[1])
+        stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
+        wall_eta = np.zeros(walls.n)
+        if wp.count and stress_form_walls:
+            boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
+                                   walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+                                   law.tau_c, law.K, law.n, P.B, walls.n, np.zeros((walls.n, 3)), wall_eta,
+                                   np.zeros((walls.n, 4)))
+        stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
+        self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls)
+
+    def _implicit_kick(self, fluid, previous_acceleration, dt, x_half, rho_half):
+        """v_{n+1} of the implicit path: the explicit kick v* = v_n + dt a_explicit, then the
+        implicit viscous step (warm-started from v_n + dt a_n), then the optional Picard
+        corrector passes."""
+        n = fluid.n
+        v_star, guess = np.empty((n, 2)), np.empty((n, 2))
+        integrator.kick(fluid.v, fluid.acceleration, dt, 1.0, v_star)
+        integrator.kick(fluid.v, previous_acceleration, dt, 1.0, guess)
+        v_solved = self._implicit_solve(v_star, fluid.v, guess, dt, fluid.mass)
+        for _ in range(self.params.viscous_corrector):
+            self._correct_viscosity(fluid, x_half, v_solved, rho_half)
+            v_solved = self._implicit_solve(v_star, fluid.v, v_solved, dt, fluid.mass)
+        return v_solved
+
+    def _implicit_solve(self, v_star, v_old, guess, dt, mass):
+        """The implicit viscous step from v* = v_n + dt a_explicit (v_old = v_n, used by
+        theta < 1), starting the iterations from ``guess``."""
+        P, system = self.params, self._viscous_system
+        if P.implicit_solver == "pairwise":
+            v = v_star.copy()
+            wp, fp = self.wall_pairs, self.fluid_pairs
+            implicit.pairwise_sweeps(self._colour_cells, self._cell_start, system["pair_offsets"], fp.first,
+                                     fp.second, system["tensor"], mass, system["wall_offsets"], wp.first,
+                                     system["wall_tensor"], system["wall_v"], dt, v)
+            self.implicit_iterations = 1
+            return v
+        offsets, partner, coef = system["rows"]
+        v = guess.copy()
+        theta = P.implicit_theta
+        rhs = v_star + dt * system["source"]
+        if theta != 1.0:
+            lv = np.empty_like(v_star)
+            implicit.viscous_operator(offsets, partner, coef, system["diagonal"], v_old, lv)
+            rhs += (1 - theta) * dt * lv
+        iterations, residual = implicit.conjugate_gradient(
+            offsets, partner, coef, mass, system["diagonal"], rhs, theta * dt,
+            P.implicit_tolerance, P.implicit_max_iterations, v)
+        if iterations < 0:
+            raise SimulationUnstable(
+                f"SPH run failed at t = {self.time:.6g} s (step {self.step_count + 1}): the implicit viscous "
+                f"step's conjugate gradients did not reach the tolerance {P.implicit_tolerance:g} in "
+                f"{P.implicit_max_iterations} iterations (relative residual {residual:.3g}, dt = {dt:.3g} s); "
+                "raise implicit_max_iterations or use implicit_solver = 'pairwise'. The last good state "
+                f"(t = {self.time:.6g} s) is kept.", self.time, self.step_count + 1, -1, None)
+        self.implicit_iterations = iterations
+        return v
 
     def _continuity(self, v, mass):
         """Eq. (11) on the current pair list with velocities v."""
@@ -300,10 +417,17 @@ class Simulation:
             order, old.x, old.v, old.rho, old.mass, old.ids, old.acceleration, old.drho_dt,
             x_half, v_pred, rho_half)
         new = FluidState(x=x, v=v, rho=rho, mass=mass, ids=ids, drho_dt=drho, acceleration=acc)
+        previous_acceleration = acc
         self._evaluate(new, x_half, v_pred, rho_half)
-        # kick, second drift of positions and density
+        # kick (with the implicit path: explicit kick, then the backward-Euler viscous step),
+        # second drift of positions and density
         v_new = np.empty((n, 2))
-        integrator.kick(new.v, new.acceleration, dt, 1.0 - damping, v_new)
+        if self.implicit:
+            v_solved = self._implicit_kick(new, previous_acceleration, dt, x_half, rho_half)
+            new.acceleration = (v_solved - new.v) / dt     # the step's whole acceleration
+            v_new = (1.0 - damping) * v_solved
+        else:
+            integrator.kick(new.v, new.acceleration, dt, 1.0 - damping, v_new)
         x_new = np.empty((n, 2))
         integrator.half_drift(x_half, v_new, 0.5 * dt, *self._periodic, x_new)
         new.drho_dt = self._continuity(v_new, new.mass)
@@ -475,6 +599,8 @@ class Simulation:
         self.step_count = int(state["step_count"])
         self.dt_next = float(state["dt_next"])
         self.dt_limits = dict(zip(_DT_LIMITS, (float(v) for v in state["dt_limits"])))
+        applied = {k: (math.inf if self.implicit and k == "viscous" else v) for k, v in self.dt_limits.items()}
+        self.binding_limit = min(applied, key=applied.get)
         self._diagnostics = {key: [float(v) for v in state[f"diagnostics:{key}"]]
                              for key in self._diagnostics}
 

@@ -15,14 +15,12 @@ from analytic.validation import positive, real_number
 from .kernels import get_kernel
 
 __all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
-           "validate_positions"]
+           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
 GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
-
-
-
-
+VISCOUS_INTEGRATIONS = ("explicit", "implicit")
+IMPLICIT_SOLVERS = ("cg", "pairwise")
 
 
 def _pair(name: str, value) -> tuple[float, float]:
@@ -83,6 +81,26 @@ class SPHParameters:
         repulsion balances its weight (~1.6 dp above the line) receives only 0.08-0.18 of
         the wall shear stress eta u / d through the Cleary form (laigle-a, dp = 3-8 mm).
         Always the stress form with eq. (14).
+    viscous_integration : ``"explicit"`` (default, the paper: the whole momentum equation
+        in the Verlet kick, time step limited by eq. 19's viscous term) or ``"implicit"``
+        (a departure, :mod:`sph2d.implicit`): the pairwise viscous terms backward in time,
+        the rest explicit; eq. (19)'s viscous limit no longer applies, the acoustic and
+        boundary limits do.
+    implicit_solver : with ``"implicit"``, ``"cg"`` (backward Euler on the whole pair
+        operator by conjugate gradients) or ``"pairwise"`` (Litvinov et al. 2010 pair
+        splitting, forward and backward sweep).
+    viscous_corrector : Picard corrector passes of the implicit step (default 0): after
+        a solve, the viscosity is re-evaluated from the new velocities and the solve
+        repeated.
+    implicit_theta : the theta of the implicit viscous step, in [0.5, 1]: 1 (default) is
+        backward Euler (first order in time, L-stable: the stiff plug modes are damped in one
+        step); 0.5 is Crank-Nicolson (second order, but stiff modes are only neutrally
+        damped, and with eq. 14 the explicit remainder can then grow, see
+        :mod:`sph2d.implicit`).
+    implicit_tolerance : conjugate gradients stop at ||r||_M <= tolerance ||b||_M
+        (mass-weighted norms; default 1e-6).
+    implicit_max_iterations : conjugate-gradient iterations before the step fails
+        (default 2000).
     """
 
     dp: float
@@ -108,6 +126,12 @@ class SPHParameters:
     gradient_correction: str = "stress"
     morris_fraction: float = 1.0
     wall_stress_form: bool = False
+    viscous_integration: str = "explicit"
+    implicit_solver: str = "cg"
+    viscous_corrector: int = 0
+    implicit_theta: float = 1.0
+    implicit_tolerance: float = 1e-6
+    implicit_max_iterations: int = 2000
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -174,6 +198,29 @@ class SPHParameters:
         s(self, "morris_fraction", fraction)
         if not isinstance(self.wall_stress_form, bool):
             raise ValueError(f"wall_stress_form must be True or False, got {self.wall_stress_form!r}")
+        if self.viscous_integration not in VISCOUS_INTEGRATIONS:
+            raise ValueError(f"viscous_integration must be one of {VISCOUS_INTEGRATIONS}, "
+                             f"got {self.viscous_integration!r}")
+        if self.implicit_solver not in IMPLICIT_SOLVERS:
+            raise ValueError(f"implicit_solver must be one of {IMPLICIT_SOLVERS}, got {self.implicit_solver!r}")
+        for name in ("viscous_corrector", "implicit_max_iterations"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+                raise ValueError(f"{name} must be an integer >= 0, got {value!r}")
+            s(self, name, int(value))
+        if self.implicit_max_iterations < 1:
+            raise ValueError(f"implicit_max_iterations must be >= 1, got {self.implicit_max_iterations!r}")
+        theta = real_number("implicit_theta", self.implicit_theta)
+        if not 0.5 <= theta <= 1.0:
+            raise ValueError(f"implicit_theta must lie in [0.5, 1], got {self.implicit_theta!r}")
+        s(self, "implicit_theta", theta)
+        if self.implicit_solver == "pairwise" and theta != 1.0:
+            raise ValueError("implicit_theta != 1 needs implicit_solver = 'cg' (the pairwise "
+                             "splitting is backward Euler per pair)")
+        tolerance = positive("implicit_tolerance", self.implicit_tolerance)
+        if not tolerance < 1.0:
+            raise ValueError(f"implicit_tolerance must lie in (0, 1), got {self.implicit_tolerance!r}")
+        s(self, "implicit_tolerance", tolerance)
         if self.gradient_correction not in GRADIENT_CORRECTIONS:
             raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
                              f"got {self.gradient_correction!r}")

@@ -31,6 +31,7 @@ from analytic import HerschelBulkley
 __all__ = [
     "ParameterSet",
     "RheologyParameters",
+    "ViscousParameters",
     "parameter",
     "parameter_fields",
     "flatten",
@@ -224,3 +225,35 @@ class RheologyParameters(ParameterSet):
 
 MATERIAL_A = RheologyParameters(tau_c=19.0, K=3.5, n=1.0 / 3.0, B=10.0)
 """Laigle & Coussot material A (NOTES.md section 1): rho 1410 kg/m3, B = 10 s (paper)."""
+
+
+@dataclass(frozen=True)
+class ViscousParameters(ParameterSet):
+    """How sph2d integrates the viscous terms (``sph2d.SPHParameters`` fields of the same
+    meaning; :mod:`sph2d.implicit`). A case file's ``[viscous]`` table, ``--set
+    viscous.integration=implicit`` on the command line."""
+
+    integration: str = parameter("explicit", unit="-", choices=("explicit", "implicit"),
+                                 doc="explicit (the paper: eq. 19's viscous dt limit) or implicit "
+                                     "(pairwise viscous terms backward in time, acoustic dt)")
+    solver: str = parameter("cg", unit="-", choices=("cg", "pairwise"),
+                            doc="implicit solve: conjugate gradients on the whole pair operator, or "
+                                "Litvinov et al. (2010) pairwise splitting")
+    theta: float = parameter(1.0, unit="-", minimum=0.5, maximum=1.0,
+                             doc="implicit theta: 1 backward Euler (L-stable), 0.5 Crank-Nicolson")
+    corrector: int = parameter(0, unit="-", minimum=0, maximum=10,
+                               doc="Picard corrector passes (viscosity re-evaluated from the new velocities)")
+    tolerance: float = parameter(1e-6, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
+                                 exclusive_maximum=True,
+                                 doc="conjugate-gradient relative residual (mass-weighted norm)")
+
+    def check_consistency(self) -> None:
+        if self.solver == "pairwise" and self.theta != 1.0:
+            raise ValueError("viscous.theta != 1 needs viscous.solver = 'cg' (the pairwise splitting "
+                             "is backward Euler per pair)")
+
+    def sph_options(self) -> dict:
+        """The matching keyword arguments of ``sph2d.SPHParameters``."""
+        return dict(viscous_integration=self.integration, implicit_solver=self.solver,
+                    implicit_theta=self.theta, viscous_corrector=self.corrector,
+                    implicit_tolerance=self.tolerance)

@@ -61,7 +61,7 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
                     boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
-                    bed_layer_spacing=None, wall_stress_form=False):
+                    bed_layer_spacing=None, wall_stress_form=False, viscous=None):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
@@ -76,6 +76,9 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     so that the wall fills more of the kernel support of the fluid above it, with Morris
     et al. (1997)'s extrapolated no-slip velocity on the surface y = 0 (our departure from
     the paper, for the bed-friction question of issue 5).
+
+    ``viscous``: a :class:`~verification.parameters.ViscousParameters` (``None``: the
+    explicit viscous terms of the paper; ``integration = "implicit"``: :mod:`sph2d.implicit`).
     """
     from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_polygon, wall_segment
@@ -99,6 +102,7 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
         artificial_viscosity=artificial_viscosity, wall_stress_form=wall_stress_form,
+        **({} if viscous is None else viscous.sph_options()),
         domain=(x_back - margin, flume_length + margin, -margin,
                 reservoir.normal_depth + 0.5 + margin),
     )

@@ -80,7 +80,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, Table, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -144,6 +144,8 @@ class LaigleParameters(ParameterSet):
     bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
                                          exclusive_minimum=True,
                                          doc="SPH bed: spacing of the rows below the bed line")
+    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit)")
     snapshot_times: tuple[float, ...] = parameter((0.15, 0.6), unit="s", minimum=0.0,
                                                   doc="particle figures after opening (paper "
                                                       "Figs. 3-4); later than t_end: skipped")
@@ -314,7 +316,8 @@ def _build_sph(params, geometry, momentum):
                            cfl=params.cfl, momentum=momentum,
                            boundary_stiffness=GRAVITY * params.gate_depth,
                            bed_layers=params.bed_layers, wall_stress_form=params.wall_stress_form,
-                           bed_layer_spacing=params.bed_layer_spacing * params.dp)
+                           bed_layer_spacing=params.bed_layer_spacing * params.dp,
+                           viscous=params.viscous)
 
 
 def _run_sph(params, geometry, momentum, result, progress):
