@@ -68,7 +68,8 @@ class _ProgressBar:
         now = time.perf_counter()
         if now - self.last_postfix > 0.5:
             rate = (self.sim.step_count - self.start_step) / max(now - self.start, 1e-9)
-            self.bar.set_postfix_str(f"dt={dt:.2e} s, {rate:.0f} steps/s", refresh=False)
+            self.bar.set_postfix_str(f"dt={dt:.2e} s ({self.sim.binding_limit}), {rate:.0f} steps/s",
+                                     refresh=False)
             self.last_postfix = now
 
     def close(self):
@@ -495,8 +496,8 @@ class Simulation:
         self.fluid.v[:] = 0.0
         self.fluid.acceleration[:] = 0.0
         LOGGER.info("relaxation: %d damped steps (damping %g), max |v| %.3g m/s before zeroing, "
-                    "dt limits %s", n_steps, damping, speed,
-                    {k: float(f"{v:.3g}") for k, v in self.dt_limits.items()})
+                    "dt limits %s, binding: %s", n_steps, damping, speed,
+                    {k: float(f"{v:.3g}") for k, v in self.dt_limits.items()}, self.binding_limit)
 
     def run(self, t_end: float, output_times=None, on_output=None, progress: bool = False,
             on_step=None, emit_initial: bool = True):

@@ -152,9 +152,9 @@ class _Frames:
 
 
 def _binding_limit(sim) -> str:
-    """Which term of eq. (19) set the next dt: acoustic, viscous or boundary."""
-    limits = sim.dt_limits
-    return min(limits, key=lambda name: limits[name])
+    """Which term of eq. (19) set the next dt: acoustic, viscous or boundary (the implicit
+    viscous path drops the viscous term, ``sph2d.Simulation.binding_limit``)."""
+    return sim.binding_limit
 
 
 def _restore_samples(keep: dict, saved: dict) -> None:
@@ -231,8 +231,9 @@ def run_sph(label: str, sim, t_end: float, output_times, on_output, keep: dict,
             write_checkpoint(False, f"every {ctx.output.checkpoint_minutes:g} min")
             last_checkpoint = time.perf_counter()
 
-    LOGGER.info("%s: time loop from t = %.6g s to %.6g s, dt limits now %s", label, sim.time, t_end,
-                {k: f"{v:.3g} s" for k, v in sim.dt_limits.items()})
+    LOGGER.info("%s: time loop from t = %.6g s to %.6g s, viscous terms %s, dt limits now %s (binding: %s)",
+                label, sim.time, t_end, sim.params.viscous_integration,
+                {k: f"{v:.3g} s" for k, v in sim.dt_limits.items()}, sim.binding_limit)
     ctx.stepping = True
     try:
         sim.run(t_end, output_times=output_times, on_output=output, progress=progress,

@@ -31,20 +31,28 @@ def random_cloud(seed, n_side, dp, jitter=0.2):
     return x, v, rho, mass
 
 
+VISCOUS_PATHS = [{"viscous_integration": "explicit"},
+                 {"viscous_integration": "implicit", "implicit_solver": "cg"},
+                 {"viscous_integration": "implicit", "implicit_solver": "pairwise"}]
+
+
+@pytest.mark.parametrize("viscous", VISCOUS_PATHS, ids=["explicit", "implicit-cg", "implicit-pairwise"])
 @pytest.mark.parametrize("momentum", ["eq12", "eq14"])
 @pytest.mark.parametrize("gradient_correction, morris_fraction", [("off", 0.0), ("stress", 1.0)])
 @settings(max_examples=10)
 @given(seed=st.integers(0, 2**20), law=rheologies)
-def test_linear_momentum_and_mass_periodic_box(momentum, gradient_correction, morris_fraction, seed, law):
+def test_linear_momentum_and_mass_periodic_box(viscous, momentum, gradient_correction, morris_fraction, seed, law):
     """Both the paper's sums and the default corrected / Morris-split ones (whose pair
-    terms are antisymmetric by construction, see sph2d.equations)."""
+    terms are antisymmetric by construction, see sph2d.equations), with explicit and
+    implicit viscosity (sph2d.implicit: the pair exchanges conserve momentum exactly;
+    conjugate gradients do so after removing the residual's mass-weighted mean)."""
     dp, n_side, steps = 0.01, 12, 40
     x, v, rho, mass = random_cloud(seed, n_side, dp)
     L = n_side * dp
     params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
                            momentum=momentum, periodic_x=(0.0, L), periodic_y=(0.0, L),
                            max_density_deviation=1.0, gradient_correction=gradient_correction,
-                           morris_fraction=morris_fraction)
+                           morris_fraction=morris_fraction, **viscous)
     sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
     sim.advance(steps)
     d = sim.diagnostics
@@ -96,3 +104,44 @@ def test_eq14_does_not_conserve_angular_momentum_exactly():
     L1 = np.sum(f.mass * (f.x[:, 0] * f.v[:, 1] - f.x[:, 1] * f.v[:, 0]))
     scale = np.sum(mass * np.hypot(x[:, 0], x[:, 1]) * np.hypot(v[:, 0], v[:, 1]))
     assert abs(L1 - L0) > 1e-9 * scale
+
+
+@pytest.mark.parametrize("solver", ["cg", "pairwise"])
+@pytest.mark.parametrize("momentum", ["eq12", "eq14"])
+@settings(max_examples=15)
+@given(seed=st.integers(0, 2**20), law=rheologies, log_stiffness=st.floats(-3.0, 4.0),
+       with_walls=st.booleans())
+def test_the_implicit_viscous_step_never_raises_the_kinetic_energy(solver, momentum, seed, law, log_stiffness,
+                                                                 with_walls):
+    """The viscous sub-step alone (sph2d.implicit), on a random cloud, optionally between
+    walls at rest, at dt = X rho h^2 / eta_max with the governing number X drawn over
+    1e-3 .. 1e4 (explicit eq. 19: X <= 0.1): kinetic energy never rises (CG solved to
+    1e-12, so the bound is 1e-10 relative; each pairwise exchange is exactly dissipative:
+    round-off only). Without walls, momentum is unchanged to round-off."""
+    from sph2d import Wall
+
+    dp, n_side = 0.01, 10
+    x, v, rho, mass = random_cloud(seed, n_side, dp)
+    L = n_side * dp
+    walls = []
+    if with_walls:
+        line = np.column_stack([np.arange(3 * n_side) * dp / 3, np.zeros(3 * n_side)])
+        walls = [Wall("bottom", line - [0.0, 0.5 * dp]), Wall("top", line + [0.0, L + 0.5 * dp])]
+    params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
+                           momentum=momentum, periodic_x=(0.0, L), periodic_y=None if with_walls else (0.0, L),
+                           max_density_deviation=1.0, viscous_integration="implicit", implicit_solver=solver,
+                           implicit_tolerance=1e-12)
+    sim = Simulation(params, x, walls=walls, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
+    f = sim.fluid
+    eta_max = float(f.eta.max())
+    if not eta_max > 0.0:
+        return
+    dt = 10.0 ** log_stiffness * params.rho0 * params.h ** 2 / eta_max
+    v_star = f.v.copy()
+    v_new = sim._implicit_solve(v_star, v_star, v_star, dt, f.mass)
+    before = 0.5 * np.sum(f.mass * (v_star ** 2).sum(axis=1))
+    after = 0.5 * np.sum(f.mass * (v_new ** 2).sum(axis=1))
+    assert after <= before * (1.0 + (1e-10 if solver == "cg" else 1e-13))
+    if not with_walls:
+        scale = np.sum(f.mass * np.hypot(v_star[:, 0], v_star[:, 1]))
+        assert np.abs((f.mass[:, None] * (v_new - v_star)).sum(axis=0)).max() < 1e-12 * scale

@@ -64,7 +64,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l1_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -119,6 +119,8 @@ class DepositParameters(ParameterSet):
                            doc="CFL number of eq. (19)")
     viscous_dt_factor: float = parameter(0.1, unit="-", minimum=0.0, maximum=1.0,
                                          exclusive_minimum=True, doc="eq. (19)'s viscous limit factor")
+    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit)")
 
     def check_consistency(self):
         for name in ("lock_thickness", "reservoir_length"):
@@ -255,7 +257,7 @@ def build_sph(params: DepositParameters, theta: float):
         u_ref=2.0 * math.sqrt(GRAVITY * math.cos(theta) * depth), mach=params.mach,
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=params.momentum, cfl=params.cfl, beta=3.0, viscous_dt_factor=params.viscous_dt_factor,
-        boundary_stiffness=GRAVITY * depth,
+        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
         domain=(-length - margin, params.flume_length + margin, -margin, 3.0 * depth + margin))
     return sph, fluid, walls
 

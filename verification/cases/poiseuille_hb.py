@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l2_error
-from ..parameters import ParameterSet, RheologyParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import timed
@@ -54,6 +54,8 @@ class PoiseuilleParameters(ParameterSet):
                             doc="SPH kernel")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
+    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit)")
 
     def check_consistency(self):
         G = self.rho * self.body_force
@@ -156,7 +158,8 @@ def _run_sph(params, law, B, times, progress):
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
                         kernel=params.kernel, boundary_stiffness=u_max ** 2,
-                        periodic_x=channel.periodic_x, domain=channel.domain)
+                        periodic_x=channel.periodic_x, domain=channel.domain,
+                        **params.viscous.sph_options())
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
     snapshots = {}
 

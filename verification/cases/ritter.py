@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
-from ..parameters import ParameterSet, parameter
+from ..parameters import ParameterSet, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -65,6 +65,8 @@ class RitterParameters(ParameterSet):
     sph_compare_front_fraction: float = parameter(0.8, unit="-", minimum=0.1, maximum=1.0,
                                                   doc="SPH profile compared up to this fraction "
                                                       "of the exact front")
+    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit)")
 
     def check_consistency(self):
         wave_speed = math.sqrt(GRAVITY * self.gate_depth)
@@ -202,7 +204,7 @@ def _run_sph(params, result, x_exact, progress):
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
                         u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
-                        boundary_stiffness=GRAVITY * h0,
+                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * h0 + margin))
     with timed(result, "sph"):

@@ -70,7 +70,7 @@ from pathlib import Path
 import numpy as np
 
 from ..compare import Metric, max_relative_deviation
-from ..parameters import ParameterSet, RheologyParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -145,6 +145,8 @@ class ViscousLockParameters(ParameterSet):
     viscous_dt_factor: float = parameter(0.05, unit="-", minimum=0.0, maximum=1.0,
                                          exclusive_minimum=True,
                                          doc="eq. (19)'s viscous limit factor (paper 0.1; see module doc)")
+    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit)")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -264,7 +266,7 @@ def build_sph(params: ViscousLockParameters):
                         u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=params.mach,
                         gravity=(0.0, -GRAVITY), momentum=params.momentum, cfl=params.cfl,
                         viscous_dt_factor=params.viscous_dt_factor,
-                        boundary_stiffness=GRAVITY * depth,
+                        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * depth + margin))
     return sph, fluid, walls
