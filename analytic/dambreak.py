@@ -22,22 +22,22 @@
 
 * Ancey, Iverson, Rentschler & Denlinger (2008), Water Resour. Res. 44, W01430: dam
   break of a triangular reservoir (free surface at rest) on a slope theta. In their
-  scalings (``/work/shared/data/ancey2008_ideal_dambreak_slope/SOURCE.md``) the
+  scalings (``muddy_data/ancey2008_ideal_dambreak_slope/SOURCE.md``) the
   dimensionless equations are h_t + (hu)_x = 0, u_t + u u_x + h_x = 1, and the dry front
   is at x = 2t + t^2/2. The scales: L the along-slope reservoir length, H = L tan(theta),
   T = sqrt(L / (g sin(theta))), U = sqrt(g H cos(theta)) = L/T.
 """
 from __future__ import annotations
 
-import csv
 import math
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize
+
+import muddy_data
 
 from . import validation as check
 
@@ -228,37 +228,38 @@ class AnceyProfile:
         return float(self.x[-1])
 
 
-#: Where the data file lies inside the shared folder.
-ANCEY2008_RELATIVE_PATH = Path("data") / "ancey2008_ideal_dambreak_slope" / "ancey2008_profiles_long.csv"
+#: The data set (a folder of the ``muddy_data`` package) and its file of profiles.
+ANCEY2008_DATASET = "ancey2008_ideal_dambreak_slope"
+ANCEY2008_FILE = "ancey2008_profiles_long.csv"
+#: Where the file lies under ``$MUDDY_SHARED_DIR`` when that override is set.
+ANCEY2008_RELATIVE_PATH = Path("data") / ANCEY2008_DATASET / ANCEY2008_FILE
 
 
-def _default_ancey_path() -> Path:
-    override = os.environ.get("MUDDY_SHARED_DIR")
-    shared = Path(override) if override else Path(__file__).resolve().parents[1].parent / "shared"
-    return shared / ANCEY2008_RELATIVE_PATH
+def _read_ancey_text(path) -> str:
+    """The text of the profiles file: ``path``, or the packaged copy when ``path`` is None."""
+    if path is None:
+        return muddy_data.read_text(ANCEY2008_DATASET, ANCEY2008_FILE)
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"Ancey et al. (2008) profiles not found at {path}; leave path out to "
+                                f"read the copy installed with muddy-sph")
+    return path.read_text(encoding="utf-8")
 
 
 def load_ancey2008_profiles(path=None) -> dict[float, AnceyProfile]:
     """Read the Ancey et al. (2008) exact profiles, {t: AnceyProfile}, dimensionless.
 
-    ``path`` defaults to ``<shared>/data/ancey2008_ideal_dambreak_slope/
-    ancey2008_profiles_long.csv`` with ``<shared>`` the ``shared/`` folder next to the
-    repository checkout, or ``$MUDDY_SHARED_DIR`` when set. For t <= 1 the files omit the
+    ``path`` defaults to the copy shipped in the ``muddy_data`` package
+    (``ancey2008_ideal_dambreak_slope/ancey2008_profiles_long.csv``, or the same file
+    under ``$MUDDY_SHARED_DIR/data/`` when that variable is set; a missing or corrupted
+    file raises ``muddy_data.DataFileError``). For t <= 1 the files omit the
     undisturbed part of the reservoir behind the rarefaction head, h = 1 + x for
     -1 <= x <= x_head = (1 - t/2)^2 - 1 (SOURCE.md); it is added here as its two end points
     (the wedge is linear, so the trapezoid rule integrates it exactly).
     """
-    path = Path(path) if path is not None else _default_ancey_path()
-    if not path.is_file():
-        raise FileNotFoundError(
-            f"Ancey et al. (2008) profiles not found at {path}. Pass path=..., or set "
-            f"MUDDY_SHARED_DIR to the folder that holds {ANCEY2008_RELATIVE_PATH}."
-        )
     columns: dict[float, list[tuple[float, float]]] = {}
-    with path.open(newline="") as stream:
-        rows = csv.DictReader(line for line in stream if not line.startswith("#"))
-        for row in rows:
-            columns.setdefault(float(row["t"]), []).append((float(row["x"]), float(row["h"])))
+    for row in muddy_data.csv_rows(_read_ancey_text(path)):
+        columns.setdefault(float(row["t"]), []).append((float(row["x"]), float(row["h"])))
     profiles = {}
     for time, points in sorted(columns.items()):
         x, h = np.array(points).T

@@ -36,12 +36,14 @@ After changing a data file (only when its source changes; cite the new version i
 """
 from __future__ import annotations
 
+import csv
 import hashlib
 import os
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["DataFileError", "OVERRIDE_VARIABLE", "manifest", "read_bytes", "read_text", "verify"]
+__all__ = ["DataFileError", "OVERRIDE_VARIABLE", "csv_rows", "manifest", "read_bytes", "read_csv",
+           "read_text", "verify"]
 
 OVERRIDE_VARIABLE = "MUDDY_SHARED_DIR"
 MANIFEST_NAME = "SHA256SUMS"
@@ -124,6 +126,16 @@ def read_bytes(dataset: str, name: str) -> bytes:
 def read_text(dataset: str, name: str) -> str:
     """:func:`read_bytes` decoded as UTF-8."""
     return read_bytes(dataset, name).decode("utf-8")
+
+
+def csv_rows(text: str) -> list[dict[str, str]]:
+    """The rows of a data set's CSV text as {column: string}, its ``#`` comment lines skipped."""
+    return list(csv.DictReader(line for line in text.splitlines() if not line.startswith("#")))
+
+
+def read_csv(dataset: str, name: str) -> list[dict[str, str]]:
+    """:func:`csv_rows` of the file ``name`` of ``dataset`` (read by :func:`read_text`)."""
+    return csv_rows(read_text(dataset, name))
 
 
 def verify() -> list[str]:

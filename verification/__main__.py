@@ -16,7 +16,8 @@
 the model fixed (:func:`main_single_model`).
 
 Exit status: 0 when every asserted metric passed, 1 when a metric failed, 2 for a usage
-error (unknown case/key/model, invalid value or case file, output folder not empty),
+error (unknown case/key/model, invalid value or case file, output folder not empty) or a
+missing or corrupted reference data file (``muddy_data``: reinstall, the message says how),
 3 when a model went unstable (its last good snapshot and checkpoint are kept), 130
 when stopped by Ctrl-C or SIGTERM (checkpoint written: ``--resume DIR`` continues).
 Usage errors are one line on stderr, never a traceback.
@@ -26,6 +27,8 @@ import json
 import sys
 import time
 from pathlib import Path
+
+from muddy_data import DataFileError
 
 from .casefile import OutputOptions, case_file_text, is_case_file, load_case_file
 from .cases import CASES, MODEL_NAMES, get_case
@@ -273,8 +276,8 @@ def build_parser() -> argparse.ArgumentParser:
 def _dispatch(handler, args) -> int:
     try:
         return handler(args)
-    except ValueError as error:  # UsageError, OverrideError, CaseFileError, parameter errors
-        print(f"error: {error}", file=sys.stderr)
+    except (ValueError, DataFileError) as error:  # UsageError, OverrideError, CaseFileError,
+        print(f"error: {error}", file=sys.stderr)  # parameter errors; bad reference data
         return 2
 
 

@@ -6,7 +6,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import muddy_data
 from analytic import (
+    ANCEY2008_RELATIVE_PATH,
     ancey_front_position,
     ancey_scales,
     load_ancey2008_profiles,
@@ -141,8 +143,21 @@ def test_ancey_loader_mass_front_and_wedge():
 
 
 def test_ancey_loader_missing_file_and_env_override(tmp_path, monkeypatch):
-    with pytest.raises(FileNotFoundError, match="MUDDY_SHARED_DIR"):
+    """The default is the packaged copy; an explicit path or MUDDY_SHARED_DIR replaces it,
+    and a file missing there says where it looked (the override: naming the variable)."""
+    monkeypatch.delenv("MUDDY_SHARED_DIR", raising=False)
+    packaged = load_ancey2008_profiles()
+    packaged_bytes = muddy_data.read_bytes("ancey2008_ideal_dambreak_slope", "ancey2008_profiles_long.csv")
+    with pytest.raises(FileNotFoundError, match="nothing.csv"):
         load_ancey2008_profiles(tmp_path / "nothing.csv")
     monkeypatch.setenv("MUDDY_SHARED_DIR", str(tmp_path))
-    with pytest.raises(FileNotFoundError, match=str(tmp_path)):
+    with pytest.raises(muddy_data.DataFileError, match=f"MUDDY_SHARED_DIR={tmp_path} is set"):
         load_ancey2008_profiles()
+    copy = tmp_path / ANCEY2008_RELATIVE_PATH
+    copy.parent.mkdir(parents=True)
+    copy.write_bytes(packaged_bytes)
+    from_override = load_ancey2008_profiles()
+    assert sorted(from_override) == sorted(packaged)
+    for time, profile in packaged.items():
+        np.testing.assert_array_equal(from_override[time].x, profile.x)
+        np.testing.assert_array_equal(from_override[time].h, profile.h)

@@ -2,7 +2,7 @@
 
 Reference: the exact solution of Ancey et al. (2008), dimensionless profiles at
 t = 0.2 ... 8 (``analytic.load_ancey2008_profiles``, data set
-``shared/data/ancey2008_ideal_dambreak_slope``), front at x = 2t + t^2/2. Scales
+``muddy_data/ancey2008_ideal_dambreak_slope``), front at x = 2t + t^2/2. Scales
 (``analytic.ancey_scales``): L the along-slope reservoir length, H = L tan(theta) the
 bed-normal depth at the dam, T = sqrt(L / (g sin(theta))).
 

@@ -1,6 +1,6 @@
 """``viscous-lock``: the laboratory lock release of Birnbaum et al. (MVI_4776), horizontal bed.
 
-Data: ``shared/data/birnbaum2021_dambreak_MVI4776/front_position_MVI4776_enkf.csv`` (see
+Data: ``muddy_data/birnbaum2021_dambreak_MVI4776/front_position_MVI4776_enkf.csv`` (see
 its SOURCE.md; cite the repository JanineBirnbaum18/3-phase-flow @ a53ea95 and the
 paper): front distance downstream of the gate over 25 s of a 0.20 m x 0.084 m lock of
 particle-laden corn syrup (rho 1391 kg/m^3) on a horizontal bed. Material: the authors'
@@ -63,11 +63,12 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   front speed 2 sqrt(g H) = 1.82 m/s; the unstable modes reached 2.5-9 m/s.
 """
 import math
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+import muddy_data
 
 from ..compare import Metric, max_relative_deviation
 from ..parameters import ParameterSet, RheologyParameters, parameter
@@ -77,7 +78,9 @@ from .common import GRAVITY, add_sw1d_run, caption, timed
 
 __all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data", "build_sph", "sph_output_times"]
 
-DATA_FILE = Path("data") / "birnbaum2021_dambreak_MVI4776" / "front_position_MVI4776_enkf.csv"
+DATASET = "birnbaum2021_dambreak_MVI4776"
+"""The data set: a folder of the ``muddy_data`` package (see its SOURCE.md)."""
+FRONT_FILE = "front_position_MVI4776_enkf.csv"
 
 BIRNBAUM_FIT = RheologyParameters(tau_c=0.100, K=15.61, n=1.041, B=10.0)
 """EnKF posterior modes of Birnbaum et al. for MVI_4776 (SOURCE.md)."""
@@ -86,21 +89,19 @@ BIRNBAUM_FIT = RheologyParameters(tau_c=0.100, K=15.61, n=1.041, B=10.0)
 def load_front_data(path=None):
     """(time [s], front downstream of the gate [m]) of the measured MVI_4776 front.
 
-    ``path`` defaults to ``<shared>/`` + DATA_FILE with ``<shared>`` the ``shared/`` folder
-    next to the repository checkout, or ``$MUDDY_SHARED_DIR``.
+    ``path`` defaults to the copy shipped in the ``muddy_data`` package (DATASET/FRONT_FILE,
+    or the same file under ``$MUDDY_SHARED_DIR/data/`` when that variable is set; a
+    missing or corrupted file raises ``muddy_data.DataFileError``).
     """
     if path is None:
-        override = os.environ.get("MUDDY_SHARED_DIR")
-        shared = Path(override) if override else Path(__file__).resolve().parents[2].parent / "shared"
-        path = shared / DATA_FILE
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"Birnbaum front data not found at {path}; set MUDDY_SHARED_DIR to "
-                                f"the folder holding {DATA_FILE}")
-    import csv
-
-    with path.open(newline="") as stream:
-        rows = list(csv.DictReader(line for line in stream if not line.startswith("#")))
+        text = muddy_data.read_text(DATASET, FRONT_FILE)
+    else:
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"Birnbaum front data not found at {path}; leave path out to read "
+                                    f"the copy installed with muddy-sph")
+        text = path.read_text(encoding="utf-8")
+    rows = muddy_data.csv_rows(text)
     return (np.array([float(r["time_s"]) for r in rows]),
             np.array([float(r["x_front_from_gate_m"]) for r in rows]))
 
