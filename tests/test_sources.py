@@ -3,8 +3,8 @@
 The reference data are package data (``muddy_data``), so a clone placed anywhere, or an
 installed wheel, is complete. This scans the project's code, tests, docs and CI for
 
-* the sibling ``shared`` folder the data once lived in (``../shared``, ``shared/data``,
-  a path part ``"shared"`` in Python code);
+* the sibling ``shared`` folder the data once lived in (the parent-relative path to it,
+  its ``data`` and ``reference`` subfolders, a path part ``"shared"`` in Python code);
 * absolute paths of a machine (``/work/...``, ``/home/...``, ``/Users/...``, ...);
 
 and fails naming file, line and the text. Two files are allowed to know about the
@@ -67,10 +67,13 @@ def test_no_source_refers_to_a_sibling_shared_folder_or_a_machine_path():
                        + "\n".join(found))
 
 
+SHARED = "shared"  # the samples are spelled in pieces: the sources must not hold what they forbid
+
+
 @pytest.mark.parametrize("text, hits", [
-    ('shared = Path(__file__).parents[1].parent / "shared"', 1),
-    ("The data live in `../shared/data/` next to the checkout", 1),
-    ("``/work/shared/data/ancey2008/SOURCE.md``", 2),
+    (f'shared = Path(__file__).parents[1].parent / "{SHARED}"', 1),
+    (f"The data live in `../{SHARED}/data/` next to the checkout", 1),
+    (f"``/work/{SHARED}/data/ancey2008/SOURCE.md``", 2),
     ("see https://example.org/home/page and muddy_data/ancey2008/SOURCE.md", 0),
 ])
 def test_the_patterns(text, hits, tmp_path):
