@@ -58,13 +58,22 @@ def build_wheel(dist: Path) -> Path:
     return wheels[0]
 
 
+def checkout_manifest() -> dict:
+    """The data manifest of this checkout (``muddy_data.manifest``, installed by .ci/run)."""
+    try:
+        import muddy_data
+    except ImportError:
+        raise CheckFailed("wheel contents: muddy_data is not importable; install the checkout first "
+                          "(pip install -e .)") from None
+    if Path(muddy_data.__file__).resolve().parent != ROOT / "muddy_data":
+        raise CheckFailed(f"wheel contents: muddy_data is imported from {muddy_data.__file__}, not from "
+                          f"this checkout {ROOT}; install the checkout first (pip install -e .)")
+    return muddy_data.manifest()
+
+
 def check_wheel_data(wheel: Path) -> None:
     """Every file of the data manifest is in the wheel with the digest the manifest records."""
-    manifest = {}
-    for line in (ROOT / "muddy_data" / "SHA256SUMS").read_text(encoding="utf-8").splitlines():
-        if line.strip():
-            digest, relative = line.split(maxsplit=1)
-            manifest["muddy_data/" + relative] = digest
+    manifest = {"muddy_data/" + relative: digest for relative, digest in checkout_manifest().items()}
     with zipfile.ZipFile(wheel) as archive:
         names = set(archive.namelist())
         missing = sorted(set(manifest) - names)

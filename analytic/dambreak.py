@@ -235,17 +235,6 @@ ANCEY2008_FILE = "ancey2008_profiles_long.csv"
 ANCEY2008_RELATIVE_PATH = Path("data") / ANCEY2008_DATASET / ANCEY2008_FILE
 
 
-def _read_ancey_text(path) -> str:
-    """The text of the profiles file: ``path``, or the packaged copy when ``path`` is None."""
-    if path is None:
-        return muddy_data.read_text(ANCEY2008_DATASET, ANCEY2008_FILE)
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"Ancey et al. (2008) profiles not found at {path}; leave path out to "
-                                f"read the copy installed with muddy-sph")
-    return path.read_text(encoding="utf-8")
-
-
 def load_ancey2008_profiles(path=None) -> dict[float, AnceyProfile]:
     """Read the Ancey et al. (2008) exact profiles, {t: AnceyProfile}, dimensionless.
 
@@ -257,8 +246,10 @@ def load_ancey2008_profiles(path=None) -> dict[float, AnceyProfile]:
     -1 <= x <= x_head = (1 - t/2)^2 - 1 (SOURCE.md); it is added here as its two end points
     (the wedge is linear, so the trapezoid rule integrates it exactly).
     """
+    text = (muddy_data.read_text(ANCEY2008_DATASET, ANCEY2008_FILE) if path is None
+            else Path(path).read_text(encoding="utf-8"))
     columns: dict[float, list[tuple[float, float]]] = {}
-    for row in muddy_data.csv_rows(_read_ancey_text(path)):
+    for row in muddy_data.csv_rows(text):
         columns.setdefault(float(row["t"]), []).append((float(row["x"]), float(row["h"])))
     profiles = {}
     for time, points in sorted(columns.items()):

@@ -79,11 +79,13 @@ def _restore_hint() -> str:
     checkout = Path(str(_package_root())).parent
     if (checkout / "pyproject.toml").is_file():
         return f"restore it: git -C {checkout} checkout -- {__name__}"
-    return "reinstall muddy-sph: pip install --force-reinstall --no-deps muddy-sph (or the wheel or source folder you installed it from)"
+    return ("reinstall muddy-sph: pip install --force-reinstall --no-deps muddy-sph "
+            "(or the wheel or source folder you installed it from)")
 
 
-def _read_packaged(relative: str) -> bytes:
-    expected = manifest().get(relative)
+def _read_packaged(relative: str, digests=None) -> bytes:
+    """The packaged file, checked against ``digests`` (default: the manifest)."""
+    expected = (digests or manifest()).get(relative)
     if expected is None:
         raise DataFileError(f"{relative!r} is not a file of the packaged reference data "
                             f"(see {__name__}/{MANIFEST_NAME})")
@@ -141,9 +143,10 @@ def read_csv(dataset: str, name: str) -> list[dict[str, str]]:
 def verify() -> list[str]:
     """One line per packaged file that is missing or corrupted; empty when all are intact."""
     problems = []
-    for relative in manifest():
+    digests = manifest()
+    for relative in digests:
         try:
-            _read_packaged(relative)
+            _read_packaged(relative, digests)
         except DataFileError as error:
             problems.append(str(error))
     return problems

@@ -274,10 +274,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _dispatch(handler, args) -> int:
+    """Run a command; usage errors (UsageError, OverrideError, CaseFileError, parameter
+    errors) and a missing or corrupted reference data file are one line, exit status 2."""
     try:
         return handler(args)
-    except (ValueError, DataFileError) as error:  # UsageError, OverrideError, CaseFileError,
-        print(f"error: {error}", file=sys.stderr)  # parameter errors; bad reference data
+    except (ValueError, DataFileError) as error:
+        print(f"error: {error}", file=sys.stderr)
         return 2
 
 

@@ -93,14 +93,8 @@ def load_front_data(path=None):
     or the same file under ``$MUDDY_SHARED_DIR/data/`` when that variable is set; a
     missing or corrupted file raises ``muddy_data.DataFileError``).
     """
-    if path is None:
-        text = muddy_data.read_text(DATASET, FRONT_FILE)
-    else:
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"Birnbaum front data not found at {path}; leave path out to read "
-                                    f"the copy installed with muddy-sph")
-        text = path.read_text(encoding="utf-8")
+    text = (muddy_data.read_text(DATASET, FRONT_FILE) if path is None
+            else Path(path).read_text(encoding="utf-8"))
     rows = muddy_data.csv_rows(text)
     return (np.array([float(r["time_s"]) for r in rows]),
             np.array([float(r["x_front_from_gate_m"]) for r in rows]))
