@@ -98,10 +98,10 @@ repulsion of eq. 18):
   h = 1.3 dp). The gradient correction does not touch this term. Use h = 2 dp with
   eq. (12) where accuracy matters.
 """
-from . import cases, io, kernels
+from . import cases, io, kernels, threads
 from .kernels import KERNELS
 from .solver import Simulation, SimulationUnstable
 from .state import FluidState, SPHParameters, Wall
 
 __all__ = ["SPHParameters", "Simulation", "SimulationUnstable", "Wall", "FluidState",
-           "KERNELS", "cases", "io", "kernels"]
+           "KERNELS", "cases", "io", "kernels", "threads"]

@@ -36,10 +36,12 @@ import math
 
 import numba
 import numpy as np
+from numba import prange
 
 from analytic import viscosity_scalar
 
 from .equations import morris_split
+from .threads import twin_kernel
 
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
            "wall_forces", "WallSet"]
@@ -77,47 +79,47 @@ def no_slip_factor(rx, ry, normal_x, normal_y, depth):
     return min(NO_SLIP_FACTOR_CAP, 1.0 + depth / d_fluid)
 
 
-@numba.njit(cache=True)
-def wall_velocity_gradient(count, first, wall, rx, ry, f, v, wall_v, wall_volume,
+@twin_kernel
+def wall_velocity_gradient(offsets, first, wall, rx, ry, f, v, wall_v, wall_volume,
                            wall_normal, wall_depth, grad_v):
     """Wall particles in the velocity gradient (no-slip seen by the strain rate):
     ``grad_v[i] += V_w (v_w - v_i) (x) grad_i W_iw``, the relative velocity scaled by the
     Morris factor where the wall has a no-slip surface (see :mod:`sph2d.boundaries`).
     Walls are not in eq. (11)."""
-    for k in range(count):
-        i = first[k]
-        w = wall[k]
-        gx = f[k] * rx[k]
-        gy = f[k] * ry[k]
-        factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-        dvx = factor * (v[i, 0] - wall_v[w, 0])
-        dvy = factor * (v[i, 1] - wall_v[w, 1])
-        vol = wall_volume[w]
-        grad_v[i, 0] -= vol * dvx * gx
-        grad_v[i, 1] -= vol * dvx * gy
-        grad_v[i, 2] -= vol * dvy * gx
-        grad_v[i, 3] -= vol * dvy * gy
+    for i in prange(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            gx = f[k] * rx[k]
+            gy = f[k] * ry[k]
+            factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+            dvx = factor * (v[i, 0] - wall_v[w, 0])
+            dvy = factor * (v[i, 1] - wall_v[w, 1])
+            vol = wall_volume[w]
+            grad_v[i, 0] -= vol * dvx * gx
+            grad_v[i, 1] -= vol * dvx * gy
+            grad_v[i, 2] -= vol * dvy * gx
+            grad_v[i, 3] -= vol * dvy * gy
 
 
-@numba.njit(cache=True)
-def wall_gradient_moment(count, first, wall, rx, ry, f, wall_volume, moment):
+@twin_kernel
+def wall_gradient_moment(offsets, first, wall, rx, ry, f, wall_volume, moment):
     """Wall particles in the moment matrix of the kernel-gradient correction (see
     :mod:`sph2d.equations`): ``moment[i] += -V_w F_iw r_iw (x) r_iw`` as (xx, xy, yy).
     The wall particles' own positions enter: with the Morris factor on the relative
     velocity (:func:`wall_velocity_gradient`), a linear shear through the no-slip
     surface is then differentiated exactly."""
-    for k in range(count):
-        i = first[k]
-        vol = wall_volume[wall[k]]
-        fx = f[k] * rx[k]
-        fy = f[k] * ry[k]
-        moment[i, 0] -= vol * fx * rx[k]
-        moment[i, 1] -= vol * fx * ry[k]
-        moment[i, 2] -= vol * fy * ry[k]
+    for i in prange(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            vol = wall_volume[wall[k]]
+            fx = f[k] * rx[k]
+            fy = f[k] * ry[k]
+            moment[i, 0] -= vol * fx * rx[k]
+            moment[i, 1] -= vol * fx * ry[k]
+            moment[i, 2] -= vol * fy * ry[k]
 
 
-@numba.njit(cache=True)
-def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth,
+@twin_kernel
+def wall_stress(schedule, offsets, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth,
                 tau_c, K, n, B, n_walls, wall_tau, wall_eta, wall_grad):
     """Deviatoric stress carried by each wall particle (used with eq. 14).
 
@@ -137,24 +139,31 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
     """
     grad = np.zeros((n_walls, 4))
     moment = np.zeros((n_walls, 4))
-    for k in range(count):
-        i = first[k]
-        w = wall[k]
-        gx = -f[k] * rx[k]          # grad_w W_wi = -grad_i W_iw
-        gy = -f[k] * ry[k]
-        beta = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-        vol = mass[i] / rho[i]
-        dvx = beta * (v[i, 0] - wall_v[w, 0])
-        dvy = beta * (v[i, 1] - wall_v[w, 1])
-        grad[w, 0] += vol * dvx * gx
-        grad[w, 1] += vol * dvx * gy
-        grad[w, 2] += vol * dvy * gx
-        grad[w, 3] += vol * dvy * gy
-        moment[w, 0] += vol * rx[k] * gx
-        moment[w, 1] += vol * rx[k] * gy
-        moment[w, 2] += vol * ry[k] * gx
-        moment[w, 3] += vol * ry[k] * gy
-    for w in range(n_walls):
+    # sums over each wall particle's fluid neighbours: the fluid cells in colour classes
+    # (a wall particle's fluid neighbours lie in the 3 x 3 cells around it, so two fluid
+    # cells of one class never reach the same wall particle; see sph2d.threads)
+    cells, colour_start, cell_start = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for i in range(cell_start[c], cell_start[c + 1]):
+                vol = mass[i] / rho[i]
+                for k in range(offsets[i], offsets[i + 1]):
+                    w = wall[k]
+                    gx = -f[k] * rx[k]          # grad_w W_wi = -grad_i W_iw
+                    gy = -f[k] * ry[k]
+                    beta = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+                    dvx = beta * (v[i, 0] - wall_v[w, 0])
+                    dvy = beta * (v[i, 1] - wall_v[w, 1])
+                    grad[w, 0] += vol * dvx * gx
+                    grad[w, 1] += vol * dvx * gy
+                    grad[w, 2] += vol * dvy * gx
+                    grad[w, 3] += vol * dvy * gy
+                    moment[w, 0] += vol * rx[k] * gx
+                    moment[w, 1] += vol * rx[k] * gy
+                    moment[w, 2] += vol * ry[k] * gx
+                    moment[w, 3] += vol * ry[k] * gy
+    for w in prange(n_walls):
         det = moment[w, 0] * moment[w, 3] - moment[w, 1] * moment[w, 2]
         if det <= 1e-12 * (moment[w, 0] * moment[w, 0] + moment[w, 3] * moment[w, 3]) or det == 0.0:
             wall_tau[w, 0] = 0.0
@@ -189,8 +198,8 @@ def wall_stress(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal
         wall_grad[w, 3] = lyy
 
 
-@numba.njit(cache=True)
-def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v, inverse,
+@twin_kernel
+def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v, inverse,
                 grad_v, morris_fraction, wall_tau, wall_eta, wall_grad, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
                 viscous_dt_factor, stress_form, implicit_viscosity, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
@@ -219,58 +228,63 @@ def wall_forces(count, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, d
     kb_beta = boundary_stiffness / beta
     v_floor = math.sqrt(boundary_stiffness)
     gap_floor = 0.1 * dp / beta
-    dt_boundary = math.inf
-    dt_viscous = math.inf
-    for k in range(count):
-        i = first[k]
-        w = wall[k]
-        r2 = rx[k] * rx[k] + ry[k] * ry[k]
-        r = math.sqrt(r2)
-        mass_ratio = 2.0 * wall_mass[w] / (mass[i] + wall_mass[w])
-        repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if r > 0.0 else 0.0
-        if stress_form:
-            ai = 1.0 / (rho[i] * rho[i])
-            aw = 1.0 / (rho0 * rho0)
-            iso = -(2.0 / 3.0) * eta[i] * div_v[i]
-            txx = (2.0 * eta[i] * strain_rate[i, 0] + iso) * ai + wall_tau[w, 0] * aw
-            tyy = (2.0 * eta[i] * strain_rate[i, 2] + iso) * ai + wall_tau[w, 2] * aw
-            txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + wall_tau[w, 1] * aw
-            gx = f[k] * rx[k]
-            gy = f[k] * ry[k]
-            if inverse.shape[0] > 0:
-                gx, gy = inverse[i, 0] * gx + inverse[i, 1] * gy, inverse[i, 1] * gx + inverse[i, 2] * gy
-            ax = txx * gx + txy * gy
-            ay = txy * gx + tyy * gy
-            if morris_fraction > 0.0 or implicit_viscosity:
-                radial = (rx[k] * gx + ry[k] * gy) / r2 if r2 > 0.0 else 0.0
+    n = offsets.shape[0] - 1
+    particle_boundary = np.full(n, math.inf)
+    particle_viscous = np.full(n, math.inf)
+    for i in prange(n):
+        dt_boundary = math.inf
+        dt_viscous = math.inf
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            r2 = rx[k] * rx[k] + ry[k] * ry[k]
+            r = math.sqrt(r2)
+            mass_ratio = 2.0 * wall_mass[w] / (mass[i] + wall_mass[w])
+            repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if r > 0.0 else 0.0
+            if stress_form:
+                ai = 1.0 / (rho[i] * rho[i])
+                aw = 1.0 / (rho0 * rho0)
+                iso = -(2.0 / 3.0) * eta[i] * div_v[i]
+                txx = (2.0 * eta[i] * strain_rate[i, 0] + iso) * ai + wall_tau[w, 0] * aw
+                tyy = (2.0 * eta[i] * strain_rate[i, 2] + iso) * ai + wall_tau[w, 2] * aw
+                txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + wall_tau[w, 1] * aw
+                gx = f[k] * rx[k]
+                gy = f[k] * ry[k]
+                if inverse.shape[0] > 0:
+                    gx, gy = inverse[i, 0] * gx + inverse[i, 1] * gy, inverse[i, 1] * gx + inverse[i, 2] * gy
+                ax = txx * gx + txy * gy
+                ay = txy * gx + tyy * gy
+                if morris_fraction > 0.0 or implicit_viscosity:
+                    radial = (rx[k] * gx + ry[k] * gy) / r2 if r2 > 0.0 else 0.0
+                    factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+                    compact = (eta[i] + wall_eta[w]) / (rho[i] * rho0) * radial * factor
+                    dvx = v[i, 0] - wall_v[w, 0]
+                    dvy = v[i, 1] - wall_v[w, 1]
+                    morris_x, morris_y = morris_split(compact, dvx, dvy,
+                                                      eta[i] * ai, grad_v, i, wall_eta[w] * aw, wall_grad, w,
+                                                      gx, gy)
+                    ax += morris_fraction * morris_x + compact_shift * compact * dvx
+                    ay += morris_fraction * morris_y + compact_shift * compact * dvy
+                acceleration[i, 0] += repulsion * rx[k] + wall_mass[w] * ax
+                acceleration[i, 1] += repulsion * ry[k] + wall_mass[w] * ay
+            else:
                 factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-                compact = (eta[i] + wall_eta[w]) / (rho[i] * rho0) * radial * factor
-                dvx = v[i, 0] - wall_v[w, 0]
-                dvy = v[i, 1] - wall_v[w, 1]
-                morris_x, morris_y = morris_split(compact, dvx, dvy,
-                                                  eta[i] * ai, grad_v, i, wall_eta[w] * aw, wall_grad, w,
-                                                  gx, gy)
-                ax += morris_fraction * morris_x + compact_shift * compact * dvx
-                ay += morris_fraction * morris_y + compact_shift * compact * dvy
-            acceleration[i, 0] += repulsion * rx[k] + wall_mass[w] * ax
-            acceleration[i, 1] += repulsion * ry[k] + wall_mass[w] * ay
-        else:
-            factor = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-            vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
-            viscous = viscous_weight * wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
-            acceleration[i, 0] += (repulsion + viscous) * rx[k]
-            acceleration[i, 1] += (repulsion + viscous) * ry[k]
-        speed = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
-        denominator = max(speed, v_floor)
-        if denominator > 0.0:
-            limit = max(r - dp / beta, gap_floor) / denominator
-            if limit < dt_boundary:
-                dt_boundary = limit
-        if eta[i] > 0.0:
-            limit = viscous_dt_factor * rho[i] * h * h / eta[i]
-            if limit < dt_viscous:
-                dt_viscous = limit
-    return dt_boundary, dt_viscous
+                vdotr = factor * ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k])
+                viscous = viscous_weight * wall_mass[w] * 8.0 * eta[i] / (rho[i] * rho0) * vdotr / (r2 + eps2) * f[k]
+                acceleration[i, 0] += (repulsion + viscous) * rx[k]
+                acceleration[i, 1] += (repulsion + viscous) * ry[k]
+            speed = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
+            denominator = max(speed, v_floor)
+            if denominator > 0.0:
+                limit = max(r - dp / beta, gap_floor) / denominator
+                if limit < dt_boundary:
+                    dt_boundary = limit
+            if eta[i] > 0.0:
+                limit = viscous_dt_factor * rho[i] * h * h / eta[i]
+                if limit < dt_viscous:
+                    dt_viscous = limit
+        particle_boundary[i] = dt_boundary
+        particle_viscous[i] = dt_viscous
+    return particle_boundary.min(), particle_viscous.min()
 
 
 class WallSet:

@@ -37,8 +37,11 @@ import math
 
 import numba
 import numpy as np
+from numba import prange
 
 from analytic import viscosity_scalar
+
+from .threads import twin_kernel
 
 __all__ = [
     "continuity",
@@ -53,45 +56,53 @@ __all__ = [
 ]
 
 
-@numba.njit(cache=True)
-def continuity(count, first, second, rx, ry, f, v, mass, drho_dt):
+@twin_kernel
+def continuity(schedule, first, second, rx, ry, f, v, mass, drho_dt):
     """Eq. (11), ``drho_i/dt = sum_j m_j v_ij . grad_i W_ij`` over fluid-fluid pairs
     (zeroes ``drho_dt`` first). Walls take no part in it."""
     drho_dt[:] = 0.0
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        vdotg = ((v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]) * f[k]
-        drho_dt[i] += mass[j] * vdotg
-        drho_dt[j] += mass[i] * vdotg          # v_ji . grad_j W_ji = v_ij . grad_i W_ij
+    cells, colour_start, offsets = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                vdotg = ((v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]) * f[k]
+                drho_dt[i] += mass[j] * vdotg
+                drho_dt[j] += mass[i] * vdotg          # v_ji . grad_j W_ji = v_ij . grad_i W_ij
 
 
-@numba.njit(cache=True)
-def velocity_gradient(count, first, second, rx, ry, f, v, rho, mass, grad_v):
+@twin_kernel
+def velocity_gradient(schedule, first, second, rx, ry, f, v, rho, mass, grad_v):
     """Difference-form velocity gradient over fluid-fluid pairs,
     ``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``, L_ab = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b
     (zeroes ``grad_v`` first). The solver uses the same sum fused into the pair search
     (:func:`sph2d.neighbours.find_fluid_pairs`); this stand-alone pass is its reference
     (tests compare the two)."""
     grad_v[:, :] = 0.0
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        gx = f[k] * rx[k]
-        gy = f[k] * ry[k]
-        dvx = v[i, 0] - v[j, 0]
-        dvy = v[i, 1] - v[j, 1]
-        vol_j = mass[j] / rho[j]
-        vol_i = mass[i] / rho[i]
-        # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
-        grad_v[i, 0] -= vol_j * dvx * gx
-        grad_v[i, 1] -= vol_j * dvx * gy
-        grad_v[i, 2] -= vol_j * dvy * gx
-        grad_v[i, 3] -= vol_j * dvy * gy
-        grad_v[j, 0] -= vol_i * dvx * gx
-        grad_v[j, 1] -= vol_i * dvx * gy
-        grad_v[j, 2] -= vol_i * dvy * gx
-        grad_v[j, 3] -= vol_i * dvy * gy
+    cells, colour_start, offsets = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                gx = f[k] * rx[k]
+                gy = f[k] * ry[k]
+                dvx = v[i, 0] - v[j, 0]
+                dvy = v[i, 1] - v[j, 1]
+                vol_j = mass[j] / rho[j]
+                vol_i = mass[i] / rho[i]
+                # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
+                grad_v[i, 0] -= vol_j * dvx * gx
+                grad_v[i, 1] -= vol_j * dvx * gy
+                grad_v[i, 2] -= vol_j * dvy * gx
+                grad_v[i, 3] -= vol_j * dvy * gy
+                grad_v[j, 0] -= vol_i * dvx * gx
+                grad_v[j, 1] -= vol_i * dvx * gy
+                grad_v[j, 2] -= vol_i * dvy * gx
+                grad_v[j, 3] -= vol_i * dvy * gy
 
 
 CORRECTION_MIN_EIGENVALUE = 0.5
@@ -101,35 +112,39 @@ h = 1.3 dp): the correction there is at most the factor 2 of a half support, and
 larger for a particle with even fewer neighbours (a splash droplet)."""
 
 
-@numba.njit(cache=True)
-def gradient_moment(count, first, second, rx, ry, f, rho, mass, moment):
+@twin_kernel
+def gradient_moment(schedule, first, second, rx, ry, f, rho, mass, moment):
     """Moment matrix of the fluid neighbours, ``moment[i] = (M_xx, M_xy, M_yy)`` with
     M_i = -sum_j V_j F_ij r_ij (x) r_ij (zeroes ``moment`` first; walls add theirs with
     :func:`sph2d.boundaries.wall_gradient_moment`). Dimensionless; 1 on a full lattice."""
     moment[:, :] = 0.0
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        fx = f[k] * rx[k]
-        fy = f[k] * ry[k]
-        mxx = fx * rx[k]
-        mxy = fx * ry[k]
-        myy = fy * ry[k]
-        vol_j = mass[j] / rho[j]
-        vol_i = mass[i] / rho[i]
-        moment[i, 0] -= vol_j * mxx
-        moment[i, 1] -= vol_j * mxy
-        moment[i, 2] -= vol_j * myy
-        moment[j, 0] -= vol_i * mxx
-        moment[j, 1] -= vol_i * mxy
-        moment[j, 2] -= vol_i * myy
+    cells, colour_start, offsets = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                fx = f[k] * rx[k]
+                fy = f[k] * ry[k]
+                mxx = fx * rx[k]
+                mxy = fx * ry[k]
+                myy = fy * ry[k]
+                vol_j = mass[j] / rho[j]
+                vol_i = mass[i] / rho[i]
+                moment[i, 0] -= vol_j * mxx
+                moment[i, 1] -= vol_j * mxy
+                moment[i, 2] -= vol_j * myy
+                moment[j, 0] -= vol_i * mxx
+                moment[j, 1] -= vol_i * mxy
+                moment[j, 2] -= vol_i * myy
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def floored_inverse_moment(moment, min_eigenvalue, inverse):
     """``inverse[i] = M_i^-1`` as (xx, xy, yy), with the eigenvalues of the symmetric M_i
     floored at ``min_eigenvalue`` (see the module docstring)."""
-    for i in range(moment.shape[0]):
+    for i in prange(moment.shape[0]):
         a = moment[i, 0]
         b = moment[i, 1]
         c = moment[i, 2]
@@ -160,11 +175,11 @@ def floored_inverse_moment(moment, min_eigenvalue, inverse):
         inverse[i, 2] = ey * ey / large + ex * ex / small
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def correct_velocity_gradient(inverse, grad_v):
     """Bonet-Lok correction in place: ``L_i <- L_i M_i^-1`` (row a of L is grad v_a),
     ``inverse`` from :func:`floored_inverse_moment`."""
-    for i in range(grad_v.shape[0]):
+    for i in prange(grad_v.shape[0]):
         ia = inverse[i, 0]
         ib = inverse[i, 1]
         ic = inverse[i, 2]
@@ -178,13 +193,13 @@ def correct_velocity_gradient(inverse, grad_v):
         grad_v[i, 3] = lyx * ib + lyy * ic
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def particle_fields(grad_v, rho, rho0, sound_speed, tau_c, K, n, B,
                     p, eta, shear_rate, strain_rate, div_v):
     """Per particle: pressure eq. (15) ``p = c^2 (rho - rho0)``; D = sym(grad v);
     ``gamma_dot = sqrt(2 tr(D^2))``; viscosity eq. (16) from ``analytic.viscosity_scalar``."""
     c2 = sound_speed * sound_speed
-    for i in range(rho.shape[0]):
+    for i in prange(rho.shape[0]):
         p[i] = c2 * (rho[i] - rho0)
         dxx = grad_v[i, 0]
         dyy = grad_v[i, 3]
@@ -199,8 +214,8 @@ def particle_fields(grad_v, rho, rho0, sound_speed, tau_c, K, n, B,
         eta[i] = viscosity_scalar(rate, tau_c, K, n, B)
 
 
-@numba.njit(cache=True)
-def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
+@twin_kernel
+def momentum_eq12(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, h,
                   sound_speed, alpha, viscous_dt_factor, viscous_weight, acceleration):
     """Eq. (12): symmetric pressure term plus the Cleary/Monaghan viscous term,
 
@@ -223,38 +238,44 @@ def momentum_eq12(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
     inv_rho = np.empty(n_particles)
     inv_eta = np.empty(n_particles)
     p_over_rho2 = np.empty(n_particles)
-    for i in range(n_particles):
+    for i in prange(n_particles):
         inv_rho[i] = 1.0 / rho[i]
         inv_eta[i] = 1.0 / eta[i] if eta[i] > 0.0 else math.inf
         p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i]
-    min_ratio = math.inf            # min over pairs of rho_ij / eta_ij
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        rxk = rx[k]
-        ryk = ry[k]
-        r2 = rxk * rxk + ryk * ryk
-        vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
-        # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
-        inv_sum = inv_eta[i] + inv_eta[j]
-        # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
-        viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
-        coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
-        if alpha > 0.0 and vdotr < 0.0:
-            mu = h * vdotr / (r2 + eps2)
-            coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
-        coef *= f[k]
-        mj = mass[j] * coef
-        mi = mass[i] * coef
-        acceleration[i, 0] += mj * rxk
-        acceleration[i, 1] += mj * ryk
-        acceleration[j, 0] -= mi * rxk
-        acceleration[j, 1] -= mi * ryk
-        # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
-        ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
-        if ratio < min_ratio:
-            min_ratio = ratio
-    dt_viscous = viscous_dt_factor * h * h * min_ratio
+    cells, colour_start, offsets = schedule
+    cell_min_ratio = np.full(cells.shape[0], math.inf)      # per cell: min over pairs of rho_ij / eta_ij
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            min_ratio = math.inf
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                rxk = rx[k]
+                ryk = ry[k]
+                r2 = rxk * rxk + ryk * ryk
+                vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
+                # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
+                inv_sum = inv_eta[i] + inv_eta[j]
+                # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
+                viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
+                coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
+                if alpha > 0.0 and vdotr < 0.0:
+                    mu = h * vdotr / (r2 + eps2)
+                    coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
+                coef *= f[k]
+                mj = mass[j] * coef
+                mi = mass[i] * coef
+                acceleration[i, 0] += mj * rxk
+                acceleration[i, 1] += mj * ryk
+                acceleration[j, 0] -= mi * rxk
+                acceleration[j, 1] -= mi * ryk
+                # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
+                ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
+                if ratio < min_ratio:
+                    min_ratio = ratio
+            cell_min_ratio[qi] = min_ratio
+    dt_viscous = viscous_dt_factor * h * h * cell_min_ratio.min()
     return dt_viscous
 
 
@@ -273,8 +294,8 @@ def morris_split(compact, dvx, dvy, weight_i, grad_i, i, weight_j, grad_j, j, tx
     return compact * dvx - (wxx * tx + wxy * ty), compact * dvy - (wyx * tx + wyy * ty)
 
 
-@numba.njit(cache=True)
-def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
+@twin_kernel
+def momentum_eq14(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
                   div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
                   compact_shift, acceleration):
     """Eq. (14): divergence of the full stress, dv_i/dt = sum_j m_j (sigma_i/rho_i^2 +
@@ -316,60 +337,66 @@ def momentum_eq14(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_
     """
     eps2 = 0.01 * h * h
     corrected = inverse.shape[0] > 0
-    dt_viscous = math.inf
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        gx = f[k] * rx[k]
-        gy = f[k] * ry[k]
-        if corrected:
-            cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
-            cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
-            cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
-            tx = cxx * gx + cxy * gy
-            ty = cxy * gx + cyy * gy
-        else:
-            tx = gx
-            ty = gy
-        rho_i = rho[i]
-        rho_j = rho[j]
-        ai = 1.0 / (rho_i * rho_i)
-        aj = 1.0 / (rho_j * rho_j)
-        pressure = p[i] * ai + p[j] * aj
-        iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
-        iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
-        txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
-        tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
-        txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
-        ax = txx * tx + txy * ty - pressure * gx
-        ay = txy * tx + tyy * ty - pressure * gy
-        if morris_fraction > 0.0 or compact_shift != 0.0:
-            r2 = rx[k] * rx[k] + ry[k] * ry[k]
-            radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
-            compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
-            dvx = v[i, 0] - v[j, 0]
-            dvy = v[i, 1] - v[j, 1]
-            morris_x, morris_y = morris_split(compact, dvx, dvy,
-                                              eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
-            ax += morris_fraction * morris_x + compact_shift * compact * dvx
-            ay += morris_fraction * morris_y + compact_shift * compact * dvy
-        if alpha > 0.0:
-            vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
-            if vdotr < 0.0:
-                r2 = rx[k] * rx[k] + ry[k] * ry[k]
-                mu = h * vdotr / (r2 + eps2)
-                coef = 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
-                ax += coef * gx
-                ay += coef * gy
-        acceleration[i, 0] += mass[j] * ax
-        acceleration[i, 1] += mass[j] * ay
-        acceleration[j, 0] -= mass[i] * ax
-        acceleration[j, 1] -= mass[i] * ay
-        eta_sum = eta[i] + eta[j]
-        if eta_sum > 0.0:
-            eta_ij = 2.0 * eta[i] * eta[j] / eta_sum
-            if eta_ij > 0.0:
-                limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
-                if limit < dt_viscous:
-                    dt_viscous = limit
-    return dt_viscous
+    cells, colour_start, offsets = schedule
+    cell_limit = np.full(cells.shape[0], math.inf)
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            dt_viscous = math.inf
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                gx = f[k] * rx[k]
+                gy = f[k] * ry[k]
+                if corrected:
+                    cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
+                    cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
+                    cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
+                    tx = cxx * gx + cxy * gy
+                    ty = cxy * gx + cyy * gy
+                else:
+                    tx = gx
+                    ty = gy
+                rho_i = rho[i]
+                rho_j = rho[j]
+                ai = 1.0 / (rho_i * rho_i)
+                aj = 1.0 / (rho_j * rho_j)
+                pressure = p[i] * ai + p[j] * aj
+                iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
+                iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
+                txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
+                tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
+                txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
+                ax = txx * tx + txy * ty - pressure * gx
+                ay = txy * tx + tyy * ty - pressure * gy
+                if morris_fraction > 0.0 or compact_shift != 0.0:
+                    r2 = rx[k] * rx[k] + ry[k] * ry[k]
+                    radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
+                    compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
+                    dvx = v[i, 0] - v[j, 0]
+                    dvy = v[i, 1] - v[j, 1]
+                    morris_x, morris_y = morris_split(compact, dvx, dvy,
+                                                      eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
+                    ax += morris_fraction * morris_x + compact_shift * compact * dvx
+                    ay += morris_fraction * morris_y + compact_shift * compact * dvy
+                if alpha > 0.0:
+                    vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
+                    if vdotr < 0.0:
+                        r2 = rx[k] * rx[k] + ry[k] * ry[k]
+                        mu = h * vdotr / (r2 + eps2)
+                        coef = 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
+                        ax += coef * gx
+                        ay += coef * gy
+                acceleration[i, 0] += mass[j] * ax
+                acceleration[i, 1] += mass[j] * ay
+                acceleration[j, 0] -= mass[i] * ax
+                acceleration[j, 1] -= mass[i] * ay
+                eta_sum = eta[i] + eta[j]
+                if eta_sum > 0.0:
+                    eta_ij = 2.0 * eta[i] * eta[j] / eta_sum
+                    if eta_ij > 0.0:
+                        limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
+                        if limit < dt_viscous:
+                            dt_viscous = limit
+            cell_limit[qi] = dt_viscous
+    return cell_limit.min()

@@ -69,27 +69,29 @@ import math
 
 import numba
 import numpy as np
+from numba import prange
 
 from .boundaries import no_slip_factor
 from .state import IMPLICIT_SOLVERS, VISCOUS_INTEGRATIONS
+from .threads import BLOCK, twin_kernel
 
 __all__ = ["VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "fluid_viscous_tensors", "wall_viscous_tensors",
            "neighbour_rows", "row_coefficients", "wall_rows", "viscous_operator", "conjugate_gradient", "pairwise_sweeps",
-           "cell_colour_schedule", "pair_offsets_by_cell"]
+           "cell_colour_schedule"]
 
 MORRIS_FORM = 14
 CLEARY_FORM = 12
 
 
 # ---------------------------------------------------------------------------- tensors
-@numba.njit(cache=True)
+@twin_kernel
 def fluid_viscous_tensors(count, first, second, rx, ry, f, rho, mass, eta, inverse, h, form, tensor):
     """Pair tensors T_ij (xx, xy, yy) of the implicit viscous operator, see the module
     docstring: ``form`` 14 the Morris compact term of eq. (14) (``inverse`` (N, 3) the
     floored M^-1 of the stress correction, or 0 rows), 12 the Cleary term of eq. (12)."""
     corrected = inverse.shape[0] > 0
     eps2 = 0.01 * h * h
-    for k in range(count):
+    for k in prange(count):
         i = first[k]
         j = second[k]
         r2 = rx[k] * rx[k] + ry[k] * ry[k]
@@ -116,7 +118,7 @@ def fluid_viscous_tensors(count, first, second, rx, ry, f, rho, mass, eta, inver
             tensor[k, 2] = c * ry[k] * ry[k]
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def wall_viscous_tensors(count, first, wall, rx, ry, f, rho, eta, inverse, wall_eta, wall_mass,
                          wall_normal, wall_depth, rho0, h, stress_form, tensor):
     """Wall-pair tensors m_w beta_iw T_iw (xx, xy, yy), partner mass and Morris no-slip
@@ -126,7 +128,7 @@ def wall_viscous_tensors(count, first, wall, rx, ry, f, rho, eta, inverse, wall_
     with eta_iw = eta_i."""
     corrected = inverse.shape[0] > 0
     eps2 = 0.01 * h * h
-    for k in range(count):
+    for k in prange(count):
         i = first[k]
         w = wall[k]
         r2 = rx[k] * rx[k] + ry[k] * ry[k]
@@ -175,21 +177,16 @@ def neighbour_rows(count, first, second, n):
     return offsets, partner, pair
 
 
-@numba.njit(cache=True)
-def wall_rows(count, first, wall_tensor, wall_v, n):
-    """Per particle, the wall part of the operator: ``diagonal`` (n, 3) = sum_w tensor_iw
-    and ``source`` (n, 2) = -sum_w tensor_iw v_w (so that the walls add
-    diagonal v_i + source to a_i), and ``offsets`` (n + 1) of each particle's wall pairs
-    (the wall pair list is ordered by fluid particle)."""
+@twin_kernel
+def wall_rows(offsets, wall_tensor, wall_v):
+    """Per fluid particle, the wall part of the operator from its wall pairs
+    (``offsets``: particle i's are ``offsets[i]:offsets[i + 1]``): ``diagonal`` (n, 3) =
+    sum_w tensor_iw and ``source`` (n, 2) = -sum_w tensor_iw v_w, so that the walls add
+    diagonal v_i + source to a_i (``wall_v``: each pair's wall velocity)."""
+    n = offsets.shape[0] - 1
     diagonal = np.zeros((n, 3))
     source = np.zeros((n, 2))
-    offsets = np.zeros(n + 1, np.int64)
-    for k in range(count):
-        i = first[k]
-        offsets[i + 1] += 1
-    for i in range(n):
-        offsets[i + 1] += offsets[i]
-    for i in range(n):
+    for i in prange(n):
         for k in range(offsets[i], offsets[i + 1]):
             txx = wall_tensor[k, 0]
             txy = wall_tensor[k, 1]
@@ -201,11 +198,10 @@ def wall_rows(count, first, wall_tensor, wall_v, n):
             diagonal[i, 2] += tyy
             source[i, 0] -= txx * w_vx + txy * w_vy
             source[i, 1] -= txy * w_vx + tyy * w_vy
-    return diagonal, source, offsets
+    return diagonal, source
 
 
-# ---------------------------------------------------------------------------- the operator
-@numba.njit(cache=True)
+@twin_kernel
 def row_coefficients(offsets, partner, pair, tensor, mass, isotropic):
     """Each row entry's m_j T_ij in row order: (entries, 1) when every tensor is a multiple
     of I (``isotropic``: the Morris form), (entries, 3) as (xx, xy, yy) otherwise. Contiguous
@@ -213,7 +209,7 @@ def row_coefficients(offsets, partner, pair, tensor, mass, isotropic):
     entries = partner.shape[0]
     width = 1 if isotropic else 3
     coef = np.empty((entries, width))
-    for e in range(entries):
+    for e in prange(entries):
         k = pair[e]
         mj = mass[partner[e]]
         if isotropic:
@@ -225,6 +221,7 @@ def row_coefficients(offsets, partner, pair, tensor, mass, isotropic):
     return coef
 
 
+# ---------------------------------------------------------------------------- the operator
 @numba.njit(cache=True, inline="always")
 def _row_product(i, offsets, partner, coef, diagonal, x):
     """(L x)_i = sum_j m_j T_ij (x_i - x_j) + D_i x_i, summed in row order."""
@@ -248,40 +245,40 @@ def _row_product(i, offsets, partner, coef, diagonal, x):
     return ax, ay
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def viscous_operator(offsets, partner, coef, diagonal, x, out):
     """out = L x, the implicit viscous acceleration of the velocity field x (walls at
     rest; their velocity enters through ``source``)."""
-    for i in range(x.shape[0]):
+    for i in prange(x.shape[0]):
         ax, ay = _row_product(i, offsets, partner, coef, diagonal, x)
         out[i, 0] = ax
         out[i, 1] = ay
 
 
-CHUNK = 2048
-"""Block length of the mass-weighted dot products: each block is summed in order, then
-the block sums in order, whatever the number of threads."""
-
-
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _dot(mass, a, b):
-    """<a, b>_M = sum_i m_i a_i . b_i in a fixed order (blocks of CHUNK)."""
+    """<a, b>_M = sum_i m_i a_i . b_i in a fixed order: blocks of BLOCK summed in order,
+    then the block sums in order (sph2d.threads)."""
     n = a.shape[0]
+    n_blocks = (n + BLOCK - 1) // BLOCK
+    partial = np.empty(n_blocks)
+    for block in prange(n_blocks):
+        total = 0.0
+        for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
+            total += mass[i] * (a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1])
+        partial[block] = total
     total = 0.0
-    for start in range(0, n, CHUNK):
-        partial = 0.0
-        for i in range(start, min(n, start + CHUNK)):
-            partial += mass[i] * (a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1])
-        total += partial
+    for block in range(n_blocks):
+        total += partial[block]
     return total
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _block_jacobi(offsets, coef, diagonal, dt):
     """The inverse of each particle's 2x2 diagonal block of (I - dt L), as (xx, xy, yy)."""
     n = diagonal.shape[0]
     block = np.empty((n, 3))
-    for i in range(n):
+    for i in prange(n):
         dxx = diagonal[i, 0]
         dxy = diagonal[i, 1]
         dyy = diagonal[i, 2]
@@ -304,34 +301,49 @@ def _block_jacobi(offsets, coef, diagonal, dt):
     return block
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
+def _residual(offsets, partner, coef, diagonal, rhs, dt, x, residual):
+    """residual = rhs - (I - dt L) x."""
+    for i in prange(x.shape[0]):
+        ax, ay = _row_product(i, offsets, partner, coef, diagonal, x)
+        residual[i, 0] = rhs[i, 0] - (x[i, 0] - dt * ax)
+        residual[i, 1] = rhs[i, 1] - (x[i, 1] - dt * ay)
+
+
+@numba.njit(cache=True, inline="always")
 def _remove_residual_momentum(offsets, partner, coef, mass, diagonal, rhs, dt, x, residual):
     """x += the mass-weighted mean of the true residual rhs - (I - dt L) x (see
     :func:`conjugate_gradient`); ``residual`` is work space."""
     n = x.shape[0]
+    _residual(offsets, partner, coef, diagonal, rhs, dt, x, residual)
+    n_blocks = (n + BLOCK - 1) // BLOCK
+    partial = np.empty((n_blocks, 3))
+    for b in prange(n_blocks):
+        block_mass = 0.0
+        block_x = 0.0
+        block_y = 0.0
+        for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+            block_mass += mass[i]
+            block_x += mass[i] * residual[i, 0]
+            block_y += mass[i] * residual[i, 1]
+        partial[b, 0] = block_mass
+        partial[b, 1] = block_x
+        partial[b, 2] = block_y
     total_mass = 0.0
     mean_x = 0.0
     mean_y = 0.0
-    for start in range(0, n, CHUNK):
-        partial_m = 0.0
-        partial_x = 0.0
-        partial_y = 0.0
-        for i in range(start, min(n, start + CHUNK)):
-            ax, ay = _row_product(i, offsets, partner, coef, diagonal, x)
-            partial_m += mass[i]
-            partial_x += mass[i] * (rhs[i, 0] - (x[i, 0] - dt * ax))
-            partial_y += mass[i] * (rhs[i, 1] - (x[i, 1] - dt * ay))
-        total_mass += partial_m
-        mean_x += partial_x
-        mean_y += partial_y
+    for b in range(n_blocks):
+        total_mass += partial[b, 0]
+        mean_x += partial[b, 1]
+        mean_y += partial[b, 2]
     mean_x /= total_mass
     mean_y /= total_mass
-    for i in range(n):
+    for i in prange(n):
         x[i, 0] += mean_x
         x[i, 1] += mean_y
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def conjugate_gradient(offsets, partner, coef, mass, diagonal, rhs, dt, tolerance, max_iterations, x):
     """Solve (I - dt L) x = rhs by preconditioned conjugate gradients in the mass inner
     product; ``x`` holds the initial guess and receives the solution.
@@ -350,23 +362,22 @@ def conjugate_gradient(offsets, partner, coef, mass, diagonal, rhs, dt, toleranc
     if rhs_norm == 0.0:
         rhs_norm = 1.0
     residual = np.empty((n, 2))
-    for i in range(n):
-        ax, ay = _row_product(i, offsets, partner, coef, diagonal, x)
-        residual[i, 0] = rhs[i, 0] - (x[i, 0] - dt * ax)
-        residual[i, 1] = rhs[i, 1] - (x[i, 1] - dt * ay)
+    _residual(offsets, partner, coef, diagonal, rhs, dt, x, residual)
     r_norm = math.sqrt(_dot(mass, residual, residual))
     if r_norm <= tolerance * rhs_norm:
         _remove_residual_momentum(offsets, partner, coef, mass, diagonal, rhs, dt, x, residual)
         return 0, r_norm / rhs_norm
     z = np.empty((n, 2))
-    for i in range(n):
+    direction = np.empty((n, 2))
+    for i in prange(n):
         z[i, 0] = block[i, 0] * residual[i, 0] + block[i, 1] * residual[i, 1]
         z[i, 1] = block[i, 1] * residual[i, 0] + block[i, 2] * residual[i, 1]
-    direction = z.copy()
+        direction[i, 0] = z[i, 0]
+        direction[i, 1] = z[i, 1]
     product = np.empty((n, 2))
     rz = _dot(mass, residual, z)
     for iteration in range(1, max_iterations + 1):
-        for i in range(n):
+        for i in prange(n):
             ax, ay = _row_product(i, offsets, partner, coef, diagonal, direction)
             product[i, 0] = direction[i, 0] - dt * ax
             product[i, 1] = direction[i, 1] - dt * ay
@@ -374,7 +385,7 @@ def conjugate_gradient(offsets, partner, coef, mass, diagonal, rhs, dt, toleranc
         if not curvature > 0.0:
             return -1, r_norm / rhs_norm
         alpha = rz / curvature
-        for i in range(n):
+        for i in prange(n):
             x[i, 0] += alpha * direction[i, 0]
             x[i, 1] += alpha * direction[i, 1]
             residual[i, 0] -= alpha * product[i, 0]
@@ -383,36 +394,19 @@ def conjugate_gradient(offsets, partner, coef, mass, diagonal, rhs, dt, toleranc
         if r_norm <= tolerance * rhs_norm:
             _remove_residual_momentum(offsets, partner, coef, mass, diagonal, rhs, dt, x, residual)
             return iteration, r_norm / rhs_norm
-        for i in range(n):
+        for i in prange(n):
             z[i, 0] = block[i, 0] * residual[i, 0] + block[i, 1] * residual[i, 1]
             z[i, 1] = block[i, 1] * residual[i, 0] + block[i, 2] * residual[i, 1]
         rz_new = _dot(mass, residual, z)
         beta = rz_new / rz
         rz = rz_new
-        for i in range(n):
+        for i in prange(n):
             direction[i, 0] = z[i, 0] + beta * direction[i, 0]
             direction[i, 1] = z[i, 1] + beta * direction[i, 1]
     return -1, r_norm / rhs_norm
 
 
 # ---------------------------------------------------------------------------- splitting
-@numba.njit(cache=True)
-def pair_offsets_by_cell(count, first, cell_start, n_cells):
-    """``offsets`` (n_cells + 1): the pairs whose first particle lies in cell c are
-    ``offsets[c]:offsets[c + 1]`` (the pair search emits them cell by cell)."""
-    n = cell_start[n_cells]
-    cell_of = np.empty(n, np.int64)
-    for c in range(n_cells):
-        for i in range(cell_start[c], cell_start[c + 1]):
-            cell_of[i] = c
-    offsets = np.zeros(n_cells + 1, np.int64)
-    for k in range(count):
-        offsets[cell_of[first[k]] + 1] += 1
-    for c in range(n_cells):
-        offsets[c + 1] += offsets[c]
-    return offsets
-
-
 def cell_colour_schedule(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
     """(cells, colour_start): the cells ordered by colour class (cx mod 3) + 3 (cy mod 3),
     ascending within a class; class q is ``cells[colour_start[q]:colour_start[q + 1]]``.
@@ -461,7 +455,7 @@ def _wall_exchange(v, i, txx, txy, tyy, wvx, wvy, tau):
     v[i, 1] = wvy + (a * uy - b * ux) / det
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _sweep_cell(c, forward, cell_start, pair_offsets, first, second, tensor, mass,
                 wall_offsets, wall_first, wall_tensor, wall_v, v, tau):
     """One cell's exchanges: its fluid pairs, then the wall pairs of its particles
@@ -476,13 +470,11 @@ def _sweep_cell(c, forward, cell_start, pair_offsets, first, second, tensor, mas
             j = second[k]
             _exchange(v, i, j, mass[i], mass[j], tensor[k, 0], tensor[k, 1], tensor[k, 2], tau)
         for k in range(w0, w1):
-            _wall_exchange(v, wall_first[k],
-                           wall_tensor[k, 0], wall_tensor[k, 1], wall_tensor[k, 2],
+            _wall_exchange(v, wall_first[k], wall_tensor[k, 0], wall_tensor[k, 1], wall_tensor[k, 2],
                            wall_v[k, 0], wall_v[k, 1], tau)
     else:
         for k in range(w1 - 1, w0 - 1, -1):
-            _wall_exchange(v, wall_first[k],
-                           wall_tensor[k, 0], wall_tensor[k, 1], wall_tensor[k, 2],
+            _wall_exchange(v, wall_first[k], wall_tensor[k, 0], wall_tensor[k, 1], wall_tensor[k, 2],
                            wall_v[k, 0], wall_v[k, 1], tau)
         for k in range(p1 - 1, p0 - 1, -1):
             i = first[k]
@@ -490,15 +482,19 @@ def _sweep_cell(c, forward, cell_start, pair_offsets, first, second, tensor, mas
             _exchange(v, i, j, mass[i], mass[j], tensor[k, 0], tensor[k, 1], tensor[k, 2], tau)
 
 
-@numba.njit(cache=True)
-def pairwise_sweeps(cells, cell_start, pair_offsets, first, second, tensor, mass,
+@twin_kernel
+def pairwise_sweeps(cells, colour_start, cell_start, pair_offsets, first, second, tensor, mass,
                     wall_offsets, wall_first, wall_tensor, wall_v, dt, v):
-    """Litvinov et al. (2010) splitting in place on ``v``: a forward sweep over the cells
-    in ``cells`` order with tau = dt/2, then the exact reverse sweep with tau = dt/2."""
+    """Litvinov et al. (2010) splitting in place on ``v``: a forward sweep with tau = dt/2
+    (colour classes in order, the cells of a class in parallel: they share no particle),
+    then the exact reverse sweep with tau = dt/2."""
     tau = 0.5 * dt
-    for q in range(cells.shape[0]):
-        _sweep_cell(cells[q], True, cell_start, pair_offsets, first, second, tensor, mass,
-                    wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
-    for q in range(cells.shape[0] - 1, -1, -1):
-        _sweep_cell(cells[q], False, cell_start, pair_offsets, first, second, tensor, mass,
-                    wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
+    n_colours = colour_start.shape[0] - 1
+    for q in range(n_colours):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            _sweep_cell(cells[qi], True, cell_start, pair_offsets, first, second, tensor, mass,
+                        wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
+    for q in range(n_colours - 1, -1, -1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            _sweep_cell(cells[qi], False, cell_start, pair_offsets, first, second, tensor, mass,
+                        wall_offsets, wall_first, wall_tensor, wall_v, v, tau)

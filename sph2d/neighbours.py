@@ -10,16 +10,18 @@ in its own cell or one of the 8 around it. Each step:
 2. :func:`find_fluid_pairs` -- each fluid-fluid pair once (``i < j``): the own cell and
    half of the 8 neighbour cells (right, upper-left, upper, upper-right). The pair list
    stores ``r_ij = r_i - r_j`` and ``F`` with ``grad_i W_ij = F r_ij`` and is reused by
-   every pass of the step (continuity and velocity gradient, then forces).
+   every pass of the step (continuity and velocity gradient, then forces). Two passes:
+   count the pairs of each cell, then fill each cell's slice; the pairs of a cell stay
+   contiguous (``PairList.offsets``), which is what the colour-class loops of
+   :mod:`sph2d.threads` run over.
 3. :func:`find_wall_pairs` -- for each fluid particle, the wall particles of the 9 cells
-   around it (walls have their own sorted list).
+   around it (walls have their own sorted list); a particle's wall pairs are contiguous.
 
 Periodic directions wrap the cell index and take the minimum-image offset
 ``dx - L round(dx / L)``; nothing is copied (the period must span >= 3 cells, checked by
 :class:`~sph2d.state.SPHParameters`).
 
-Pair kernels write into preallocated arrays and return the number of pairs found; when
-it exceeds the capacity the caller grows the arrays and calls again.
+Pair arrays are allocated from the counts (:class:`PairList` grows them when short).
 """
 from __future__ import annotations
 
@@ -28,10 +30,13 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from numba import prange
 
 from .kernels import kernel_gradient_factor
+from .threads import twin_kernel
 
-__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList"]
+__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList", "count_fluid_pairs",
+           "fill_fluid_pairs", "count_wall_pairs", "fill_wall_pairs"]
 
 
 @dataclass(frozen=True)
@@ -57,7 +62,9 @@ class CellGrid:
         def axis(lo, hi, period):
             if period is not None:
                 lo, hi = period
-                n = int(math.floor((hi - lo) / support))
+                # a multiple of 3 cells, so that the colour classes of sph2d.threads hold
+                # across the periodic seam (the period spans >= 3 support radii)
+                n = 3 * int(math.floor((hi - lo) / support / 3.0))
                 return lo, (hi - lo) / n, n, True, hi - lo
             n = max(1, int(math.ceil((hi - lo) / support)))
             return lo, support, n, False, 0.0
@@ -102,7 +109,7 @@ def sort_by_cell(x, x0, y0, cell_x, cell_y, nx, ny):
     return order, cell_start
 
 
-@numba.njit(cache=True)
+@twin_kernel
 def permute_fluid(order, x, v, rho, mass, ids, acceleration, drho_dt, x_at, v_at, rho_at):
     """All per-particle arrays gathered in cell order, in one pass (new[k] = old[order[k]])."""
     n = order.shape[0]
@@ -110,7 +117,7 @@ def permute_fluid(order, x, v, rho, mass, ids, acceleration, drho_dt, x_at, v_at
     xa = np.empty((n, 2)); va = np.empty((n, 2))
     ro = np.empty(n); mo = np.empty(n); do = np.empty(n); ra = np.empty(n)
     io = np.empty(n, ids.dtype)
-    for k in range(n):
+    for k in prange(n):
         i = order[k]
         xo[k, 0] = x[i, 0]; xo[k, 1] = x[i, 1]
         vo[k, 0] = v[i, 0]; vo[k, 1] = v[i, 1]
@@ -129,52 +136,92 @@ def minimum_image(d, periodic, length):
     return d
 
 
-@numba.njit(cache=True)
-def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
-                     h, kernel_code, support, v, rho, mass, grad_v,
+@numba.njit(cache=True, inline="always")
+def stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y):
+    """Cell k of the half stencil of (cx, cy) (own, right, upper-left, upper, upper-right),
+    wrapped on periodic axes; -1 outside the grid."""
+    if k == 0:
+        ox, oy = 0, 0
+    elif k == 1:
+        ox, oy = 1, 0
+    else:
+        ox, oy = k - 3, 1
+    ncx = cx + ox
+    ncy = cy + oy
+    if ncx < 0 or ncx >= nx:
+        if not periodic_x:
+            return -1
+        ncx = ncx % nx
+    if ncy >= ny:
+        if not periodic_y:
+            return -1
+        ncy = ncy % ny
+    return ncx + nx * ncy
+
+
+@twin_kernel
+def count_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y, support, counts):
+    """``counts[c]``: the number of fluid-fluid pairs within the support whose first
+    particle lies in cell c (the half stencil, each pair once), as
+    :func:`fill_fluid_pairs` emits them."""
+    support2 = support * support
+    for c in prange(nx * ny):
+        cx = c % nx
+        cy = c // nx
+        s0 = cell_start[c]
+        s1 = cell_start[c + 1]
+        found = 0
+        for k in range(5):
+            nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
+            if nc < 0 or s0 == s1:
+                continue
+            t1 = cell_start[nc + 1]
+            for i in range(s0, s1):
+                t0 = i + 1 if k == 0 else cell_start[nc]
+                xi = x[i, 0]
+                yi = x[i, 1]
+                for j in range(t0, t1):
+                    dx = minimum_image(xi - x[j, 0], periodic_x, length_x)
+                    dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
+                    if dx * dx + dy * dy < support2:
+                        found += 1
+        counts[c] = found
+
+
+@twin_kernel
+def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
+                     h, kernel_code, support, cells, colour_start, pair_cell_start, v, rho, mass, grad_v,
                      pair_i, pair_j, pair_rx, pair_ry, pair_f):
-    """Fluid-fluid pairs within the support, each once; returns how many were found.
+    """Fluid-fluid pairs within the support, each once (``i < j``), cell c's pairs at
+    ``pair_cell_start[c]:pair_cell_start[c + 1]`` (from :func:`count_fluid_pairs`).
 
-    ``x`` must be sorted by cell (see :func:`sort_by_cell`). Writes at most
-    ``len(pair_i)`` pairs; a larger return value means: grow the arrays, call again.
-
-    While a pair is at hand, it also accumulates the difference-form velocity gradient
-    into ``grad_v`` (N, 4) (zeroed here; same formula as
-    :func:`sph2d.equations.velocity_gradient`, fused to save a pass over the pairs);
-    pass ``grad_v`` with 0 rows to skip it.
+    ``x`` must be sorted by cell (see :func:`sort_by_cell`). While a pair is at hand, it
+    also accumulates the difference-form velocity gradient into ``grad_v`` (N, 4)
+    (zeroed here; same formula as :func:`sph2d.equations.velocity_gradient`, fused to
+    save a pass over the pairs); pass ``grad_v`` with 0 rows to skip it. The cells run in
+    colour classes (``cells``, ``colour_start``, see :mod:`sph2d.threads`), so the
+    gradient's scatter to both particles is the same on any number of threads.
     """
     with_gradient = grad_v.shape[0] > 0
     if with_gradient:
-        grad_v[:, :] = 0.0
-    capacity = pair_i.shape[0]
+        for i in prange(grad_v.shape[0]):
+            grad_v[i, 0] = 0.0
+            grad_v[i, 1] = 0.0
+            grad_v[i, 2] = 0.0
+            grad_v[i, 3] = 0.0
     support2 = support * support
-    count = 0
-    for cy in range(ny):
-        for cx in range(nx):
-            c = cx + nx * cy
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            cx = c % nx
+            cy = c // nx
             s0 = cell_start[c]
             s1 = cell_start[c + 1]
-            if s0 == s1:
-                continue
+            count = pair_cell_start[c]
             for k in range(5):
-                # half stencil: own cell, right, upper-left, upper, upper-right
-                if k == 0:
-                    ox, oy = 0, 0
-                elif k == 1:
-                    ox, oy = 1, 0
-                else:
-                    ox, oy = k - 3, 1
-                ncx = cx + ox
-                ncy = cy + oy
-                if ncx < 0 or ncx >= nx:
-                    if not periodic_x:
-                        continue
-                    ncx = ncx % nx
-                if ncy >= ny:
-                    if not periodic_y:
-                        continue
-                    ncy = ncy % ny
-                nc = ncx + nx * ncy
+                nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
+                if nc < 0 or s0 == s1:
+                    continue
                 t1 = cell_start[nc + 1]
                 for i in range(s0, s1):
                     t0 = i + 1 if k == 0 else cell_start[nc]
@@ -193,12 +240,11 @@ def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                         r2 = dx * dx + dy * dy
                         if r2 < support2:
                             fk = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
-                            if count < capacity:
-                                pair_i[count] = i
-                                pair_j[count] = j
-                                pair_rx[count] = dx
-                                pair_ry[count] = dy
-                                pair_f[count] = fk
+                            pair_i[count] = i
+                            pair_j[count] = j
+                            pair_rx[count] = dx
+                            pair_ry[count] = dy
+                            pair_f[count] = fk
                             count += 1
                             if with_gradient:
                                 # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets V_i times the same
@@ -220,55 +266,93 @@ def find_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                         grad_v[i, 1] -= l1
                         grad_v[i, 2] -= l2
                         grad_v[i, 3] -= l3
-    return count
 
 
-@numba.njit(cache=True)
-def find_wall_pairs(x, wall_x, wall_cell_start, x0, y0, cell_x, cell_y, nx, ny,
-                    periodic_x, length_x, periodic_y, length_y, h, kernel_code, support,
-                    pair_i, pair_w, pair_rx, pair_ry, pair_f):
-    """Fluid-wall pairs within the support (``wall_x`` sorted by cell); returns the count."""
-    capacity = pair_i.shape[0]
+@numba.njit(cache=True, inline="always")
+def _wall_neighbour_cell(ix, iy, ox, oy, nx, ny, periodic_x, periodic_y):
+    """The cell (ix + ox, iy + oy), wrapped on periodic axes; -1 outside the grid."""
+    ncy = iy + oy
+    if ncy < 0 or ncy >= ny:
+        if not periodic_y:
+            return -1
+        ncy = ncy % ny
+    ncx = ix + ox
+    if ncx < 0 or ncx >= nx:
+        if not periodic_x:
+            return -1
+        ncx = ncx % nx
+    return ncx + nx * ncy
+
+
+@twin_kernel
+def count_wall_pairs(x, wall_x, wall_cell_start, x0, y0, cell_x, cell_y, nx, ny,
+                     periodic_x, length_x, periodic_y, length_y, support, counts):
+    """``counts[i]``: the wall particles within the support of fluid particle i (the 9
+    cells around it; ``wall_x`` sorted by cell)."""
     support2 = support * support
-    count = 0
-    for i in range(x.shape[0]):
+    for i in prange(x.shape[0]):
         xi = x[i, 0]
         yi = x[i, 1]
         ix, iy = cell_coordinates(xi, yi, x0, y0, cell_x, cell_y, nx, ny)
+        found = 0
         for oy in range(-1, 2):
-            ncy = iy + oy
-            if ncy < 0 or ncy >= ny:
-                if not periodic_y:
-                    continue
-                ncy = ncy % ny
             for ox in range(-1, 2):
-                ncx = ix + ox
-                if ncx < 0 or ncx >= nx:
-                    if not periodic_x:
-                        continue
-                    ncx = ncx % nx
-                nc = ncx + nx * ncy
+                nc = _wall_neighbour_cell(ix, iy, ox, oy, nx, ny, periodic_x, periodic_y)
+                if nc < 0:
+                    continue
+                for w in range(wall_cell_start[nc], wall_cell_start[nc + 1]):
+                    dx = minimum_image(xi - wall_x[w, 0], periodic_x, length_x)
+                    dy = minimum_image(yi - wall_x[w, 1], periodic_y, length_y)
+                    if dx * dx + dy * dy < support2:
+                        found += 1
+        counts[i] = found
+
+
+@twin_kernel
+def fill_wall_pairs(x, wall_x, wall_cell_start, x0, y0, cell_x, cell_y, nx, ny,
+                    periodic_x, length_x, periodic_y, length_y, h, kernel_code, support, pair_start,
+                    pair_i, pair_w, pair_rx, pair_ry, pair_f):
+    """Fluid-wall pairs within the support, fluid particle i's at
+    ``pair_start[i]:pair_start[i + 1]`` (from :func:`count_wall_pairs`)."""
+    support2 = support * support
+    for i in prange(x.shape[0]):
+        xi = x[i, 0]
+        yi = x[i, 1]
+        ix, iy = cell_coordinates(xi, yi, x0, y0, cell_x, cell_y, nx, ny)
+        count = pair_start[i]
+        for oy in range(-1, 2):
+            for ox in range(-1, 2):
+                nc = _wall_neighbour_cell(ix, iy, ox, oy, nx, ny, periodic_x, periodic_y)
+                if nc < 0:
+                    continue
                 for w in range(wall_cell_start[nc], wall_cell_start[nc + 1]):
                     dx = minimum_image(xi - wall_x[w, 0], periodic_x, length_x)
                     dy = minimum_image(yi - wall_x[w, 1], periodic_y, length_y)
                     r2 = dx * dx + dy * dy
                     if r2 < support2:
-                        if count < capacity:
-                            pair_i[count] = i
-                            pair_w[count] = w
-                            pair_rx[count] = dx
-                            pair_ry[count] = dy
-                            pair_f[count] = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
+                        pair_i[count] = i
+                        pair_w[count] = w
+                        pair_rx[count] = dx
+                        pair_ry[count] = dy
+                        pair_f[count] = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
                         count += 1
-    return count
+
+
+def _offsets(counts) -> np.ndarray:
+    offsets = np.zeros(counts.shape[0] + 1, np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    return offsets
 
 
 class PairList:
-    """Growable pair arrays: first index, second index, r_ij (x, y), gradient factor F."""
+    """Growable pair arrays: first index, second index, r_ij (x, y), gradient factor F;
+    ``count`` pairs in use and ``offsets``: the pairs of block b (a cell for fluid pairs,
+    a fluid particle for wall pairs) are ``offsets[b]:offsets[b + 1]``."""
 
     def __init__(self, capacity: int):
         self.allocate(max(int(capacity), 16))
         self.count = 0
+        self.offsets = np.zeros(1, np.int64)
 
     def allocate(self, capacity: int) -> None:
         self.first = np.empty(capacity, np.int64)
@@ -281,10 +365,36 @@ class PairList:
     def capacity(self) -> int:
         return self.first.shape[0]
 
-    def fill(self, finder, *args) -> None:
-        """Call ``finder(*args, arrays...)``; grow and retry when the capacity was short."""
-        count = finder(*args, self.first, self.second, self.rx, self.ry, self.f)
-        if count > self.capacity:
-            self.allocate(int(1.3 * count) + 16)
-            count = finder(*args, self.first, self.second, self.rx, self.ry, self.f)
-        self.count = count
+    def reserve(self, counts) -> None:
+        """Offsets from the per-block ``counts``; grow the arrays when they are short."""
+        self.offsets = _offsets(counts)
+        self.count = int(self.offsets[-1])
+        if self.count > self.capacity:
+            self.allocate(int(1.3 * self.count) + 16)
+
+    @property
+    def arrays(self) -> tuple:
+        return self.first, self.second, self.rx, self.ry, self.f
+
+
+def find_fluid_pairs(pairs: PairList, grid: CellGrid, x, cell_start, h, kernel_code, support, cells,
+                     colour_start, v, rho, mass, grad_v) -> None:
+    """Fill ``pairs`` with the fluid-fluid pairs (and ``grad_v`` with the fluid part of the
+    velocity gradient, unless it has 0 rows): count per cell, then fill cell by cell."""
+    g = grid
+    counts = np.empty(g.n_cells, np.int64)
+    count_fluid_pairs(x, cell_start, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y, support,
+                      counts)
+    pairs.reserve(counts)
+    fill_fluid_pairs(x, cell_start, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y, h,
+                     kernel_code, support, cells, colour_start, pairs.offsets, v, rho, mass, grad_v, *pairs.arrays)
+
+
+def find_wall_pairs(pairs: PairList, grid: CellGrid, x, wall_x, wall_cell_start, h, kernel_code, support) -> None:
+    """Fill ``pairs`` with the fluid-wall pairs, grouped by fluid particle."""
+    g = grid
+    counts = np.empty(x.shape[0], np.int64)
+    grid_args = (g.x0, g.y0, g.cell_x, g.cell_y, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y)
+    count_wall_pairs(x, wall_x, wall_cell_start, *grid_args, support, counts)
+    pairs.reserve(counts)
+    fill_wall_pairs(x, wall_x, wall_cell_start, *grid_args, h, kernel_code, support, pairs.offsets, *pairs.arrays)

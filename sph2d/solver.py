@@ -145,7 +145,8 @@ class Simulation:
         self._periodic = (g.periodic_x, g.x0, g.length_x, g.periodic_y, g.y0, g.length_y)
 
         self.implicit = params.viscous_integration == "implicit"
-        self._colour_cells = implicit.cell_colour_schedule(g.nx, g.ny)[0]
+        # cells in colour classes: the order every pair loop follows (sph2d.threads)
+        self._colour_cells, self._colour_start = implicit.cell_colour_schedule(g.nx, g.ny)
         self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
         self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
         self.fluid_pairs = neighbours.PairList(30 * n)
@@ -198,30 +199,28 @@ class Simulation:
         h, code, support = self.h, self.kernel.code, self.support
         # 1. neighbours, and (fused into the same pass) the fluid part of the velocity gradient
         grad_v = np.empty((n, 4))
-        self.fluid_pairs.fill(neighbours.find_fluid_pairs, x, self._cell_start, g.nx, g.ny,
-                              g.periodic_x, g.length_x, g.periodic_y, g.length_y, h, code, support,
-                              v, rho, fluid.mass, grad_v)
+        neighbours.find_fluid_pairs(self.fluid_pairs, g, x, self._cell_start, h, code, support, self._colour_cells,
+                                    self._colour_start, v, rho, fluid.mass, grad_v)
         fp = self.fluid_pairs
+        schedule = self._schedule()
         walls = self._wall_cells()
         wp = self.wall_pairs
         if walls.n:
-            wp.fill(neighbours.find_wall_pairs, x, walls.sorted_x, walls.cell_start, g.x0, g.y0,
-                    g.cell_x, g.cell_y, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y,
-                    g.length_y, h, code, support)
+            neighbours.find_wall_pairs(wp, g, x, walls.sorted_x, walls.cell_start, h, code, support)
         else:
-            wp.count = 0
+            wp.reserve(np.zeros(n, np.int64))
         # 2. the strain rate (walls added), then eq. (15) and (16) per particle
         if wp.count:
-            boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
+            boundaries.wall_velocity_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
                                              walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
                                              walls.sorted_depth, grad_v)
         inverse = np.empty((0, 3))       # Bonet-Lok M_i^-1 (none: the paper's plain sums)
         if P.gradient_correction != "off":
             moment = np.empty((n, 3))
-            equations.gradient_moment(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
+            equations.gradient_moment(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
                                       fluid.mass, moment)
             if wp.count:
-                boundaries.wall_gradient_moment(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f,
+                boundaries.wall_gradient_moment(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f,
                                                 walls.sorted_volume, moment)
             inverse = np.empty((n, 3))
             equations.floored_inverse_moment(moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
@@ -239,12 +238,12 @@ class Simulation:
         acceleration[:, 1] = P.gravity[1]
         implicit_step = self.implicit
         if P.momentum == "eq12":
-            dt_viscous = equations.momentum_eq12(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
+            dt_viscous = equations.momentum_eq12(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
                                                  fluid.mass, fluid.p, fluid.eta, h, P.sound_speed,
                                                  P.artificial_viscosity, P.viscous_dt_factor,
                                                  0.0 if implicit_step else 1.0, acceleration)
         else:
-            dt_viscous = equations.momentum_eq14(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
+            dt_viscous = equations.momentum_eq14(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
                                                  fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
                                                  fluid.div_v, stress_inverse, grad_v, P.morris_fraction, h,
                                                  P.sound_speed, P.artificial_viscosity,
@@ -256,11 +255,11 @@ class Simulation:
         if wp.count:
             wall_tau, wall_grad = np.zeros((walls.n, 3)), np.zeros((walls.n, 4))
             if stress_form_walls:
-                boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
-                                       walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+                boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
+                                       fluid.mass, walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
                                        law.tau_c, law.K, law.n, P.B, walls.n, wall_tau, wall_eta, wall_grad)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
-                wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
+                wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
                 wall_grad, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
                 walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
@@ -294,16 +293,13 @@ class Simulation:
                                           stress_inverse, wall_eta, walls.sorted_mass, walls.sorted_normal,
                                           walls.sorted_depth, P.rho0, self.h, stress_form_walls, wall_tensor)
             wall_v[:] = walls.sorted_v[wp.second[:wp.count]]
-        diagonal, source, wall_offsets = implicit.wall_rows(wp.count, wp.first, wall_tensor, wall_v, n)
+        diagonal, source = implicit.wall_rows(wp.offsets, wall_tensor, wall_v)
         system = {"tensor": tensor, "wall_tensor": wall_tensor, "wall_v": wall_v, "diagonal": diagonal,
-                  "source": source, "wall_offsets": wall_offsets}
+                  "source": source}
         if P.implicit_solver == "cg":
             offsets, partner, pair = implicit.neighbour_rows(fp.count, fp.first, fp.second, n)
             coef = implicit.row_coefficients(offsets, partner, pair, tensor, fluid.mass, form == implicit.MORRIS_FORM)
             system["rows"] = (offsets, partner, coef)
-        else:
-            g = self.grid
-            system["pair_offsets"] = implicit.pair_offsets_by_cell(fp.count, fp.first, self._cell_start, g.n_cells)
         return system
 
     def _correct_viscosity(self, fluid, x, v, rho):
@@ -312,9 +308,10 @@ class Simulation:
         P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
         n = v.shape[0]
         grad_v = np.empty((n, 4))
-        equations.velocity_gradient(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho, fluid.mass, grad_v)
+        equations.velocity_gradient(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho, fluid.mass,
+                                    grad_v)
         if wp.count:
-            boundaries.wall_velocity_gradient(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
+            boundaries.wall_velocity_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
                                              walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
                                              walls.sorted_depth, grad_v)
         if self._inverse.shape[0]:
@@ -326,8 +323,8 @@ class Simulation:
         stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
         wall_eta = np.zeros(walls.n)
         if wp.count and stress_form_walls:
-            boundaries.wall_stress(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass,
-                                   walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+            boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
+                                   fluid.mass, walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
                                    law.tau_c, law.K, law.n, P.B, walls.n, np.zeros((walls.n, 3)), wall_eta,
                                    np.zeros((walls.n, 4)))
         stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
@@ -354,8 +351,8 @@ class Simulation:
         if P.implicit_solver == "pairwise":
             v = v_star.copy()
             wp, fp = self.wall_pairs, self.fluid_pairs
-            implicit.pairwise_sweeps(self._colour_cells, self._cell_start, system["pair_offsets"], fp.first,
-                                     fp.second, system["tensor"], mass, system["wall_offsets"], wp.first,
+            implicit.pairwise_sweeps(self._colour_cells, self._colour_start, self._cell_start, fp.offsets, fp.first,
+                                     fp.second, system["tensor"], mass, wp.offsets, wp.first,
                                      system["wall_tensor"], system["wall_v"], dt, v)
             self.implicit_iterations = 1
             return v
@@ -380,11 +377,21 @@ class Simulation:
         self.implicit_iterations = iterations
         return v
 
+    def _schedule(self):
+        """(cells by colour class, class starts, each cell's pair offsets): the order of every
+        fluid-pair loop (sph2d.threads)."""
+        return self._colour_cells, self._colour_start, self.fluid_pairs.offsets
+
+    def _fluid_cell_schedule(self):
+        """(cells by colour class, class starts, each cell's fluid particles): for loops over
+        the fluid particles' wall pairs that write to the wall particles."""
+        return self._colour_cells, self._colour_start, self._cell_start
+
     def _continuity(self, v, mass):
         """Eq. (11) on the current pair list with velocities v."""
         fp = self.fluid_pairs
         drho_dt = np.empty(v.shape[0])
-        equations.continuity(fp.count, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, mass, drho_dt)
+        equations.continuity(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, mass, drho_dt)
         return drho_dt
 
     # ------------------------------------------------------------------ stepping
