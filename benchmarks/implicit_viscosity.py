@@ -18,7 +18,7 @@ arrival threshold), the same quantities the case compares with sw1d.
 (a run is ``explicit`` or ``implicit[-SOLVER]``, then ``+key=value`` laigle-a overrides of its own; the
 first plain ``explicit`` is the reference of the accuracy lines).
 
-Set --threads to run numba's parallel kernels on that many threads.
+``--threads N`` runs sph2d's kernels on N threads (sph2d.threads; the same bits).
 """
 from __future__ import annotations
 
@@ -89,8 +89,8 @@ def main(argv=None):
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
     if args.threads:
-        import numba
-        numba.set_num_threads(args.threads)
+        from sph2d.threads import set_threads
+        set_threads(args.threads)
     runs = {}
     for integration in args.integrations.split(","):
         params, result, wall, binding, label = run_sph(args.dp, args.t_end, args.flume_length, integration,

@@ -16,6 +16,8 @@ fluid_particle_steps_per_s, particle_steps_per_s.
 
     .venv/bin/python benchmarks/sph_throughput.py                # both cases
     .venv/bin/python benchmarks/sph_throughput.py --case dam_break --t-end 0.25 --dx 0.03
+    .venv/bin/python benchmarks/sph_throughput.py --threads 1,2        # the same runs on 1 and 2 threads
+    .venv/bin/python benchmarks/sph_throughput.py --case hb_reservoir --viscous implicit
 """
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ import time
 import numpy as np
 
 from analytic import HerschelBulkley, newtonian, slope_from_percent
-from sph2d import SPHParameters, Simulation, Wall
+from sph2d import SPHParameters, Simulation, Wall, threads
 from sph2d.cases import dam_break_tank, lattice_in_box, wall_segment
 
 G = 9.81
@@ -42,7 +44,7 @@ def dam_break(dx):
     return Simulation(params, tank.fluid_positions, walls=tank.walls, record_diagnostics=False)
 
 
-def hb_reservoir(dx, length=0.30, height=0.14):
+def hb_reservoir(dx, length=0.30, height=0.14, viscous="explicit"):
     theta = slope_from_percent(21.0)
     s = dx / 3.0
     fluid = lattice_in_box(0.0, length, 0.0, height, dx)
@@ -51,7 +53,7 @@ def hb_reservoir(dx, length=0.30, height=0.14):
              Wall("gate", wall_segment((length + dx / 2, -dx / 2 + s), (length + dx / 2, 2 * height), s))]
     params = SPHParameters(dp=dx, rho0=1410.0, rheology=HerschelBulkley(19.0, 3.5, 1.0 / 3.0), B=10.0,
                            u_ref=2.32, mach=0.2, gravity=(G * math.sin(theta), -G * math.cos(theta)),
-                           momentum="eq14", boundary_stiffness=G * height,
+                           momentum="eq14", boundary_stiffness=G * height, viscous_integration=viscous,
                            domain=(-0.05, 1.05, -0.05, 0.4))
     return Simulation(params, fluid, walls=walls, record_diagnostics=False)
 
@@ -76,18 +78,27 @@ def main(argv=None):
     parser.add_argument("--dx", type=float, default=None, help="particle spacing [m]")
     parser.add_argument("--t-end", type=float, default=0.25, help="dam break end time [s]")
     parser.add_argument("--steps", type=int, default=None, help="fixed number of steps instead of --t-end")
+    parser.add_argument("--threads", default="1", help="comma-separated thread counts, e.g. 1,2 "
+                                                       "(sph2d.threads: the same bits on each)")
+    parser.add_argument("--viscous", choices=["explicit", "implicit"], default="explicit",
+                        help="viscous integration of hb_reservoir (sph2d.implicit)")
     args = parser.parse_args(argv)
     cases = ["dam_break", "hb_reservoir"] if args.case == "all" else [args.case]
-    for name in cases:
-        build = dam_break if name == "dam_break" else hb_reservoir
-        dx = args.dx or (0.03 if name == "dam_break" else 0.003)
-        build(dx).advance(3)                      # warm-up: loads/compiles every kernel
-        sim = build(dx)
-        if name == "dam_break" and args.steps is None:
-            row = measure(name, sim, t_end=args.t_end)
-        else:
-            row = measure(name, sim, steps=args.steps or 400)
-        print(json.dumps(row), flush=True)
+    for count in (int(c) for c in args.threads.split(",")):
+        threads.set_threads(count)
+        for name in cases:
+            build = dam_break if name == "dam_break" else (lambda dx: hb_reservoir(dx, viscous=args.viscous))
+            dx = args.dx or (0.03 if name == "dam_break" else 0.003)
+            build(dx).advance(3)                      # warm-up: loads/compiles every kernel
+            sim = build(dx)
+            if name == "dam_break" and args.steps is None:
+                row = measure(name, sim, t_end=args.t_end)
+            else:
+                row = measure(name, sim, steps=args.steps or 400)
+            row["threads"] = count
+            if name == "hb_reservoir":
+                row["viscous"] = args.viscous
+            print(json.dumps(row), flush=True)
 
 
 if __name__ == "__main__":

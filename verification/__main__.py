@@ -7,9 +7,10 @@
     python -m verification run CASE|FILE.toml [--dp DP] [--models sph,sw1d,analytic]
                                     [--set key=value ...] [--out DIR] [--overwrite]
                                     [--quiet] [--no-figures] [--ci] [--vtk]
-                                    [--checkpoint-minutes M]
+                                    [--checkpoint-minutes M] [--threads N]
     python -m verification run --resume DIR [--quiet]
     python -m verification report [--full | --ci] [--cases a,b] [--out DIR] [--overwrite] [--quiet]
+                                  [--threads N]
     python -m verification animate DIR [--field speed] [--model sph-eq12] [--format gif|mp4]
 
 ``python -m sph2d run FILE.toml`` and ``python -m sw1d run FILE.toml`` are ``run`` with
@@ -160,7 +161,20 @@ def _load_run_request(args, forced_models):
     return case, params, models, output, out_dir, False
 
 
+def _add_threads_argument(parser) -> None:
+    parser.add_argument("--threads", type=int, metavar="N",
+                        help="SPH threads (default: NUMBA_NUM_THREADS if set, else 1); the results are "
+                             "the same bits on any number")
+
+
+def _use_threads(args) -> None:
+    if getattr(args, "threads", None) is not None:
+        from sph2d.threads import set_threads
+        set_threads(args.threads)
+
+
 def _command_run(args, forced_models=None) -> int:
+    _use_threads(args)
     case, params, models, output, out_dir, resume = _load_run_request(args, forced_models)
     if not resume:
         prepare_output_folder(out_dir, overwrite=args.overwrite)
@@ -170,8 +184,9 @@ def _command_run(args, forced_models=None) -> int:
                      resume=resume, progress=not args.quiet)
     log(f"{'resuming' if resume else 'running'} {case.name} ({', '.join(models)}) in {out_dir}")
     with run_context(ctx):
-        LOGGER.info("%s %s, models %s, parameters %s, output %s", "resume" if resume else "run",
-                    case.name, list(models), flatten(params), flatten(output))
+        from sph2d.threads import threads
+        LOGGER.info("%s %s, models %s, parameters %s, output %s, SPH threads %d", "resume" if resume else "run",
+                    case.name, list(models), flatten(params), flatten(output), threads())
         try:
             result = run_case(case, params, models, out_dir, progress=not args.quiet,
                               draw_figures=output.figures, log=log)
@@ -201,6 +216,7 @@ def _command_run(args, forced_models=None) -> int:
 def _command_report(args) -> int:
     from .report import write_report
 
+    _use_threads(args)
     out_dir = Path(args.out) if args.out else Path("verification-output") / (
         "report-full" if args.full else ("report-ci" if args.ci else "report"))
     prepare_output_folder(out_dir, overwrite=args.overwrite)
@@ -240,6 +256,7 @@ def _add_run_arguments(run, single_model: bool) -> None:
     run.add_argument("--checkpoint-minutes", type=float, metavar="M",
                      help="wall time between SPH checkpoints (default 10)")
     run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoints")
+    _add_threads_argument(run)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -261,6 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--out", help="output folder (default verification-output/report)")
     report.add_argument("--overwrite", action="store_true")
     report.add_argument("--quiet", action="store_true")
+    _add_threads_argument(report)
     animate = commands.add_parser("animate", help="animate the SPH particle frames of a run folder")
     animate.add_argument("folder", help="a run folder with snapshots/ (written by run)")
     animate.add_argument("--field", default="speed",
