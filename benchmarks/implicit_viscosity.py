@@ -8,7 +8,8 @@ run: wall time, steps, fluid-particle-steps per second, the dt limit that bound 
 against the explicit one: the largest relative difference of the SPH volume fronts over
 [t_end/2, t_end] (the case's own front metric window), and at each gauge the relative
 difference of the peak thickness and of the arrival time (first time above the case's
-arrival threshold), the same quantities the case compares with sw1d.
+arrival threshold), the same quantities the case compares with sw1d, and of the peak of
+the volume thickness in a 4 dp window (``volume_gauges.csv``: it does not step in dp).
 
     python benchmarks/implicit_viscosity.py                          # dp 8 mm to 1 s
     python benchmarks/implicit_viscosity.py --dp 0.003 --t-end 3 --flume-length 6
@@ -73,8 +74,11 @@ def series(result, label, params):
     for k, station in enumerate(params.gauges):
         rows = np.array([(t, h) for model, g, x, t, h in result.tables["gauges"].rows
                          if model == label and g == k])
+        volume = np.array([(t, h) for model, g, x, t, h in result.tables["volume_gauges"].rows
+                           if model == label and g == k])
         gauges[station] = {"peak_m": float(rows[:, 1].max()),
-                           "arrival_s": arrival_time(rows[:, 0], rows[:, 1], 0.5 * params.dp)}
+                           "arrival_s": arrival_time(rows[:, 0], rows[:, 1], 0.5 * params.dp),
+                           "volume_peak_m": float(volume[:, 1].max())}
     return vf, gauges
 
 
@@ -125,6 +129,8 @@ def main(argv=None):
                 gauges[station]["peak_m"] / gauges_ref[station]["peak_m"] - 1.0, 4)
             out[f"gauge_{station:g}m_arrival_rel_diff"] = round(
                 gauges[station]["arrival_s"] / gauges_ref[station]["arrival_s"] - 1.0, 4)
+            out[f"gauge_{station:g}m_volume_peak_rel_diff"] = round(
+                gauges[station]["volume_peak_m"] / gauges_ref[station]["volume_peak_m"] - 1.0, 4)
         print(json.dumps(out), flush=True)
 
 

@@ -160,14 +160,16 @@ def floored_inverse_moment(moment, min_eigenvalue, inverse):
         # e2 = (-ey, ex); both eigenvalues floored
         large = max(mean + radius, min_eigenvalue)
         small = min_eigenvalue
-        if radius > 0.0:
-            if a >= c:
-                ex, ey = a - (mean - radius), b
-            else:
-                ex, ey = b, c - (mean - radius)
-            norm = math.sqrt(ex * ex + ey * ey)
-            ex /= norm
-            ey /= norm
+        # eigenvector of l1: (l1 - c, b) or (b, l1 - a), whichever is longer (one of them
+        # can vanish by round-off, e.g. a = c +- 1 ulp and b = 0); none: M ~ l I
+        ax_, ay_ = (mean + radius) - c, b
+        bx_, by_ = b, (mean + radius) - a
+        norm_a = math.sqrt(ax_ * ax_ + ay_ * ay_)
+        norm_b = math.sqrt(bx_ * bx_ + by_ * by_)
+        if norm_a >= norm_b and norm_a > 0.0:
+            ex, ey = ax_ / norm_a, ay_ / norm_a
+        elif norm_b > 0.0:
+            ex, ey = bx_ / norm_b, by_ / norm_b
         else:
             ex, ey = 1.0, 0.0
         inverse[i, 0] = ex * ex / large + ey * ey / small

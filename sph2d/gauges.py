@@ -65,10 +65,18 @@ length with the volume-front convention (each particle's volume spread over its 
 
 the same quantity as a shallow-water cell's h, so the two models' deposits compare on
 one definition; the bins' sum times ``width`` is the total volume exactly.
+
+Volume thickness at a station
+-----------------------------
+:func:`volume_thickness` is the same volume per unit length in one window centred on
+each station (default 4 dp wide): a gauge reading that moves continuously as particles
+pass (a particle entering the window by dx changes it by dx V_i / (dp window)) instead
+of in steps of dp, at the price of seeing the layer's volume, not its free surface
+(spray counts, a void does not).
 """
 import numpy as np
 
-__all__ = ["layer_thickness", "thickness_profile", "volume_thickness_profile", "front_position",
+__all__ = ["layer_thickness", "thickness_profile", "volume_thickness_profile", "volume_thickness", "front_position",
            "volume_front",
            "downstream_volume_front", "DEFAULT_GAP_FACTOR", "DEFAULT_VOLUME_FRACTION"]
 
@@ -272,3 +280,24 @@ def volume_thickness_profile(x, dp, *, width=None, volume=None, x_min=None, x_ma
     upper = np.minimum(edges[1:, None], (x + 0.5 * dp)[None, :])
     inside = np.clip(upper - lower, 0.0, None) / dp
     return 0.5 * (edges[:-1] + edges[1:]), inside @ volume / width
+
+
+def volume_thickness(x, dp, stations, *, window=None, volume=None):
+    """Volume per unit bed length [m] in a window of width ``window`` (default 4 dp) centred
+    on each station (see the module doc): the volume-front convention, each particle's
+    volume ``volume[i]`` [m^2] (default dp^2) spread over [x_i - dp/2, x_i + dp/2]."""
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or not np.all(np.isfinite(x)):
+        raise ValueError("x must be a finite 1D array")
+    if not (np.isfinite(dp) and dp > 0):
+        raise ValueError(f"dp must be positive and finite, got {dp!r}")
+    window = 4.0 * dp if window is None else float(window)
+    if not (np.isfinite(window) and window > 0):
+        raise ValueError(f"window must be positive and finite, got {window!r}")
+    volume = np.full(x.size, dp * dp) if volume is None else np.asarray(volume, dtype=float)
+    if volume.shape != x.shape:
+        raise ValueError(f"volume must have the shape of x {x.shape}, got {volume.shape}")
+    stations = np.atleast_1d(np.asarray(stations, dtype=float))
+    lower = np.maximum((stations - 0.5 * window)[:, None], (x - 0.5 * dp)[None, :])
+    upper = np.minimum((stations + 0.5 * window)[:, None], (x + 0.5 * dp)[None, :])
+    return np.clip(upper - lower, 0.0, None) / dp @ volume / window

@@ -94,6 +94,20 @@ def test_correction_matches_floored_inverse(seed, low, spread):
     assert np.allclose(grad_v.reshape(2, 2), expected, rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("moment", [(0.48696074107168820, 0.0, np.nextafter(0.48696074107168820, 1.0)),
+                                    (0.3, 0.0, 0.3), (0.3, 1e-18, 0.3), (0.0, 0.0, 0.0), (0.2, 0.0, 0.6)])
+def test_floored_inverse_of_nearly_isotropic_moments(moment):
+    """Eigenvalues equal to within an ulp (a symmetric corner particle: M_xx = M_yy +- 1 ulp,
+    M_xy = 0 made the eigenvector 0/0 in a laigle-a run at dp = 5 mm): finite, and the
+    floored inverse of numpy's eigen-decomposition."""
+    M = np.array([[moment[0], moment[1]], [moment[1], moment[2]]])
+    w, V = np.linalg.eigh(M)
+    expected = V @ np.diag(1.0 / np.maximum(w, CORRECTION_MIN_EIGENVALUE)) @ V.T
+    inverse = np.empty((1, 3))
+    floored_inverse_moment(np.array([moment]), CORRECTION_MIN_EIGENVALUE, inverse)
+    assert np.allclose(inverse[0], [expected[0, 0], expected[0, 1], expected[1, 1]], rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("field, value", [("gradient_correction", "yes"), ("gradient_correction", True),
                                           ("morris_fraction", -0.1), ("morris_fraction", 1.5),
                                           ("morris_fraction", float("nan"))])

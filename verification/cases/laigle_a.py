@@ -35,7 +35,11 @@ Models
 
 Gauges: bed-normal layer thickness at ``gauges`` (m downstream of the gate), from
 :func:`sph2d.gauges.layer_thickness` (window 2 dp, free surface = top of the
-contiguous particle stack + dp/2) and from the sw1d cell depths.
+contiguous particle stack + dp/2) and from the sw1d cell depths. ``volume_gauges.csv``
+also holds the SPH volume per bed length in a 4 dp window at each gauge
+(:func:`sph2d.gauges.volume_thickness`, the quantity a shallow-water h is): it does not
+step in dp, so it is what the implicit/explicit comparison of ``benchmarks/implicit_viscosity.py``
+reads.
 
 Fronts (issue 5):
 
@@ -82,7 +86,7 @@ import numpy as np
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult, Table, front_table
+from .base import Case, CaseResult, Table, front_table, gauges_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import build_sph_flume, damped_start, run_sw1d_flume, wedge_reservoir
 
@@ -321,7 +325,7 @@ def _build_sph(params, geometry, momentum):
 
 
 def _run_sph(params, geometry, momentum, result, progress):
-    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front
+    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front, volume_thickness
 
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
@@ -341,7 +345,7 @@ def _run_sph(params, geometry, momentum, result, progress):
     sim.time = 0.0
     LOGGER.info("%s: gate removed at once; the clock restarts at t = 0 s", label)
 
-    samples = {"t": [], "h": [], "front": [], "volume_front": []}
+    samples = {"t": [], "h": [], "h_volume": [], "front": [], "volume_front": []}
     snapshots = {"relaxed": relaxed}
     snapshot_times = [t for t in params.snapshot_times if t <= params.t_end]
 
@@ -349,6 +353,8 @@ def _run_sph(params, geometry, momentum, result, progress):
         snap_x = s.fluid.x
         samples["t"].append(s.time)
         samples["h"].append(layer_thickness(snap_x[:, 0], snap_x[:, 1], params.dp, params.gauges))
+        samples["h_volume"].append(volume_thickness(snap_x[:, 0], params.dp, params.gauges,
+                                                    volume=s.fluid.mass / params.rho))
         samples["front"].append(front_position(snap_x[:, 0], snap_x[:, 1], params.dp))
         samples["volume_front"].append(volume_front(snap_x[:, 0], params.dp, params.front_volume_fraction,
                                                     volume=s.fluid.mass / params.rho))
@@ -363,8 +369,11 @@ def _run_sph(params, geometry, momentum, result, progress):
     t = np.asarray(samples["t"])
     h = np.asarray(samples["h"])
     gauges = result.table("gauges")
+    volume_gauges = result.tables.setdefault("volume_gauges", gauges_table())
+    h_volume = np.asarray(samples["h_volume"])
     for k, station in enumerate(params.gauges):
         gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
+        volume_gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h_volume[:, k])
     result.table("front").extend(label, t, np.asarray(samples["front"]))
     result.tables.setdefault("volume_front", volume_front_table()).extend(
         label, t, np.asarray(samples["volume_front"]))
