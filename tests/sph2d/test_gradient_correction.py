@@ -94,7 +94,7 @@ def test_correction_matches_floored_inverse(seed, low, spread):
     assert np.allclose(grad_v.reshape(2, 2), expected, rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("moment", [(0.48696074107168820, 0.0, np.nextafter(0.48696074107168820, 1.0)),
+@pytest.mark.parametrize("moment", [(0.48696074107168813, 0.0, 0.4869607410716882),
                                     (0.3, 0.0, 0.3), (0.3, 1e-18, 0.3), (0.0, 0.0, 0.0), (0.2, 0.0, 0.6)])
 def test_floored_inverse_of_nearly_isotropic_moments(moment):
     """Eigenvalues equal to within an ulp (a symmetric corner particle: M_xx = M_yy +- 1 ulp,
