@@ -332,15 +332,19 @@ class Simulation:
 
     def _implicit_kick(self, fluid, previous_acceleration, dt, x_half, rho_half):
         """v_{n+1} of the implicit path: the explicit kick v* = v_n + dt a_explicit, then the
-        implicit viscous step (warm-started from v_n + dt a_n), then the optional Picard
-        corrector passes."""
+        implicit viscous step (warm-started from v_n + dt a_n), then the Picard corrector
+        passes (viscosity re-evaluated at theta v_{n+1} + (1 - theta) v_n, solve repeated)."""
         n = fluid.n
         v_star, guess = np.empty((n, 2)), np.empty((n, 2))
         integrator.kick(fluid.v, fluid.acceleration, dt, 1.0, v_star)
         integrator.kick(fluid.v, previous_acceleration, dt, 1.0, guess)
         v_solved = self._implicit_solve(v_star, fluid.v, guess, dt, fluid.mass)
+        theta = self.params.implicit_theta
         for _ in range(self.params.viscous_corrector):
-            self._correct_viscosity(fluid, x_half, v_solved, rho_half)
+            # the viscosity where the theta scheme evaluates the viscous term: at v_{n+1} for
+            # backward Euler, at the mid-step velocity for Crank-Nicolson
+            v_theta = v_solved if theta == 1.0 else theta * v_solved + (1.0 - theta) * fluid.v
+            self._correct_viscosity(fluid, x_half, v_theta, rho_half)
             v_solved = self._implicit_solve(v_star, fluid.v, v_solved, dt, fluid.mass)
         return v_solved
 

@@ -89,14 +89,17 @@ class SPHParameters:
     implicit_solver : with ``"implicit"``, ``"cg"`` (backward Euler on the whole pair
         operator by conjugate gradients) or ``"pairwise"`` (Litvinov et al. 2010 pair
         splitting, forward and backward sweep).
-    viscous_corrector : Picard corrector passes of the implicit step (default 0): after
+    viscous_corrector : Picard corrector passes of the implicit step (default 1): after
         a solve, the viscosity is re-evaluated from the new velocities and the solve
-        repeated.
+        repeated (measured on laigle-a at dp = 8 mm from one relaxed state: the gauge peak
+        at 0.5 m 3.7 % from the explicit run without it, 0.6 % with it; +41 % cost per step).
     implicit_theta : the theta of the implicit viscous step, in [0.5, 1]: 1 (default) is
         backward Euler (first order in time, L-stable: the stiff plug modes are damped in one
-        step); 0.5 is Crank-Nicolson (second order, but stiff modes are only neutrally
-        damped, and with eq. 14 the explicit remainder can then grow, see
-        :mod:`sph2d.implicit`).
+        step); 0.5 is Crank-Nicolson (second order: an HB channel start-up at 46x the explicit
+        limit within 0.03 % of the explicit run, against 2.9 % for backward Euler; but the
+        stiff plug modes are only neutrally damped: a jittered material-A box at rest keeps
+        2-3x backward Euler's residual kinetic energy, growing 1-2 % over 1500 steps at
+        B = 100-1000 s; see :mod:`sph2d.implicit`).
     implicit_tolerance : conjugate gradients stop at ||r||_M <= tolerance ||b||_M
         (mass-weighted norms; default 1e-6).
     implicit_max_iterations : conjugate-gradient iterations before the step fails
@@ -128,7 +131,7 @@ class SPHParameters:
     wall_stress_form: bool = False
     viscous_integration: str = "explicit"
     implicit_solver: str = "cg"
-    viscous_corrector: int = 0
+    viscous_corrector: int = 1
     implicit_theta: float = 1.0
     implicit_tolerance: float = 1e-6
     implicit_max_iterations: int = 2000

@@ -241,7 +241,7 @@ class ViscousParameters(ParameterSet):
                                 "Litvinov et al. (2010) pairwise splitting")
     theta: float = parameter(1.0, unit="-", minimum=0.5, maximum=1.0,
                              doc="implicit theta: 1 backward Euler (L-stable), 0.5 Crank-Nicolson")
-    corrector: int = parameter(0, unit="-", minimum=0, maximum=10,
+    corrector: int = parameter(1, unit="-", minimum=0, maximum=10,
                                doc="Picard corrector passes (viscosity re-evaluated from the new velocities)")
     tolerance: float = parameter(1e-6, unit="-", minimum=0.0, maximum=1.0, exclusive_minimum=True,
                                  exclusive_maximum=True,

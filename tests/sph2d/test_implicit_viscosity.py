@@ -160,12 +160,12 @@ def test_hb_startup_against_fipy_at_the_acoustic_dt():
     viscous limit 46x below the acoustic one) from rest, at the acoustic dt.
 
     Measured L2 vs FiPy at t = 0.1 / 0.3 / 0.6 / 1.2 s: explicit 0.14 / 0.73 / 1.24 / 1.57 %;
-    implicit theta = 0.5 (Crank-Nicolson) 0.14 / 0.69 / 1.21 / 1.55 % (0.16 % or less from
-    the explicit run); backward Euler 3.48 / 2.91 / 2.83 / 2.58 % (first order in time: its
-    lag of the start-up transient is 3.4 % of the explicit run at t = 0.1 s, 8 steps in).
-    Bounds: Crank-Nicolson within the explicit run's bound (3 %, test_poiseuille.py) and
-    within 0.5 % of the explicit run; backward Euler within the explicit bound plus its
-    measured first-order lag, 4 %."""
+    implicit, backward Euler with one Picard corrector (the default) 2.94 / 2.03 / 2.05 /
+    2.03 % (without the corrector 3.48 / 2.91 / 2.83 / 2.58 %: backward Euler's first-order
+    lag of the start-up transient, 8 steps in at t = 0.1 s); theta = 0.5 (Crank-Nicolson,
+    the corrector at the mid-step velocity) 0.12 / 0.72 / 1.24 / 1.57 %, within 0.03 % of the
+    explicit run (second order in time). Bounds: the explicit run's bound, 3 %
+    (test_poiseuille.py), for both; Crank-Nicolson within 0.2 % of the explicit run."""
     from analytic import startup_poiseuille
 
     explicit_sim, explicit = startup(HB_LAW)
@@ -178,13 +178,13 @@ def test_hb_startup_against_fipy_at_the_acoustic_dt():
                 for k, s in enumerate(snaps)]
 
     assert max(errors(explicit)) < 0.03
-    for theta, bound in ((0.5, 0.03), (1.0, 0.04)):
+    for theta in (1.0, 0.5):
         sim, snaps = startup(HB_LAW, viscous_integration="implicit", implicit_theta=theta)
         assert sim.binding_limit == "acoustic" and sim.dt_next > 40 * explicit_sim.dt_next
-        assert max(errors(snaps)) < bound, (theta, errors(snaps), errors(explicit))
+        assert max(errors(snaps)) < 0.03, (theta, errors(snaps), errors(explicit))
         if theta == 0.5:
             assert max(l2_relative(s["velocities"][:, 0], r["velocities"][:, 0])
-                       for s, r in zip(snaps, explicit)) < 0.005
+                       for s, r in zip(snaps, explicit)) < 0.002
 
 
 # ----------------------------------------------------------------------------- 5
