@@ -19,7 +19,10 @@ Public API::
                            periodic_x=None | (x0, x1), periodic_y=None | (y0, y1),
                            domain=(xmin, xmax, ymin, ymax) | None,
                            gradient_correction="stress" | "strain_rate" | "off",
-                           morris_fraction=1.0)                # in [0, 1]; eq. 14 only
+                           morris_fraction=1.0,                # in [0, 1]; eq. 14 only
+                           viscous_integration="explicit" | "implicit",   # sph2d.implicit
+                           implicit_solver="cg" | "pairwise", implicit_theta=1.0,
+                           viscous_corrector=1, implicit_tolerance=1e-6)
     sim = Simulation(params, fluid_positions,                       # (N, 2) [m]
                      walls=[Wall("bed", positions, velocity=(0.0, 0.0)), ...],
                      fluid_velocities=None)
@@ -27,7 +30,8 @@ Public API::
     sim.remove_wall("gate")
     sim.run(t_end, output_times=[...], on_output=callback, progress=False)
     sim.step()                       # one step of eq. (19)'s dt; sim.advance(n_steps)
-    sim.time, sim.step_count, sim.dt_next, sim.dt_limits
+    sim.time, sim.step_count, sim.dt_next, sim.dt_limits, sim.binding_limit
+    sph2d.threads.set_threads(2)     # all kernels on 2 threads, the same bits as on 1
     sim.fluid.x, .v, .rho, .p, .eta, .shear_rate, .mass, .ids   # cell-sorted order!
     sim.snapshot() -> dict           # original particle order, see sph2d.io
     sim.diagnostics                  # dict of arrays (time, dt, kinetic_energy, ...)
@@ -39,8 +43,9 @@ dp)``, ``wall_segment(p0, p1, spacing)``, ``poiseuille_channel``, ``dam_break_ta
 An unstable run raises :class:`SimulationUnstable` (time, step, particle, position) and
 keeps the last good state. Bad parameters raise ValueError before any kernel runs.
 
-Modules: kernels, neighbours, equations, boundaries, integrator, state, solver, io, cases,
-gauges. (The exact regularised Poiseuille profile lives in
+Modules: kernels, neighbours, equations, boundaries, implicit (the backward-Euler viscous
+step), integrator, state, solver, threads (serial or parallel kernels, the same bits), io,
+cases, gauges. (The exact regularised Poiseuille profile lives in
 ``analytic.regularised_poiseuille_velocity``.)
 
 Choices beyond the paper (each documented where it lives): the density is drifted like
@@ -49,6 +54,12 @@ Kajtar's normalised shape and sqrt(K_b) in eq. (19) (:mod:`sph2d.boundaries`); w
 carry a no-slip surface for Morris et al. (1997) extrapolation, and with eq. (14) the wall
 particles carry their own deviatoric stress; eq. (14) uses -(2/3) eta div(v) I (paper
 eq. 6 drops the eta).
+
+Implicit viscosity (a departure, off by default: ``viscous_integration="implicit"``,
+:mod:`sph2d.implicit`): the pairwise viscous terms (eq. 12's Cleary term, eq. 14's Morris
+compact part, their wall terms) backward in time with a Picard corrector, the rest
+explicit; eq. (19)'s viscous limit then no longer applies (laigle-a at dp = 3 mm: 30x
+larger steps).
 
 Two departures from the paper for accuracy, both on by default and both keeping every
 momentum sum antisymmetric (linear momentum conserved to round-off; eq. 12 also angular):

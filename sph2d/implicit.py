@@ -12,8 +12,9 @@ of this code that is a *pairwise* exchange of relative velocity,
     a_i += m_j T_ij (v_i - v_j),     a_j -= m_i T_ij (v_i - v_j),      T_ij = T_ji <= 0,
 
 (a symmetric, negative semi-definite 2x2 tensor per pair) is treated implicitly, with the
-viscosity frozen at the step's mid-point strain rate (a Picard linearisation; an optional
-corrector re-evaluates eta from the new velocities, ``viscous_corrector``):
+viscosity frozen at the step's mid-point strain rate (a Picard linearisation), then once
+more with eta re-evaluated from the new velocities (``viscous_corrector``, default 1; for
+theta < 1 at theta v_{n+1} + (1 - theta) v_n):
 
 * eq. (12): the Cleary/Monaghan term with the harmonic mean (13),
   T_ij = 16 F_ij / (rho_i rho_j (1/eta_i + 1/eta_j) (r^2 + 0.01 h^2)) r_ij r_ij^T;

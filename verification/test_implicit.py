@@ -14,8 +14,10 @@ between two explicit runs that differ only in their CFL number (measured:
 benchmarks/implicit_viscosity.py, explicit CFL 0.5 vs 0.25), while the volume thickness
 moved by 0.2 %.
 
-Measured (2 shared cores): volume front ..., peak ..., arrivals ... . Bounds: 2 % (the issue's
-target); the arrival times to 2 % as well.
+Measured (backward Euler with one Picard corrector, the default): volume front 0.17 %,
+peak at 0.5 m -0.95 %, arrivals 0.10 / -0.01 %, in 2300 steps against 18,759 (without the
+corrector: 0.3 %, +3.7 %, -0.6 / +1.6 %; the peak then converges at first order in dt:
++1.7 % at CFL 0.25, +0.5 % at 0.125). Bounds: 2 % for all three (the issue's target).
 """
 import dataclasses
 
