@@ -10,10 +10,11 @@ in its own cell or one of the 8 around it. Each step:
 2. :func:`find_fluid_pairs` -- each fluid-fluid pair once (``i < j``): the own cell and
    half of the 8 neighbour cells (right, upper-left, upper, upper-right). The pair list
    stores ``r_ij = r_i - r_j`` and ``F`` with ``grad_i W_ij = F r_ij`` and is reused by
-   every pass of the step (continuity and velocity gradient, then forces). Two passes:
-   count the pairs of each cell, then fill each cell's slice; the pairs of a cell stay
-   contiguous (``PairList.offsets``), which is what the colour-class loops of
-   :mod:`sph2d.threads` run over.
+   every pass of the step (continuity and velocity gradient, then forces). Each cell
+   writes its pairs into room for all its candidate pairs (counted from the cell
+   occupancies), then the cells' pairs are packed; the pairs of a cell stay contiguous
+   (``PairList.offsets``), which is what the colour-class loops of :mod:`sph2d.threads`
+   run over.
 3. :func:`find_wall_pairs` -- for each fluid particle, the wall particles of the 9 cells
    around it (walls have their own sorted list); a particle's wall pairs are contiguous.
 
@@ -35,8 +36,8 @@ from numba import prange
 from .kernels import kernel_gradient_factor
 from .threads import twin_kernel
 
-__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList", "count_fluid_pairs",
-           "fill_fluid_pairs", "count_wall_pairs", "fill_wall_pairs"]
+__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList", "candidate_counts",
+           "fill_fluid_pairs", "compact_pairs", "count_wall_pairs", "fill_wall_pairs"]
 
 
 @dataclass(frozen=True)
@@ -160,40 +161,29 @@ def stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y):
 
 
 @twin_kernel
-def count_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y, support, counts):
-    """``counts[c]``: the number of fluid-fluid pairs within the support whose first
-    particle lies in cell c (the half stencil, each pair once), as
-    :func:`fill_fluid_pairs` emits them."""
-    support2 = support * support
+def candidate_counts(cell_start, nx, ny, periodic_x, periodic_y, counts):
+    """``counts[c]``: the candidate pairs of cell c (every particle pair of its half
+    stencil, within the support or not): an upper bound on its pairs, from the cell
+    occupancies alone."""
     for c in prange(nx * ny):
         cx = c % nx
         cy = c // nx
-        s0 = cell_start[c]
-        s1 = cell_start[c + 1]
-        found = 0
-        for k in range(5):
+        own = cell_start[c + 1] - cell_start[c]
+        candidates = own * (own - 1) // 2
+        for k in range(1, 5):
             nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
-            if nc < 0 or s0 == s1:
-                continue
-            t1 = cell_start[nc + 1]
-            for i in range(s0, s1):
-                t0 = i + 1 if k == 0 else cell_start[nc]
-                xi = x[i, 0]
-                yi = x[i, 1]
-                for j in range(t0, t1):
-                    dx = minimum_image(xi - x[j, 0], periodic_x, length_x)
-                    dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
-                    if dx * dx + dy * dy < support2:
-                        found += 1
-        counts[c] = found
+            if nc >= 0:
+                candidates += own * (cell_start[nc + 1] - cell_start[nc])
+        counts[c] = candidates
 
 
 @twin_kernel
 def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
-                     h, kernel_code, support, cells, colour_start, pair_cell_start, v, rho, mass, grad_v,
-                     pair_i, pair_j, pair_rx, pair_ry, pair_f):
-    """Fluid-fluid pairs within the support, each once (``i < j``), cell c's pairs at
-    ``pair_cell_start[c]:pair_cell_start[c + 1]`` (from :func:`count_fluid_pairs`).
+                     h, kernel_code, support, cells, colour_start, slot_start, v, rho, mass, grad_v,
+                     pair_counts, pair_i, pair_j, pair_rx, pair_ry, pair_f):
+    """Fluid-fluid pairs within the support, each once (``i < j``): cell c's pairs go to
+    the slots from ``slot_start[c]`` (room for its candidates, :func:`candidate_counts`)
+    and their number to ``pair_counts[c]``; :func:`compact_pairs` then packs them.
 
     ``x`` must be sorted by cell (see :func:`sort_by_cell`). While a pair is at hand, it
     also accumulates the difference-form velocity gradient into ``grad_v`` (N, 4)
@@ -217,7 +207,7 @@ def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
             cy = c // nx
             s0 = cell_start[c]
             s1 = cell_start[c + 1]
-            count = pair_cell_start[c]
+            count = slot_start[c]
             for k in range(5):
                 nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
                 if nc < 0 or s0 == s1:
@@ -266,6 +256,22 @@ def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, le
                         grad_v[i, 1] -= l1
                         grad_v[i, 2] -= l2
                         grad_v[i, 3] -= l3
+            pair_counts[c] = count - slot_start[c]
+
+
+@twin_kernel
+def compact_pairs(slot_start, offsets, slot_i, slot_j, slot_rx, slot_ry, slot_f,
+                  pair_i, pair_j, pair_rx, pair_ry, pair_f):
+    """Pack each cell's pairs from its slots into ``offsets[c]:offsets[c + 1]``."""
+    for c in prange(offsets.shape[0] - 1):
+        source = slot_start[c]
+        for k in range(offsets[c], offsets[c + 1]):
+            pair_i[k] = slot_i[source]
+            pair_j[k] = slot_j[source]
+            pair_rx[k] = slot_rx[source]
+            pair_ry[k] = slot_ry[source]
+            pair_f[k] = slot_f[source]
+            source += 1
 
 
 @numba.njit(cache=True, inline="always")
@@ -378,16 +384,21 @@ class PairList:
 
 
 def find_fluid_pairs(pairs: PairList, grid: CellGrid, x, cell_start, h, kernel_code, support, cells,
-                     colour_start, v, rho, mass, grad_v) -> None:
+                     colour_start, v, rho, mass, grad_v, slots: PairList | None = None) -> None:
     """Fill ``pairs`` with the fluid-fluid pairs (and ``grad_v`` with the fluid part of the
-    velocity gradient, unless it has 0 rows): count per cell, then fill cell by cell."""
+    velocity gradient, unless it has 0 rows): each cell's pairs into room for its
+    candidates (``slots``, a work PairList kept between calls), then packed cell by cell."""
     g = grid
+    slots = PairList(16) if slots is None else slots
+    candidates = np.empty(g.n_cells, np.int64)
+    candidate_counts(cell_start, g.nx, g.ny, g.periodic_x, g.periodic_y, candidates)
+    slots.reserve(candidates)
     counts = np.empty(g.n_cells, np.int64)
-    count_fluid_pairs(x, cell_start, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y, support,
-                      counts)
-    pairs.reserve(counts)
     fill_fluid_pairs(x, cell_start, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y, h,
-                     kernel_code, support, cells, colour_start, pairs.offsets, v, rho, mass, grad_v, *pairs.arrays)
+                     kernel_code, support, cells, colour_start, slots.offsets, v, rho, mass, grad_v, counts,
+                     *slots.arrays)
+    pairs.reserve(counts)
+    compact_pairs(slots.offsets, pairs.offsets, *slots.arrays, *pairs.arrays)
 
 
 def find_wall_pairs(pairs: PairList, grid: CellGrid, x, wall_x, wall_cell_start, h, kernel_code, support) -> None:

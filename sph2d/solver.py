@@ -150,6 +150,7 @@ class Simulation:
         self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
         self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
         self.fluid_pairs = neighbours.PairList(30 * n)
+        self._pair_slots = neighbours.PairList(90 * n)     # work space of the pair search
         self.wall_pairs = neighbours.PairList(10 * n)
         self.time = 0.0
         self.step_count = 0
@@ -200,7 +201,7 @@ class Simulation:
         # 1. neighbours, and (fused into the same pass) the fluid part of the velocity gradient
         grad_v = np.empty((n, 4))
         neighbours.find_fluid_pairs(self.fluid_pairs, g, x, self._cell_start, h, code, support, self._colour_cells,
-                                    self._colour_start, v, rho, fluid.mass, grad_v)
+                                    self._colour_start, v, rho, fluid.mass, grad_v, self._pair_slots)
         fp = self.fluid_pairs
         schedule = self._schedule()
         walls = self._wall_cells()
@@ -277,9 +278,10 @@ class Simulation:
         self.binding_limit = min(applied, key=applied.get)
         self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, applied["viscous"], dt_boundary)
 
-    def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls):
+    def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls, rows=None):
         """Pair tensors, neighbour rows and wall terms of the implicit viscous operator at
-        the current viscosity (:mod:`sph2d.implicit`)."""
+        the current viscosity (:mod:`sph2d.implicit`); ``rows``: the neighbour rows of the
+        same pair list, when already built."""
         P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
         n = fluid.mass.shape[0]
         form = implicit.CLEARY_FORM if P.momentum == "eq12" else implicit.MORRIS_FORM
@@ -297,9 +299,12 @@ class Simulation:
         system = {"tensor": tensor, "wall_tensor": wall_tensor, "wall_v": wall_v, "diagonal": diagonal,
                   "source": source}
         if P.implicit_solver == "cg":
-            offsets, partner, pair = implicit.neighbour_rows(fp.count, fp.first, fp.second, n)
+            if rows is None:
+                rows = implicit.neighbour_rows(fp.count, fp.first, fp.second, n)
+            offsets, partner, pair = rows
             coef = implicit.row_coefficients(offsets, partner, pair, tensor, fluid.mass, form == implicit.MORRIS_FORM)
             system["rows"] = (offsets, partner, coef)
+            system["pair_rows"] = rows
         return system
 
     def _correct_viscosity(self, fluid, x, v, rho):
@@ -328,7 +333,8 @@ class Simulation:
                                    law.tau_c, law.K, law.n, P.B, walls.n, np.zeros((walls.n, 3)), wall_eta,
                                    np.zeros((walls.n, 4)))
         stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
-        self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls)
+        self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls,
+                                                     self._viscous_system.get("pair_rows"))
 
     def _implicit_kick(self, fluid, previous_acceleration, dt, x_half, rho_half):
         """v_{n+1} of the implicit path: the explicit kick v* = v_n + dt a_explicit, then the
