@@ -97,7 +97,8 @@ def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():
     it leads sw1d's volume front by ~23 %, see the case docstring), so the asserted metrics
     pass here."""
     case = CASES["laigle-a"]
-    params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq12"])
+    params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq12",
+                                                                         "viscous.integration=explicit"])
     result = case.run(params, ("sw1d", "sph"), progress=False)
     for metric in result.metrics:
         print(metric.line())
@@ -110,7 +111,8 @@ def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():
     assert_passed(result)
 
 
-LAIGLE_EQ12_TO_1_5_S = ["dp=0.008", "t_end=1.5", "relax_steps=1000", "momentum=eq12"]
+LAIGLE_EQ12_TO_1_5_S = ["dp=0.008", "t_end=1.5", "relax_steps=1000", "momentum=eq12",
+                        "viscous.integration=explicit"]     # the paper's discretisation
 
 
 def test_laigle_eq12_with_the_stress_form_wall_term_agrees_at_1_5_s():

@@ -2,7 +2,8 @@
 unstable runs, refusal to overwrite, and the ParaView / animation outputs.
 
 The resume tests run the real command line (``python -m sph2d run``) in subprocesses on
-a coarse laigle-a (dp = 2 cm, 0.6 s, eq. 12, about 800 SPH steps, a few seconds each), kill
+a coarse laigle-a (dp = 2 cm, 0.6 s, eq. 12, explicit and implicit viscosity, about 800 / 550
+SPH steps, a few seconds each), kill
 them at a random step after the gate opens, resume, and compare every output file and
 every particle frame with an uninterrupted run, byte for byte / bit for bit. The step is
 drawn at random per run and printed in the failure message, so a failure can be replayed.
@@ -27,6 +28,7 @@ from verification.overrides import apply_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ["dp=0.02", "t_end=0.6", "relax_steps=300", "momentum=eq12"]
+INTEGRATIONS = ("explicit", "implicit")      # the paper's viscous step and sph2d.implicit
 LABEL = "sph-eq12"
 OUTPUTS = ("gauges.csv", "front.csv", "profiles.csv", "metrics.json")
 KILLER = textwrap.dedent("""
@@ -48,9 +50,9 @@ KILLER = textwrap.dedent("""
 """)
 
 
-def _small_case_file(folder: Path) -> Path:
+def _small_case_file(folder: Path, integration: str = "explicit") -> Path:
     case = CASES["laigle-a"]
-    params = apply_overrides(case.parameters, SMALL)
+    params = apply_overrides(case.parameters, SMALL + [f"viscous.integration={integration}"])
     output = OutputOptions(figures=False, snapshot_interval=0.1, vtk=True, checkpoint_minutes=0.0002)
     path = folder / "small.toml"
     path.write_text(case_file_text(case, params, output))
@@ -62,13 +64,21 @@ def _run(args, timeout=300):
                           timeout=timeout)
 
 
-@pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("uninterrupted")
-    case_file = _small_case_file(folder)
+@pytest.fixture(scope="module", params=INTEGRATIONS)
+def uninterrupted(request, tmp_path_factory):
+    """(case file, run folder, SPH steps after the gate opened) of an uninterrupted run,
+    explicit (~800 steps) and implicit (~550 steps) viscosity."""
+    import json
+
+    folder = tmp_path_factory.mktemp(f"uninterrupted-{request.param}")
+    case_file = _small_case_file(folder, request.param)
     completed = _run(["-m", "sph2d", "run", str(case_file), "--out", str(folder / "run"), "--quiet"])
-    assert completed.returncode == 0, completed.stderr
-    return case_file, folder / "run"
+    # exit 1 = a metric failed: at dp = 2 cm the implicit path's damped start stays 12 % from
+    # hydrostatic (a resolution floor: 4.4 % at 8 mm, 2.2 % at 3 mm), over its 5 % bound; the
+    # resume tests compare outputs, not metrics
+    assert completed.returncode in (0, 1), completed.stderr
+    steps = json.loads((folder / "run" / "case.json").read_text())["derived"][f"{LABEL}_steps"]
+    return case_file, folder / "run", steps, completed.returncode
 
 
 def _assert_same_results(reference: Path, resumed: Path, context: str):
@@ -94,8 +104,8 @@ def _checkpoint_time(folder: Path) -> float:
 
 @pytest.mark.parametrize("how", ["kill", "term"])
 def test_resume_after_sigkill_or_sigterm_equals_the_uninterrupted_run(how, uninterrupted, tmp_path):
-    case_file, reference = uninterrupted
-    kill_at = random.randint(150, 650)
+    case_file, reference, steps, status = uninterrupted
+    kill_at = random.randint(int(0.2 * steps), int(0.8 * steps))
     context = f"{how} at step {kill_at}"
     out = tmp_path / "run"
     killed = _run(["-c", KILLER, str(kill_at), how, "run", str(case_file), "--out", str(out), "--quiet"])
@@ -107,7 +117,7 @@ def test_resume_after_sigkill_or_sigterm_equals_the_uninterrupted_run(how, unint
     stopped_at = _checkpoint_time(out)
     assert 0.0 < stopped_at < 0.6, f"no mid-run checkpoint to resume from ({context})"
     resumed = _run(["-m", "sph2d", "run", "--resume", str(out), "--quiet"])
-    assert resumed.returncode == 0, (context, resumed.stderr)
+    assert resumed.returncode == status, (context, resumed.stderr)
     assert f"resumed from {LABEL}.npz" in (out / "run.log").read_text()
     _assert_same_results(reference, out, context)
 
@@ -115,7 +125,7 @@ def test_resume_after_sigkill_or_sigterm_equals_the_uninterrupted_run(how, unint
 def test_vtk_output_opens_as_a_paraview_time_series(uninterrupted):
     import meshio
 
-    _, run = uninterrupted
+    _, run, _, _ = uninterrupted
     collection = ElementTree.parse(run / "vtk" / f"{LABEL}.pvd").getroot()
     datasets = collection.find("Collection").findall("DataSet")
     assert [round(float(d.get("timestep")), 9) for d in datasets] == [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
@@ -131,7 +141,7 @@ def test_vtk_output_opens_as_a_paraview_time_series(uninterrupted):
 def test_animate_renders_every_frame(uninterrupted, tmp_path):
     from PIL import Image
 
-    _, run = uninterrupted
+    _, run, _, _ = uninterrupted
     target = tmp_path / "movie.gif"
     assert cli.main(["animate", str(run), "--field", "pressure", "--format", "gif", "--out", str(target)]) == 0
     with Image.open(target) as movie:

@@ -70,12 +70,15 @@ brings the eq. (12) volume front to 5.6 % of sw1d at dp = 8 mm (21 % without, to
 both in ``verification/test_cases.py``), 3.7 % at 5 mm and 3.9 % at 3 mm. The paper's own
 laigle-a results use eq. (14) (its text before Fig. 2), the case default.
 
-Cost: the viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max = 190 Pa s)
-sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm. Measured on this
-2-core machine (shared, noisy): the default (dp = 8 mm, t_end = 1.5 s, 3000 damped steps)
-23-42 s for the whole case; dp = 5 mm 150 s; dp = 3 mm 1448 s (213,143 SPH steps, 5,411
-fluid particles). The paper resolution is ``--dp 0.003`` (``report --full`` also runs to
-t_end = 3 s on a 6 m flume).
+Cost: the explicit viscous time-step limit 0.1 rho h^2 / (B tau_c) (eq. 19, eta_max =
+190 Pa s) sets dt ~ 8e-5 s at dp = 8 mm and ~1.1e-5 s at the paper's dp = 3 mm, 30x below the
+acoustic limit: an explicit run to 3 s at dp = 3 mm took 1,969 s of SPH wall time (507,294
+steps). The case therefore runs the viscous terms implicitly by default
+(``viscous.integration = "implicit"``, :mod:`sph2d.implicit`, a departure; ``explicit`` is
+the paper's path): 18,300 steps to 3 s at the acoustic limit, measured 393 s of SPH wall time
+on this shared 2-core machine (benchmarks/implicit_viscosity.py runs both side by side). The
+default is the paper's resolution dp = 3 mm to t_end = 1.5 s (a few minutes); CI runs
+dp = 8 mm to 1 s; ``report --full`` runs to t_end = 3 s on a 6 m flume.
 """
 import dataclasses
 import math
@@ -116,7 +119,7 @@ class LaigleParameters(ParameterSet):
     gauges: tuple[float, ...] = parameter((0.5, 1.0, 2.0), unit="m", minimum=0.0,
                                           exclusive_minimum=True,
                                           doc="gauge stations downstream of the gate")
-    dp: float = parameter(0.008, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
+    dp: float = parameter(0.003, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
                           doc="SPH particle spacing (paper: 0.003)")
     sw1d_refinement: int = parameter(4, unit="-", minimum=1, maximum=64,
                                      doc="sw1d cells per dp (dx = dp / sw1d_refinement)")
@@ -148,8 +151,9 @@ class LaigleParameters(ParameterSet):
     bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
                                          exclusive_minimum=True,
                                          doc="SPH bed: spacing of the rows below the bed line")
-    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
-                                           doc="SPH viscous integration (sph2d.implicit)")
+    viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit; explicit: the "
+                                               "paper's)")
     snapshot_times: tuple[float, ...] = parameter((0.15, 0.6), unit="s", minimum=0.0,
                                                   doc="particle figures after opening (paper "
                                                       "Figs. 3-4); later than t_end: skipped")
@@ -395,21 +399,27 @@ def _sph_metrics(params, geometry, runs, result):
                                          "the relaxed lattice of spacing dp fills the wedge "
                                          "as a staircase, each particle standing for its dp x dp cell "
                                          "(measured 1.5-2.0 mm at dp = 8 mm); tolerance dp/2")
+        implicit = params.viscous.integration == "implicit"
         result.add_metric(Metric(
             f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
-            0.1, "-", "mean |p - rho g (depth below the free surface)| / max hydrostatic p, after "
-            "the damped start",
-            "informational, see the note: with B tau_c = 190 Pa s at rest the damped start does "
-            "not reach hydrostatic equilibrium in relax_steps steps", asserted=False))
-        result.notes.append(
-            f"{label}: after {params.relax_steps} damped steps (B = "
-            f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
-            f"differs from the hydrostatic rho g (depth) on average by "
-            f"{100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % of its maximum (an "
-            "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
-            "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
-            "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
-            "up to 4524 (benchmarks/laigle_relaxation.py).")
+            0.05 if implicit else 0.1, "-", "mean |p - rho g (depth below the free surface)| / max "
+            "hydrostatic p, after the damped start",
+            "implicit viscosity: the damped steps run at the acoustic dt, so relax_steps = 3000 (1000 in "
+            "CI) is a pseudo-time of ~0.5 s, several long-wave crossings of the reservoir (measured 2.2 % "
+            "at dp = 3 mm, 4.4 % at 8 mm): within 5 % (the issue's bound). Explicit: informational, "
+            "with B tau_c = 190 Pa s at rest the damped steps run at the viscous dt and do not reach "
+            "hydrostatic equilibrium in relax_steps steps (see the note)", asserted=implicit))
+        if not implicit:
+            result.notes.append(
+                f"{label}: after {params.relax_steps} damped steps (B = "
+                f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
+                f"differs from the hydrostatic rho g (depth) on average by "
+                f"{100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % of its maximum (an "
+                "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
+                "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
+                "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
+                "up to 4524 (benchmarks/laigle_relaxation.py); with viscous.integration = implicit "
+                "(the default) 2.2 % at dp = 3 mm.")
         result.add_metric(Metric(
             f"{label}_stays_in_flume", result.derived[f"{label}_max_x_m"], params.flume_length, "m",
             "downstream-most fluid particle at t_end",
