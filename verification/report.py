@@ -37,7 +37,7 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         log(f"== {name}")
         start = time.perf_counter()
         try:
-            models = case.models_by_default
+            models = case.models_in_full if full else case.models_by_default
             result = run_case(case, params, models, folder, progress=progress, log=log)
         except Exception as error:  # a case that crashes is reported, the others still run
             all_passed = False

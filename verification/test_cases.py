@@ -78,7 +78,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     assert np.linalg.norm(u - exact) / np.linalg.norm(exact) <= 0.05
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
     "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "
     "(tolerance 12 %), discharge 15.0 % (at its 15 % tolerance); 10 layers 10.1 / 2.3 %: the single line's "
@@ -124,7 +124,7 @@ def test_laigle_eq12_with_the_stress_form_wall_term_agrees_at_1_5_s():
     assert_passed(case.run(params, ("sw1d", "sph"), progress=False))
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the paper's eq. (12) with its Cleary wall term: the leading 5 % of the volume is a sheet "
     "one particle thick floating ~1.6 dp above the bed line that receives only ~0.18 of the "
     "wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over [0.75, 1.5] s at "
@@ -133,3 +133,14 @@ def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S)
     assert_passed(case.run(params, ("sw1d", "sph"), progress=False))
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "deposit-slope's SPH deposit does not converge to h_c yet: at sph_dp = 2 mm after 4 s its "
+    "body is 1.62 h_c (bound 1 + h / h_c = 1.39) and it still creeps (1.19x the creep bound); at "
+    "1 mm after 16 s 1.40 h_c (bound 1.19). Suspected: the paper's single-line bed under the "
+    "release's 5.3 mm yielded layer; see verification/cases/deposit_slope.py"))
+def test_deposit_slope_sph_deposit_at_2mm():
+    case = CASES["deposit-slope"]
+    params = apply_overrides(case.parameters, ["sph_dp=0.002", "sph_t_end=4"])
+    assert_passed(case.run(params, ("analytic", "sw1d", "sph"), progress=False))

@@ -112,10 +112,16 @@ class Case:
     default_models: tuple = ()
     """Models run when none are named (``run``, ``report``, CI); empty: all ``models``.
     A model left out here can still be asked for with ``--models``."""
+    full_models: tuple = ()
+    """Models ``report --full`` runs; empty: ``models_by_default``."""
 
     @property
     def models_by_default(self) -> tuple:
         return tuple(self.default_models) or tuple(self.models)
+
+    @property
+    def models_in_full(self) -> tuple:
+        return tuple(self.full_models) or self.models_by_default
 
     def __post_init__(self):
         unknown = set(self.models) - set(MODEL_NAMES)
@@ -123,3 +129,5 @@ class Case:
             raise ValueError(f"case {self.name}: unknown models {sorted(unknown)}")
         if not set(self.default_models) <= set(self.models):
             raise ValueError(f"case {self.name}: default_models must be among its models")
+        if not set(self.full_models) <= set(self.models):
+            raise ValueError(f"case {self.name}: full_models must be among its models")

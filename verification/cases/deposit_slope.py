@@ -25,8 +25,8 @@ same balance rho g h (sin(theta) + cos(theta) dh/dx) = tau_c as Coussot's profil
   relative L1 difference over ``front_window`` lengths upslope of the tip.
 
 ``sph`` (sph2d, the flume of ``laigle-a`` with a rectangular lock: lattice of spacing
-``sph_dp`` at rho0, single-line walls at dp/3, eq. (14), the paper's viscous step factor
-0.1, a damped start with the gate closed, then the gate removed) runs to ``sph_t_end``.
+``sph_dp`` at rho0, single-line walls at dp/3, eq. (14), implicit viscosity, a damped
+start with the gate closed, then the gate removed) runs to ``sph_t_end``.
 The regularised law has no rest state: under the yield stress it creeps at a shear
 rate of at most gamma* ((tau_c + K gamma*^n)(1 - exp(-B gamma*)) = tau_c; 0.23 1/s for
 material A), so a deposit of thickness h is "at rest" when no particle is faster than
@@ -48,15 +48,24 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
   through dp/2, as sw1d's with its threshold).
 
 SPH is applicable here but not run by default (``--models analytic,sw1d,sph`` asks for
-it): this thin deposit is beyond an affordable resolution. At ``sph_dp`` = 2 mm,
-h_c = 6.7 mm is 3.3 particles and the lock 6; the viscous limit of eq. (19) is 5.0e-6 s
-(B tau_c = 190 Pa s), measured 2.9e5 steps per simulated second (142 s wall for the first
-second, 600 particles, on this machine), and the lock hardly flows: measured front 22 mm at 1 s (sw1d's tip: 77 mm),
-thickness still 1.74 h_c and creeping at 7.6 mm/s (max) at 1.25 s, above the creep
-bound 2.7 mm/s. Its 5.3 mm yielded layer is ~2 smoothing lengths: resolving it with ~4
-would take dp <= 1 mm, 8x the cost per simulated second, for the ~16 s the release
-takes to stop (sw1d). The SPH deposit is verified on ``deposit-slump``
-(:mod:`verification.cases.deposit_slump`), a release SPH resolves.
+it; ``report --full`` runs it): the thin deposit needs a fine resolution and the whole
+~16 s of the release. The viscous terms are implicit by default (:mod:`sph2d.implicit`):
+the explicit limit of eq. (19) is 1.25e-6 s at ``sph_dp`` = 1 mm (B tau_c = 190 Pa s),
+~2.6e7 steps to 16 s; implicit, 83,840 steps at the acoustic limit, measured 25 min of
+wall on this shared 2-core machine (2,400 particles; at dp = 2 mm to 1 s: 8.2 s against
+407 s explicit, deposit body 1.715 vs 1.720 h_c).
+
+Measured, and not yet meeting the bounds (so the SPH metrics fail; CI keeps a coarse run
+as a strict xfail, ``verification/test_cases.py``): at dp = 1 mm (h_c = 6.7 dp) after 16 s
+the body is 1.40 h_c (bound 1 + h / h_c = 1.19), the deposit still creeps at 1.00 of the
+creep bound, its front is 68 % short of sw1d's and 50 % off Coussot's shape; at dp = 2 mm
+after 4 s 1.62 h_c, creeping at 1.19x the bound. The excess over h_c falls from 0.62 to
+0.40 h_c between 2 and 1 mm (order ~0.6): not the O(h) of an unresolved yielded layer
+alone. The suspect is the paper's single-line bed (eq. 18's repulsion keeps the fluid
+~1.6 dp above it, where the 5.3 mm yielded layer of this release lives): that is the
+subject of the wall-boundary work (Adami et al. 2012 dummy particles), not of the time
+integration (implicit and explicit agree at 2 mm). The SPH deposit is verified on
+``deposit-slump`` (:mod:`verification.cases.deposit_slump`), a release SPH resolves.
 """
 import math
 from dataclasses import dataclass
@@ -102,11 +111,11 @@ class DepositParameters(ParameterSet):
                                    doc="the release arrests quasi-statically: assert sw1d's front vs "
                                        "Coussot and its median vs h_c (false: inertial release, "
                                        "informational)")
-    sph_dp: float = parameter(0.002, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
+    sph_dp: float = parameter(0.001, unit="m", minimum=0.0, maximum=0.1, exclusive_minimum=True,
                               doc="SPH particle spacing (lock_thickness and reservoir_length must be "
                                   "multiples of it)")
-    sph_t_end: float = parameter(4.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
-                                 doc="end time of the SPH run (~3e5 steps per simulated s at 2 mm)")
+    sph_t_end: float = parameter(16.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
+                                 doc="end time of the SPH run (~5,200 implicit steps per simulated s at 1 mm)")
     relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
                                  doc="SPH damped steps with the gate closed")
     relax_B: float = parameter(1.0, unit="s", minimum=0.0, maximum=1e4,
@@ -119,8 +128,9 @@ class DepositParameters(ParameterSet):
                            doc="CFL number of eq. (19)")
     viscous_dt_factor: float = parameter(0.1, unit="-", minimum=0.0, maximum=1.0,
                                          exclusive_minimum=True, doc="eq. (19)'s viscous limit factor")
-    viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
-                                           doc="SPH viscous integration (sph2d.implicit)")
+    viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
+                                           doc="SPH viscous integration (sph2d.implicit; explicit: the "
+                                               "paper's, ~150x the steps here)")
 
     def check_consistency(self):
         for name in ("lock_thickness", "reservoir_length"):
@@ -387,4 +397,5 @@ CASE = Case(
     models=("analytic", "sw1d", "sph"),
     run=run,
     default_models=("analytic", "sw1d"),  # SPH only when asked for (module doc)
+    full_models=("analytic", "sw1d", "sph"),
 )
