@@ -41,10 +41,12 @@ from numba import prange
 from analytic import viscosity_scalar
 
 from .equations import morris_split
+from .kernels import kernel_value
 from .threads import twin_kernel
 
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
-           "wall_forces", "WallSet"]
+           "wall_forces", "dummy_wall_fields", "dummy_wall_pressure", "dummy_wall_continuity",
+           "dummy_wall_density_gradient", "dummy_wall_density_diffusion", "WallSet"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -201,8 +203,11 @@ def wall_stress(schedule, offsets, wall, rx, ry, f, v, rho, mass, wall_v, wall_n
 @twin_kernel
 def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate, div_v, inverse,
                 grad_v, morris_fraction, wall_tau, wall_eta, wall_grad, wall_v, wall_mass, wall_normal, wall_depth, rho0, h, boundary_stiffness, beta, dp,
-                viscous_dt_factor, stress_form, implicit_viscosity, acceleration):
+                viscous_dt_factor, stress_form, implicit_viscosity, repulsive, acceleration):
     """Eq. (18) repulsion plus the no-slip viscous term for fluid-wall pairs.
+
+    ``repulsive`` False (dummy walls, :func:`dummy_wall_fields`): no eq. (18) force and no
+    boundary dt limit (the walls push back through the pressure term instead).
 
     ``stress_form`` False (with eq. 12): the Cleary/Monaghan pair term with eta_iw = eta_i.
     ``stress_form`` True (with eq. 14): eq. (14)'s stress form up to the wall,
@@ -239,7 +244,7 @@ def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate,
             r2 = rx[k] * rx[k] + ry[k] * ry[k]
             r = math.sqrt(r2)
             mass_ratio = 2.0 * wall_mass[w] / (mass[i] + wall_mass[w])
-            repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if r > 0.0 else 0.0
+            repulsion = kb_beta * monaghan_kajtar_shape(r / h) / r2 * mass_ratio if (repulsive and r > 0.0) else 0.0
             if stress_form:
                 ai = 1.0 / (rho[i] * rho[i])
                 aw = 1.0 / (rho0 * rho0)
@@ -274,7 +279,7 @@ def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate,
                 acceleration[i, 1] += (repulsion + viscous) * ry[k]
             speed = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
             denominator = max(speed, v_floor)
-            if denominator > 0.0:
+            if repulsive and denominator > 0.0:
                 limit = max(r - dp / beta, gap_floor) / denominator
                 if limit < dt_boundary:
                     dt_boundary = limit
@@ -285,6 +290,108 @@ def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate,
         particle_boundary[i] = dt_boundary
         particle_viscous[i] = dt_viscous
     return particle_boundary.min(), particle_viscous.min()
+
+
+@twin_kernel
+def dummy_wall_fields(schedule, offsets, wall, rx, ry, h, kernel_code, v, rho, rho0, sound_speed,
+                      gravity_x, gravity_y, wall_v, n_walls, wall_p, wall_rho, wall_v_viscous):
+    """Dummy wall particles (Adami, Hu & Adams 2012, J. Comput. Phys. 231: 7057), a
+    departure from the paper's eq. (18) walls (``SPHParameters.wall_model = "dummy"``).
+
+    Each wall particle w takes the Shepard average of its fluid neighbours f:
+
+        p_w = [sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf] / sum_f W_wf    (Adami eq. 27,
+              static or uniformly moving walls: no wall acceleration)
+        rho_w = rho0 + p_w / c^2                                             (eq. 15 inverted)
+        v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf                         (Adami eq. 23)
+
+    p_w and rho_w enter the pressure term and continuity, v_w the viscous terms and the
+    strain rate (the mirrored velocity puts the no-slip point on the wall surface, half-way
+    between the first fluid and first wall rows). A wall particle with no fluid neighbour
+    gets p = 0, rho = rho0, v = v_wall. The sums scatter to wall particles and run over the
+    fluid cells in colour classes (sph2d.threads), as :func:`wall_stress`. ``wall_v`` is the
+    prescribed wall velocity; the outputs are (n_walls,) / (n_walls, 2) arrays."""
+    weight = np.zeros(n_walls)
+    pressure = np.zeros(n_walls)
+    velocity = np.zeros((n_walls, 2))
+    c2 = sound_speed * sound_speed
+    cells, colour_start, cell_start = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for i in range(cell_start[c], cell_start[c + 1]):
+                p_i = c2 * (rho[i] - rho0)
+                for k in range(offsets[i], offsets[i + 1]):
+                    w = wall[k]
+                    kernel = kernel_value(math.sqrt(rx[k] * rx[k] + ry[k] * ry[k]), h, kernel_code)
+                    weight[w] += kernel
+                    # x_w - x_f = -r_fw: g . (x_w - x_f) rho_f W
+                    pressure[w] += (p_i - (gravity_x * rx[k] + gravity_y * ry[k]) * rho[i]) * kernel
+                    velocity[w, 0] += v[i, 0] * kernel
+                    velocity[w, 1] += v[i, 1] * kernel
+    for w in prange(n_walls):
+        if weight[w] > 0.0:
+            wall_p[w] = pressure[w] / weight[w]
+            wall_v_viscous[w, 0] = 2.0 * wall_v[w, 0] - velocity[w, 0] / weight[w]
+            wall_v_viscous[w, 1] = 2.0 * wall_v[w, 1] - velocity[w, 1] / weight[w]
+        else:
+            wall_p[w] = 0.0
+            wall_v_viscous[w, 0] = wall_v[w, 0]
+            wall_v_viscous[w, 1] = wall_v[w, 1]
+        wall_rho[w] = rho0 + wall_p[w] / c2
+
+
+@twin_kernel
+def dummy_wall_pressure(offsets, wall, rx, ry, f, rho, rho0, sound_speed, wall_p, wall_rho, wall_volume,
+                        acceleration):
+    """The dummy walls' part of the symmetric pressure term of eq. (12)/(14):
+    a_i -= m_w (p_i / rho_i^2 + p_w / rho_w^2) grad_i W_iw, m_w = rho_w V_w (per fluid
+    particle over its wall pairs; adds to ``acceleration``)."""
+    c2 = sound_speed * sound_speed
+    for i in prange(offsets.shape[0] - 1):
+        p_over_rho2 = c2 * (rho[i] - rho0) / (rho[i] * rho[i])
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            coef = wall_volume[w] * wall_rho[w] * (p_over_rho2 + wall_p[w] / (wall_rho[w] * wall_rho[w])) * f[k]
+            acceleration[i, 0] -= coef * rx[k]
+            acceleration[i, 1] -= coef * ry[k]
+
+
+@twin_kernel
+def dummy_wall_continuity(offsets, wall, rx, ry, f, v, wall_v, wall_rho, wall_volume, drho_dt):
+    """The dummy walls in continuity eq. (11): drho_i/dt += m_w (v_i - v_wall) . grad_i W_iw,
+    m_w = rho_w V_w, with the wall's prescribed velocity (adds to ``drho_dt``)."""
+    for i in prange(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            vdotg = ((v[i, 0] - wall_v[w, 0]) * rx[k] + (v[i, 1] - wall_v[w, 1]) * ry[k]) * f[k]
+            drho_dt[i] += wall_volume[w] * wall_rho[w] * vdotg
+
+
+@twin_kernel
+def dummy_wall_density_gradient(offsets, wall, rx, ry, f, rho, wall_rho, wall_volume, gradient):
+    """The dummy walls in the raw density gradient of delta-SPH:
+    gradient_i += V_w (rho_w - rho_i) grad_i W_iw (their extrapolated density continues a
+    hydrostatic field into the wall; :func:`sph2d.equations.density_gradient_sum`)."""
+    for i in prange(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            weight = wall_volume[w] * (wall_rho[w] - rho[i]) * f[k]
+            gradient[i, 0] += weight * rx[k]
+            gradient[i, 1] += weight * ry[k]
+
+
+@twin_kernel
+def dummy_wall_density_diffusion(offsets, wall, rx, ry, f, rho, wall_rho, wall_volume, gradient, coefficient,
+                                 rate):
+    """The dummy walls in delta-SPH's diffusion (:func:`sph2d.equations.density_diffusion`),
+    the wall particle's renormalised gradient taken as the fluid particle's:
+    D_i += delta h c V_w (-F) (2 (rho_w - rho_i) + 2 G_i . r_iw) (adds to ``rate``)."""
+    for i in prange(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            w = wall[k]
+            term = -f[k] * (2.0 * (wall_rho[w] - rho[i]) + 2.0 * (gradient[i, 0] * rx[k] + gradient[i, 1] * ry[k]))
+            rate[i] += coefficient * wall_volume[w] * term
 
 
 class WallSet:

@@ -105,6 +105,69 @@ def velocity_gradient(schedule, first, second, rx, ry, f, v, rho, mass, grad_v):
                 grad_v[j, 3] -= vol_i * dvy * gy
 
 
+@twin_kernel
+def density_gradient_sum(schedule, first, second, rx, ry, f, rho, mass, gradient):
+    """``gradient[i] = sum_j V_j (rho_j - rho_i) grad_i W_ij`` over fluid-fluid pairs
+    (zeroed first): the raw density gradient, to be renormalised by the fluid moment
+    matrix (:func:`renormalise`) for :func:`density_diffusion`."""
+    gradient[:, :] = 0.0
+    cells, colour_start, offsets = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                difference = rho[j] - rho[i]
+                gx = f[k] * rx[k]
+                gy = f[k] * ry[k]
+                # grad_j W_ji = -grad_i W_ij and rho_i - rho_j = -difference: the same sign for j
+                vol_j = mass[j] / rho[j]
+                vol_i = mass[i] / rho[i]
+                gradient[i, 0] += vol_j * difference * gx
+                gradient[i, 1] += vol_j * difference * gy
+                gradient[j, 0] += vol_i * difference * gx
+                gradient[j, 1] += vol_i * difference * gy
+
+
+@twin_kernel
+def renormalise(inverse, vectors):
+    """``vectors[i] <- M_i^-1 vectors[i]`` (``inverse`` from :func:`floored_inverse_moment`)."""
+    for i in prange(vectors.shape[0]):
+        a = vectors[i, 0]
+        b = vectors[i, 1]
+        vectors[i, 0] = inverse[i, 0] * a + inverse[i, 1] * b
+        vectors[i, 1] = inverse[i, 1] * a + inverse[i, 2] * b
+
+
+@twin_kernel
+def density_diffusion(schedule, first, second, rx, ry, f, rho, mass, gradient, coefficient, rate):
+    """delta-SPH density diffusion (Molteni & Colagrossi 2009; Antuono et al. 2010), a
+    departure from the paper's eq. (11), written into ``rate`` (zeroed first)::
+
+        D_i = delta h c sum_j V_j psi_ij . grad_i W_ij,
+        psi_ij = 2 (rho_j - rho_i) (x_j - x_i) / |x_ij|^2 - (G_i + G_j)
+
+    with ``coefficient`` = delta h c and G the renormalised density gradients (``gradient``,
+    :func:`density_gradient_sum` then :func:`renormalise` with the fluid-only moment
+    matrix): the G terms cancel the diffusion of a linear density field, so a hydrostatic
+    column is left alone. Fluid-fluid pairs only; sum_i V_i D_i = 0, and each particle's
+    mass is untouched (the density moves, not the mass)."""
+    rate[:] = 0.0
+    cells, colour_start, offsets = schedule
+    for q in range(colour_start.shape[0] - 1):
+        for qi in prange(colour_start[q], colour_start[q + 1]):
+            c = cells[qi]
+            for k in range(offsets[c], offsets[c + 1]):
+                i = first[k]
+                j = second[k]
+                # psi . grad_i W = -2 (rho_j - rho_i) F - F (G_i + G_j) . r_ij   (x_j - x_i = -r_ij)
+                term = -f[k] * (2.0 * (rho[j] - rho[i]) + (gradient[i, 0] + gradient[j, 0]) * rx[k]
+                                + (gradient[i, 1] + gradient[j, 1]) * ry[k])
+                rate[i] += coefficient * mass[j] / rho[j] * term
+                rate[j] -= coefficient * mass[i] / rho[i] * term
+
+
 CORRECTION_MIN_EIGENVALUE = 0.5
 """Floor on the eigenvalues of M_i (dimensionless). 0.5 is what a particle on a flat free
 surface sees normal to it (half its support empty, M_nn = 0.487 for Wendland C2 at

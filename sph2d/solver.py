@@ -145,6 +145,7 @@ class Simulation:
         self._periodic = (g.periodic_x, g.x0, g.length_x, g.periodic_y, g.y0, g.length_y)
 
         self.implicit = params.viscous_integration == "implicit"
+        self._diffusion = None          # delta-SPH rate of the last evaluation (density_diffusion > 0)
         # cells in colour classes: the order every pair loop follows (sph2d.threads)
         self._colour_cells, self._colour_start = implicit.cell_colour_schedule(g.nx, g.ny)
         self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
@@ -210,19 +211,25 @@ class Simulation:
             neighbours.find_wall_pairs(wp, g, x, walls.sorted_x, walls.cell_start, h, code, support)
         else:
             wp.reserve(np.zeros(n, np.int64))
+        # dummy walls (Adami et al. 2012): pressure, density and mirrored velocity from the fluid
+        wall_v, wall_depth = self._wall_fields(x, v, rho)
         # 2. the strain rate (walls added), then eq. (15) and (16) per particle
         if wp.count:
             boundaries.wall_velocity_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
-                                             walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
-                                             walls.sorted_depth, grad_v)
+                                             wall_v, walls.sorted_volume, walls.sorted_normal,
+                                             wall_depth, grad_v)
         inverse = np.empty((0, 3))       # Bonet-Lok M_i^-1 (none: the paper's plain sums)
-        if P.gradient_correction != "off":
+        if P.gradient_correction != "off" or P.density_diffusion > 0.0:
             moment = np.empty((n, 3))
             equations.gradient_moment(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
                                       fluid.mass, moment)
+            fluid_moment = moment.copy()
             if wp.count:
                 boundaries.wall_gradient_moment(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f,
                                                 walls.sorted_volume, moment)
+            # delta-SPH: dummy walls (a density of their own) take part, eq. (18) walls do not
+            self._density_diffusion_rate(fluid, rho, moment if P.wall_model == "dummy" else fluid_moment)
+        if P.gradient_correction != "off":
             inverse = np.empty((n, 3))
             equations.floored_inverse_moment(moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
             equations.correct_velocity_gradient(inverse, grad_v)      # L_i <- L_i M_i^-1
@@ -257,15 +264,19 @@ class Simulation:
             wall_tau, wall_grad = np.zeros((walls.n, 3)), np.zeros((walls.n, 4))
             if stress_form_walls:
                 boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
-                                       fluid.mass, walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+                                       fluid.mass, wall_v, walls.sorted_normal, wall_depth,
                                        law.tau_c, law.K, law.n, P.B, walls.n, wall_tau, wall_eta, wall_grad)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
-                wall_grad, walls.sorted_v, walls.sorted_mass, walls.sorted_normal,
-                walls.sorted_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
-                P.viscous_dt_factor, stress_form_walls, implicit_step, acceleration)
+                wall_grad, wall_v, walls.sorted_mass, walls.sorted_normal,
+                wall_depth, P.rho0, h, P.boundary_stiffness, P.beta, P.dp,
+                P.viscous_dt_factor, stress_form_walls, implicit_step, P.wall_model == "repulsive", acceleration)
             dt_viscous = min(dt_viscous, dt_wall_viscous)
+            if P.wall_model == "dummy":
+                wall_p, wall_rho = self._dummy_walls
+                boundaries.dummy_wall_pressure(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, rho, P.rho0, P.sound_speed,
+                                               wall_p, wall_rho, walls.sorted_volume, acceleration)
         fluid.acceleration = acceleration
         if implicit_step:      # the pair tensors of the backward-Euler viscous step (sph2d.implicit)
             self._viscous_system = self._implicit_system(fluid, rho, stress_inverse, wall_eta,
@@ -293,8 +304,8 @@ class Simulation:
         if wp.count:
             implicit.wall_viscous_tensors(wp.count, wp.first, wp.second, wp.rx, wp.ry, wp.f, rho, fluid.eta,
                                           stress_inverse, wall_eta, walls.sorted_mass, walls.sorted_normal,
-                                          walls.sorted_depth, P.rho0, self.h, stress_form_walls, wall_tensor)
-            wall_v[:] = walls.sorted_v[wp.second[:wp.count]]
+                                          self._wall_depth, P.rho0, self.h, stress_form_walls, wall_tensor)
+            wall_v[:] = self._wall_viscous_velocity[wp.second[:wp.count]]
         diagonal, source = implicit.wall_rows(wp.offsets, wall_tensor, wall_v)
         system = {"tensor": tensor, "wall_tensor": wall_tensor, "wall_v": wall_v, "diagonal": diagonal,
                   "source": source}
@@ -315,10 +326,11 @@ class Simulation:
         grad_v = np.empty((n, 4))
         equations.velocity_gradient(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho, fluid.mass,
                                     grad_v)
+        wall_v, wall_depth = self._wall_fields(x, v, rho)
         if wp.count:
             boundaries.wall_velocity_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
-                                             walls.sorted_v, walls.sorted_volume, walls.sorted_normal,
-                                             walls.sorted_depth, grad_v)
+                                             wall_v, walls.sorted_volume, walls.sorted_normal,
+                                             wall_depth, grad_v)
         if self._inverse.shape[0]:
             equations.correct_velocity_gradient(self._inverse, grad_v)
         law = P.rheology
@@ -329,7 +341,7 @@ class Simulation:
         wall_eta = np.zeros(walls.n)
         if wp.count and stress_form_walls:
             boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
-                                   fluid.mass, walls.sorted_v, walls.sorted_normal, walls.sorted_depth,
+                                   fluid.mass, wall_v, walls.sorted_normal, wall_depth,
                                    law.tau_c, law.K, law.n, P.B, walls.n, np.zeros((walls.n, 3)), wall_eta,
                                    np.zeros((walls.n, 4)))
         stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
@@ -398,11 +410,62 @@ class Simulation:
         return self._colour_cells, self._colour_start, self._cell_start
 
     def _continuity(self, v, mass):
-        """Eq. (11) on the current pair list with velocities v."""
-        fp = self.fluid_pairs
+        """Eq. (11) on the current pair list with velocities v, plus the dummy walls and the
+        density diffusion of the last evaluation (when enabled)."""
+        fp, wp, walls = self.fluid_pairs, self.wall_pairs, self.walls
         drho_dt = np.empty(v.shape[0])
         equations.continuity(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, mass, drho_dt)
+        if self.params.wall_model == "dummy" and wp.count:
+            boundaries.dummy_wall_continuity(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, walls.sorted_v,
+                                             self._dummy_walls[1], walls.sorted_volume, drho_dt)
+        if self._diffusion is not None:
+            drho_dt += self._diffusion
         return drho_dt
+
+    def _wall_fields(self, x, v, rho):
+        """(the wall velocities the viscous terms see, the Morris depths): the prescribed
+        velocities and depths, or for dummy walls the mirrored velocities of
+        :func:`sph2d.boundaries.dummy_wall_fields` (depth 0: no Morris factor); also stores the
+        dummy walls' pressure and density for the pressure term and continuity."""
+        P, walls, wp = self.params, self.walls, self.wall_pairs
+        if P.wall_model != "dummy":
+            self._wall_viscous_velocity, self._wall_depth = walls.sorted_v, walls.sorted_depth
+            return walls.sorted_v, walls.sorted_depth
+        wall_p, wall_rho, wall_v = np.empty(walls.n), np.empty(walls.n), np.empty((walls.n, 2))
+        boundaries.dummy_wall_fields(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, self.h,
+                                     self.kernel.code, v, rho, P.rho0, P.sound_speed, P.gravity[0], P.gravity[1],
+                                     walls.sorted_v, walls.n, wall_p, wall_rho, wall_v)
+        self._dummy_walls = (wall_p, wall_rho)
+        self._wall_viscous_velocity, self._wall_depth = wall_v, np.zeros(walls.n)
+        return wall_v, self._wall_depth
+
+    def _density_diffusion_rate(self, fluid, rho, fluid_moment):
+        """delta-SPH's diffusion term at the evaluation's densities (``self._diffusion``, added
+        by :meth:`_continuity`), from the fluid-only moment matrix ``fluid_moment``."""
+        P, fp = self.params, self.fluid_pairs
+        if P.density_diffusion <= 0.0:
+            self._diffusion = None
+            return
+        n = rho.shape[0]
+        inverse = np.empty((n, 3))
+        equations.floored_inverse_moment(fluid_moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
+        gradient = np.empty((n, 2))
+        equations.density_gradient_sum(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
+                                       fluid.mass, gradient)
+        wp, walls = self.wall_pairs, self.walls
+        dummy = P.wall_model == "dummy" and wp.count > 0
+        if dummy:
+            wall_rho = self._dummy_walls[1]
+            boundaries.dummy_wall_density_gradient(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, rho, wall_rho,
+                                                   walls.sorted_volume, gradient)
+        equations.renormalise(inverse, gradient)
+        self._diffusion = np.empty(n)
+        coefficient = P.density_diffusion * self.h * P.sound_speed
+        equations.density_diffusion(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, rho, fluid.mass,
+                                    gradient, coefficient, self._diffusion)
+        if dummy:
+            boundaries.dummy_wall_density_diffusion(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, rho, wall_rho,
+                                                    walls.sorted_volume, gradient, coefficient, self._diffusion)
 
     # ------------------------------------------------------------------ stepping
     def step(self, dt: float | None = None) -> float:

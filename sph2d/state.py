@@ -15,11 +15,12 @@ from analytic.validation import positive, real_number
 from .kernels import get_kernel
 
 __all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
-           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "validate_positions"]
+           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
 GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
 VISCOUS_INTEGRATIONS = ("explicit", "implicit")
+WALL_MODELS = ("repulsive", "dummy")
 IMPLICIT_SOLVERS = ("cg", "pairwise")
 
 
@@ -104,6 +105,15 @@ class SPHParameters:
         (mass-weighted norms; default 1e-6).
     implicit_max_iterations : conjugate-gradient iterations before the step fails
         (default 2000).
+    wall_model : ``"repulsive"`` (default, the paper: eq. 18's Monaghan-Kajtar force, walls
+        as lines at dp/beta or rows with a Morris no-slip surface) or ``"dummy"`` (a
+        departure: Adami, Hu & Adams 2012 dummy particles, several rows at spacing dp behind
+        the wall surface, with the fluid's pressure and mirrored velocity extrapolated onto
+        them; no eq. 18 force, ``boundary_stiffness`` and the boundary dt limit unused;
+        :func:`sph2d.boundaries.dummy_wall_fields`).
+    density_diffusion : delta of the delta-SPH density diffusion in continuity (Molteni &
+        Colagrossi 2009 with Antuono et al. 2010's renormalised density gradients; default 0
+        = the paper's eq. 11; 0.1 is the usual value; :func:`sph2d.equations.density_diffusion`).
     """
 
     dp: float
@@ -135,6 +145,8 @@ class SPHParameters:
     implicit_theta: float = 1.0
     implicit_tolerance: float = 1e-6
     implicit_max_iterations: int = 2000
+    wall_model: str = "repulsive"
+    density_diffusion: float = 0.0
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -224,6 +236,12 @@ class SPHParameters:
         if not tolerance < 1.0:
             raise ValueError(f"implicit_tolerance must lie in (0, 1), got {self.implicit_tolerance!r}")
         s(self, "implicit_tolerance", tolerance)
+        if self.wall_model not in WALL_MODELS:
+            raise ValueError(f"wall_model must be one of {WALL_MODELS}, got {self.wall_model!r}")
+        delta = real_number("density_diffusion", self.density_diffusion)
+        if not 0.0 <= delta <= 1.0:
+            raise ValueError(f"density_diffusion (delta) must lie in [0, 1], got {self.density_diffusion!r}")
+        s(self, "density_diffusion", delta)
         if self.gradient_correction not in GRADIENT_CORRECTIONS:
             raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
                              f"got {self.gradient_correction!r}")

@@ -19,7 +19,7 @@ import numpy as np
 from .common import GRAVITY
 
 __all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows",
-           "damped_start"]
+           "dummy_walls", "DUMMY_ROWS", "damped_start"]
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,7 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
                     boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
-                    bed_layer_spacing=None, wall_stress_form=False, viscous=None):
+                    bed_layer_spacing=None, wall_stress_form=False, viscous=None, wall_model="repulsive"):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
@@ -79,6 +79,11 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
 
     ``viscous``: a :class:`~verification.parameters.ViscousParameters` (``None``: the
     explicit viscous terms of the paper; ``integration = "implicit"``: :mod:`sph2d.implicit`).
+
+    ``wall_model = "dummy"`` (a departure: Adami et al. 2012, ``sph2d.SPHParameters.wall_model``):
+    every wall is :data:`DUMMY_ROWS` rows of particles at spacing dp behind its surface
+    (:func:`dummy_walls`), the fluid's first row dp/2 from it; ``bed_layers`` and eq. (18)'s
+    K_b are then not used.
     """
     from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_polygon, wall_segment
@@ -89,11 +94,14 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     fluid = lattice_in_polygon(wedge, dp)
     x_back = -reservoir.length - dp
     wall_height = 1.25 * reservoir.normal_depth
-    walls = [
-        bed_rows(x_back, flume_length, dp, bed_layers, bed_layer_spacing),
-        Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
-        Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
-    ]
+    if wall_model == "dummy":
+        walls = dummy_walls(x_back, flume_length, dp, 0.5 * wall_height, wall_height)
+    else:
+        walls = [
+            bed_rows(x_back, flume_length, dp, bed_layers, bed_layer_spacing),
+            Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
+            Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
+        ]
     if u_ref is None:
         u_ref = 2.0 * math.sqrt(GRAVITY * math.cos(theta) * reservoir.normal_depth)
     margin = 10 * dp
@@ -102,11 +110,38 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
         artificial_viscosity=artificial_viscosity, wall_stress_form=wall_stress_form,
-        **({} if viscous is None else viscous.sph_options()),
+        **({} if viscous is None else viscous.sph_options()), wall_model=wall_model,
         domain=(x_back - margin, flume_length + margin, -margin,
                 reservoir.normal_depth + 0.5 + margin),
     )
     return sph, fluid, walls
+
+
+DUMMY_ROWS = 3
+"""Rows of dummy wall particles: 3 dp >= the kernel support 2 h = 2.6 dp of the fluid's first row."""
+
+
+def dummy_walls(x_back, x_end, dp, upstream_height, gate_height, gate_x=0.0):
+    """The flume's walls as dummy particles (Adami et al. 2012): the bed surface y = 0 with
+    rows at y = -dp/2, -3 dp/2, ... from x_back - DUMMY_ROWS dp to ``x_end``; the upstream wall
+    surface x = x_back + dp (the reservoir's end, x_back being one dp behind it as for the
+    paper's walls) and the gate surface ``gate_x`` with columns behind them (upstream of the
+    first, downstream of the second) up to their heights. Each particle stands for dp^2.
+    The fluid lattice's first row and column lie dp/2 inside these surfaces."""
+    from sph2d import Wall
+
+    offsets = (np.arange(DUMMY_ROWS) + 0.5) * dp
+    bed_x = np.arange(x_back - DUMMY_ROWS * dp + 0.5 * dp, x_end, dp)
+    bed = np.concatenate([np.column_stack([bed_x, np.full_like(bed_x, -d)]) for d in offsets])
+
+    def column(x_surface, height, direction):
+        ys = np.arange(0.5 * dp, height, dp)
+        return np.concatenate([np.column_stack([np.full_like(ys, x_surface + direction * d), ys]) for d in offsets])
+
+    upstream_surface = x_back + dp
+    return [Wall("bed", bed, particle_volume=dp * dp),
+            Wall("upstream", column(upstream_surface, upstream_height, -1.0), particle_volume=dp * dp),
+            Wall("gate", column(gate_x, gate_height, 1.0), particle_volume=dp * dp)]
 
 
 def bed_rows(x_start, x_end, dp, layers=1, layer_spacing=None, beta=3.0):

@@ -54,6 +54,9 @@ class PoiseuilleParameters(ParameterSet):
                             doc="SPH kernel")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
+    wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
+                                doc="SPH walls: eq. (18) repulsion with Morris no-slip rows (repulsive) or "
+                                    "Adami et al. (2012) dummy particles (a departure)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -159,7 +162,7 @@ def _run_sph(params, law, B, times, progress):
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
                         kernel=params.kernel, boundary_stiffness=u_max ** 2,
                         periodic_x=channel.periodic_x, domain=channel.domain,
-                        **params.viscous.sph_options())
+                        **params.viscous.sph_options(), wall_model=params.wall_model)
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
     snapshots = {}
 
