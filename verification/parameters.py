@@ -32,6 +32,7 @@ __all__ = [
     "ParameterSet",
     "RheologyParameters",
     "ViscousParameters",
+    "SPHNumerics",
     "parameter",
     "parameter_fields",
     "flatten",
@@ -257,3 +258,21 @@ class ViscousParameters(ParameterSet):
         return dict(viscous_integration=self.integration, implicit_solver=self.solver,
                     implicit_theta=self.theta, viscous_corrector=self.corrector,
                     implicit_tolerance=self.tolerance)
+
+
+@dataclass(frozen=True)
+class SPHNumerics(ParameterSet):
+    """sph2d's departures from the paper that change its discretisation (``[sph]`` table of a
+    case file, ``--set sph.wall_model=dummy``): the walls and the density diffusion
+    (``sph2d.SPHParameters`` fields of the same names). The defaults are the paper's."""
+
+    wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
+                                doc="walls: the paper's, eq. (18) repulsion (repulsive), or Adami et al. "
+                                    "(2012) dummy particles, 3 rows at dp (dummy)")
+    density_diffusion: float = parameter(0.0, unit="-", minimum=0.0, maximum=1.0,
+                                         doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
+                                             "0.1 usual)")
+
+    def sph_options(self) -> dict:
+        """The matching keyword arguments of ``sph2d.SPHParameters``."""
+        return dict(wall_model=self.wall_model, density_diffusion=self.density_diffusion)

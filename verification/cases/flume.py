@@ -61,7 +61,7 @@ def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_m
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
                     boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
-                    bed_layer_spacing=None, wall_stress_form=False, viscous=None, wall_model="repulsive"):
+                    bed_layer_spacing=None, wall_stress_form=False, viscous=None, numerics=None):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
@@ -80,7 +80,8 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     ``viscous``: a :class:`~verification.parameters.ViscousParameters` (``None``: the
     explicit viscous terms of the paper; ``integration = "implicit"``: :mod:`sph2d.implicit`).
 
-    ``wall_model = "dummy"`` (a departure: Adami et al. 2012, ``sph2d.SPHParameters.wall_model``):
+    ``numerics``: a :class:`~verification.parameters.SPHNumerics` (``None``: the paper's). With
+    ``wall_model = "dummy"`` (a departure: Adami et al. 2012, ``sph2d.SPHParameters.wall_model``)
     every wall is :data:`DUMMY_ROWS` rows of particles at spacing dp behind its surface
     (:func:`dummy_walls`), the fluid's first row dp/2 from it; ``bed_layers`` and eq. (18)'s
     K_b are then not used.
@@ -94,7 +95,7 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     fluid = lattice_in_polygon(wedge, dp)
     x_back = -reservoir.length - dp
     wall_height = 1.25 * reservoir.normal_depth
-    if wall_model == "dummy":
+    if numerics is not None and numerics.wall_model == "dummy":
         walls = dummy_walls(x_back, flume_length, dp, 0.5 * wall_height, wall_height)
     else:
         walls = [
@@ -110,7 +111,7 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
         artificial_viscosity=artificial_viscosity, wall_stress_form=wall_stress_form,
-        **({} if viscous is None else viscous.sph_options()), wall_model=wall_model,
+        **({} if viscous is None else viscous.sph_options()), **({} if numerics is None else numerics.sph_options()),
         domain=(x_back - margin, flume_length + margin, -margin,
                 reservoir.normal_depth + 0.5 + margin),
     )

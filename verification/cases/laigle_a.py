@@ -87,7 +87,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, Table, front_table, gauges_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -151,9 +151,7 @@ class LaigleParameters(ParameterSet):
     bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
                                          exclusive_minimum=True,
                                          doc="SPH bed: spacing of the rows below the bed line")
-    wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
-                                doc="SPH walls: the paper's lines with eq. (18) (repulsive) or Adami et al. "
-                                    "(2012) dummy particles, 3 rows at dp (a departure)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
     viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit; explicit: the "
                                                "paper's)")
@@ -328,7 +326,7 @@ def _build_sph(params, geometry, momentum):
                            boundary_stiffness=GRAVITY * params.gate_depth,
                            bed_layers=params.bed_layers, wall_stress_form=params.wall_stress_form,
                            bed_layer_spacing=params.bed_layer_spacing * params.dp,
-                           viscous=params.viscous, wall_model=params.wall_model)
+                           viscous=params.viscous, numerics=params.sph)
 
 
 def _run_sph(params, geometry, momentum, result, progress):

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_error, relative_l2_error
-from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, timed
@@ -90,9 +90,7 @@ class OpenChannelParameters(ParameterSet):
                                    doc="sw1d channel length")
     sw1d_t_end: float = parameter(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                   doc="sw1d end time (waves from the ends must not reach the middle)")
-    wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
-                                doc="SPH walls: eq. (18) repulsion with Morris no-slip rows (repulsive) or "
-                                    "Adami et al. (2012) dummy particles (a departure)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -218,7 +216,7 @@ def _run_sph(params, theta, law, B, times, progress):
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
                         gravity=(g_along, -g_normal), momentum=params.momentum, kernel="cubic_spline",
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
-                        periodic_x=(x0, x1), **params.viscous.sph_options(), wall_model=params.wall_model,
+                        periodic_x=(x0, x1), **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(x0, x1, -6 * dp, 2.0 * h))
     sim = Simulation(sph, fluid, walls=[bed])
     sim.relax(n_steps=params.relax_steps)  # hydrostatic pressure first; velocities zeroed after

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l2_error
-from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import timed
@@ -54,9 +54,7 @@ class PoiseuilleParameters(ParameterSet):
                             doc="SPH kernel")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
-    wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
-                                doc="SPH walls: eq. (18) repulsion with Morris no-slip rows (repulsive) or "
-                                    "Adami et al. (2012) dummy particles (a departure)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -162,7 +160,7 @@ def _run_sph(params, law, B, times, progress):
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
                         kernel=params.kernel, boundary_stiffness=u_max ** 2,
                         periodic_x=channel.periodic_x, domain=channel.domain,
-                        **params.viscous.sph_options(), wall_model=params.wall_model)
+                        **params.viscous.sph_options(), **params.sph.sph_options())
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
     snapshots = {}
 
