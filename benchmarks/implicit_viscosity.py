@@ -24,7 +24,6 @@ first plain ``explicit`` is the reference of the accuracy lines).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 from collections import Counter

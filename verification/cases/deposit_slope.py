@@ -73,11 +73,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l1_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import LOGGER, run_sph
 from .base import Case, CaseResult, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import damped_start
+from .flume import damped_start, lock_walls
 
 __all__ = ["DepositParameters", "CASE", "run", "creep_shear_rate", "deposit_body"]
 
@@ -131,6 +131,7 @@ class DepositParameters(ParameterSet):
     viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit; explicit: the "
                                                "paper's, ~150x the steps here)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         for name in ("lock_thickness", "reservoir_length"):
@@ -250,24 +251,19 @@ def build_sph(params: DepositParameters, theta: float):
     speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_0) (the frictionless front
     speed of the lock, an upper bound for any velocity of the release); K_b = g h_0.
     """
-    from sph2d import SPHParameters, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d import SPHParameters
+    from sph2d.cases import lattice_in_box
 
     dp, length, depth = params.sph_dp, params.reservoir_length, params.lock_thickness
-    spacing = dp / 3.0
     fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
-    walls = [
-        Wall("bed", wall_segment((-length, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("upstream", wall_segment((-length, spacing), (-length, 1.5 * depth), spacing)),
-        Wall("gate", wall_segment((0.0, spacing), (0.0, 1.5 * depth), spacing)),
-    ]
+    walls = lock_walls(dp, length, depth, params.flume_length, params.sph)
     margin = 10 * dp
     sph = SPHParameters(
         dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
         u_ref=2.0 * math.sqrt(GRAVITY * math.cos(theta) * depth), mach=params.mach,
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=params.momentum, cfl=params.cfl, beta=3.0, viscous_dt_factor=params.viscous_dt_factor,
-        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
+        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(), **params.sph.sph_options(),
         domain=(-length - margin, params.flume_length + margin, -margin, 3.0 * depth + margin))
     return sph, fluid, walls
 

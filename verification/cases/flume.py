@@ -19,7 +19,7 @@ import numpy as np
 from .common import GRAVITY
 
 __all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows",
-           "dummy_walls", "DUMMY_ROWS", "damped_start"]
+           "dummy_walls", "lock_walls", "DUMMY_ROWS", "damped_start"]
 
 
 @dataclass(frozen=True)
@@ -143,6 +143,25 @@ def dummy_walls(x_back, x_end, dp, upstream_height, gate_height, gate_x=0.0):
     return [Wall("bed", bed, particle_volume=dp * dp),
             Wall("upstream", column(upstream_surface, upstream_height, -1.0), particle_volume=dp * dp),
             Wall("gate", column(gate_x, gate_height, 1.0), particle_volume=dp * dp)]
+
+
+def lock_walls(dp, length, depth, flume_length, numerics=None, back_x=None, gate_x=None, height=1.5):
+    """The walls of a rectangular lock [-length, 0] x [0, depth] on a flat bed: the paper's
+    single lines at dp/3 (bed from ``back_x``, back wall at ``back_x`` and gate at ``gate_x``,
+    both ``height`` lock depths high; defaults -length and 0), or with ``numerics.wall_model
+    = "dummy"`` :func:`dummy_walls` with their surfaces at x = -length, x = 0 and y = 0 (dp/2
+    from the lattice of ``sph2d.cases.lattice_in_box(-length, 0, 0, depth, dp)``)."""
+    from sph2d import Wall
+    from sph2d.cases import wall_segment
+
+    back_x = -length if back_x is None else back_x
+    gate_x = 0.0 if gate_x is None else gate_x
+    if numerics is not None and numerics.wall_model == "dummy":
+        return dummy_walls(-length - dp, flume_length, dp, height * depth, height * depth, gate_x=0.0)
+    spacing = dp / 3.0
+    return [Wall("bed", wall_segment((back_x, 0.0), (flume_length, 0.0), spacing)),
+            Wall("back", wall_segment((back_x, spacing), (back_x, height * depth), spacing)),
+            Wall("gate", wall_segment((gate_x, spacing), (gate_x, height * depth), spacing))]
 
 
 def bed_rows(x_start, x_end, dp, layers=1, layer_spacing=None, beta=3.0):

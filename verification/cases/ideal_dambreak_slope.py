@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l1_error
-from ..parameters import ParameterSet, ViscousParameters, parameter
+from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -60,6 +60,7 @@ class IdealDamBreakParameters(ParameterSet):
                                  doc="SPH damped steps with the gate closed")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         from analytic import ancey_front_position, ancey_scales
@@ -208,7 +209,8 @@ def _run_sph(params, reservoir, scales, times, result, progress):
         reservoir, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
         law=newtonian(params.sph_viscosity), B=10.0, mach=params.mach, cfl=0.5, momentum="eq12",
         boundary_stiffness=GRAVITY * params.gate_depth,
-        u_ref=scales.velocity * (2.0 + params.t_end / scales.time), viscous=params.viscous)
+        u_ref=scales.velocity * (2.0 + params.t_end / scales.time), viscous=params.viscous,
+        numerics=params.sph)
     sim = Simulation(sph, fluid, walls=walls)
     result.derived["sph_fluid_particles"] = int(fluid.shape[0])
     sim.relax(n_steps=params.relax_steps)

@@ -29,10 +29,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
-from ..parameters import ParameterSet, ViscousParameters, parameter
+from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import lock_walls
 
 __all__ = ["RitterParameters", "CASE", "run"]
 
@@ -67,6 +68,7 @@ class RitterParameters(ParameterSet):
                                                       "of the exact front")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         wave_speed = math.sqrt(GRAVITY * self.gate_depth)
@@ -188,23 +190,18 @@ def _ritter_threshold_position(t, h0, threshold):
 def _run_sph(params, result, x_exact, progress):
     """Water lock in a tank (bed + back wall, gate removed after the damped start)."""
     from analytic import newtonian, ritter_depth
-    from sph2d import SPHParameters, Simulation, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d import SPHParameters, Simulation
+    from sph2d.cases import lattice_in_box
     from sph2d.gauges import front_position, thickness_profile
 
     dp, h0, length = params.dp, params.gate_depth, params.reservoir_length
-    spacing = dp / 3.0
     fluid = lattice_in_box(-length, 0.0, 0.0, h0, dp)
-    walls = [
-        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * h0), spacing)),
-        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * h0), spacing)),
-    ]
+    walls = lock_walls(dp, length, h0, params.flume_length, params.sph, back_x=-length - dp / 2, gate_x=dp / 2)
     wave_speed = math.sqrt(GRAVITY * h0)
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
                         u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
-                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(),
+                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * h0 + margin))
     with timed(result, "sph"):

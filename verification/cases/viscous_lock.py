@@ -71,10 +71,11 @@ import numpy as np
 import muddy_data
 
 from ..compare import Metric, max_relative_deviation
-from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import lock_walls
 
 __all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data", "build_sph", "sph_output_times"]
 
@@ -142,6 +143,7 @@ class ViscousLockParameters(ParameterSet):
                                          doc="eq. (19)'s viscous limit factor (paper 0.1; see module doc)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -244,24 +246,20 @@ def build_sph(params: ViscousLockParameters):
     (x = -L - dp/2 and x = dp/2, 1.5 H high). Sound speed c = U_ref / mach with
     U_ref = 2 sqrt(g H); K_b = g H (eq. 18).
     """
-    from sph2d import SPHParameters, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d import SPHParameters
+    from sph2d.cases import lattice_in_box
 
     dp = params.dp * params.sph_coarsening
-    spacing = dp / 3.0
     length, depth = params.reservoir_length, params.gate_depth
     fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
-    walls = [
-        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * depth), spacing)),
-        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * depth), spacing)),
-    ]
+    walls = lock_walls(dp, length, depth, params.flume_length, params.sph, back_x=-length - dp / 2, gate_x=dp / 2)
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
                         u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=params.mach,
                         gravity=(0.0, -GRAVITY), momentum=params.momentum, cfl=params.cfl,
                         viscous_dt_factor=params.viscous_dt_factor,
                         boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
+                        **params.sph.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * depth + margin))
     return sph, fluid, walls

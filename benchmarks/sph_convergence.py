@@ -1,0 +1,92 @@
+"""SPH convergence tables: one case, three (or more) resolutions, several discretisations.
+
+For each discretisation (``--configs``: named sets of case overrides, below) and each
+resolution it runs the case's SPH model (plus the models the metrics compare with) and
+prints one JSON line with every SPH metric's value; then, per metric and discretisation,
+the observed order of convergence (least-squares slope of log(value) against log(dp),
+meaningful for error metrics that tend to 0).
+
+Discretisations (``CONFIGS``):
+
+* ``paper``: the case's own defaults (the paper's walls, eq. 18; no density diffusion);
+* ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``);
+* ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1).
+
+    python benchmarks/sph_convergence.py laigle-a --dps 0.008,0.005,0.003 --configs paper,dummy
+    python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --set t_end=4
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+CONFIGS = {
+    "paper": [],
+    "dummy": ["sph.wall_model=dummy"],
+    "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1"],
+}
+
+RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}
+
+
+def run(case_name, dp, config, extra, progress):
+    from verification.cases import CASES
+    from verification.overrides import apply_overrides
+
+    case = CASES[case_name]
+    key = RESOLUTION_KEY.get(case_name, "dp")
+    params = apply_overrides(case.parameters, [f"{key}={dp}", *CONFIGS[config], *extra])
+    models = tuple(m for m in case.models if m in ("analytic", "sw1d", "sph"))
+    start = time.perf_counter()
+    result = case.run(params, models, progress=progress)
+    wall = time.perf_counter() - start
+    metrics = {m.name: m.value for m in result.metrics if "sph" in m.name}
+    return {"case": case_name, "config": config, "dp_m": dp, "wall_s": round(wall, 1),
+            "sph_wall_s": round(sum(v for k, v in result.wall_time_s.items() if "sph" in k), 1),
+            "metrics": {k: (round(v, 5) if isinstance(v, float) and math.isfinite(v) else v)
+                        for k, v in metrics.items()}}
+
+
+def orders(rows):
+    """Observed order per metric: slope of log|value| vs log(dp) over the resolutions."""
+    out = {}
+    dps = np.array([r["dp_m"] for r in rows])
+    for name in rows[0]["metrics"]:
+        values = np.array([abs(r["metrics"].get(name, np.nan)) for r in rows], dtype=float)
+        if np.all(np.isfinite(values)) and np.all(values > 0):
+            out[name] = round(float(np.polyfit(np.log(dps), np.log(values), 1)[0]), 2)
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case")
+    parser.add_argument("--dps", required=True, help="comma-separated SPH spacings [m], coarse to fine")
+    parser.add_argument("--configs", default="paper,dummy,dummy-delta")
+    parser.add_argument("--set", action="append", default=[], help="extra case key=value for every run")
+    parser.add_argument("--threads", type=int, default=None)
+    parser.add_argument("--progress", action="store_true")
+    args = parser.parse_args(argv)
+    if args.threads:
+        from sph2d.threads import set_threads
+        set_threads(args.threads)
+    for config in args.configs.split(","):
+        rows = []
+        for dp in (float(d) for d in args.dps.split(",")):
+            try:
+                row = run(args.case, dp, config, args.set, args.progress)
+            except Exception as error:       # an unstable run is a result too
+                row = {"case": args.case, "config": config, "dp_m": dp, "error": f"{type(error).__name__}: {error}"}
+            print(json.dumps(row), flush=True)
+            if "metrics" in row:
+                rows.append(row)
+        if len(rows) >= 2:
+            print(json.dumps({"case": args.case, "config": config, "observed_orders": orders(rows)}), flush=True)
+
+
+if __name__ == "__main__":
+    main()
