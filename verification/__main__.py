@@ -11,6 +11,8 @@
     python -m verification run --resume DIR [--quiet]
     python -m verification report [--full | --ci] [--cases a,b] [--out DIR] [--overwrite] [--quiet]
     python -m verification animate DIR [--field speed] [--model sph-eq12] [--format gif|mp4]
+    python -m verification sweep SPEC.toml|NAME [--workers N | --scheduler ADDRESS] [--out DIR]
+                                 [--retry-failed] [--dry-run] [--quiet]   # verification.sweep
 
 ``python -m sph2d run FILE.toml`` and ``python -m sw1d run FILE.toml`` are ``run`` with
 the model fixed (:func:`main_single_model`).
@@ -267,6 +269,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "installed, else gif")
     animate.add_argument("--fps", type=int, default=10)
     animate.add_argument("--out", help="output file (default FOLDER/animation_MODEL_FIELD.gif|mp4)")
+    from .sweep import add_sweep_arguments
+    add_sweep_arguments(commands.add_parser("sweep", help="run a parametric sweep / uncertainty "
+                                            "propagation of a case on Dask (verification.sweep)"))
     return parser
 
 
@@ -278,10 +283,16 @@ def _dispatch(handler, args) -> int:
         return 2
 
 
+def _command_sweep(args) -> int:
+    from .sweep import command_sweep
+
+    return command_sweep(args)
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     handlers = {"list": _command_list, "show": _command_show, "run": _command_run,
-                "report": _command_report, "animate": _command_animate}
+                "report": _command_report, "animate": _command_animate, "sweep": _command_sweep}
     return _dispatch(handlers[args.command], args)
 
 
