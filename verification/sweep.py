@@ -316,6 +316,8 @@ def _read_resource(where, name, base_dir) -> tuple[str, str]:
     """(text, shown name) of a file named in the spec (package: scheme or relative path)."""
     if not isinstance(name, str) or not name.strip():
         _fail(where, f"[samples] file must be a file name, got {name!r}")
+    if "\0" in name:
+        _fail(where, f"[samples] file {name!r}: not a file name")
     if name.startswith(PACKAGE_SCHEME):
         parts = [p for p in name[len(PACKAGE_SCHEME):].split("/") if p]
         if not parts or any(p in (".", "..") for p in parts) or name[len(PACKAGE_SCHEME):].startswith("/"):
@@ -539,7 +541,9 @@ def parse_sweep_text(text: str, where: str = "sweep spec", base_dir=None,
         _fail(where, f"needs case = \"NAME\" (one of {', '.join(CASES)}) or case = \"FILE.toml\"; "
                      f"got {case_arg!r}")
     file_models = None
-    if is_case_file(case_arg) and case_arg not in CASES:
+    if "\0" in case_arg:
+        _fail(where, f"case {case_arg!r} is neither a case name nor a file name")
+    if case_arg not in CASES and is_case_file(case_arg):
         if base_dir is None and not Path(case_arg).is_absolute():
             _fail(where, f"case file {case_arg!r}: a relative path needs a spec file")
         path = Path(case_arg) if Path(case_arg).is_absolute() else Path(str(base_dir)) / case_arg
@@ -1043,7 +1047,7 @@ def _run_on_dask(spec, todo, workers, scheduler, bar, finish):
         else:
             cluster = stack.enter_context(LocalCluster(
                 n_workers=workers or _default_workers(), threads_per_worker=1, processes=True,
-                dashboard_address=None, silence_logs=logging.CRITICAL))
+                dashboard_address=":0", silence_logs=logging.CRITICAL))
             client = stack.enter_context(Client(cluster))
         futures = {}
         for member in todo:

@@ -94,8 +94,7 @@ def _metric_plot(spec, plot, out: Path, log) -> list:
 def band_series(spec, out: Path, table: str, value: str, group: str | None = None):
     """(label -> list of (t, v) arrays, reference candidates by model) of the finished members."""
     rows = [r for r in _sweep_rows(out) if r["status"] == "ok" and (group is None or r["group"] == group)]
-    groups = sorted({r["group"] for r in rows})
-    series, references, seen = {}, {}, set()
+    by_group, references = {}, {}
     for row in rows:
         path = out / "members" / row["key"] / f"{table}.csv"
         if not path.is_file():
@@ -110,11 +109,12 @@ def band_series(spec, out: Path, table: str, value: str, group: str | None = Non
         for model, points in by_model.items():
             points = np.array(sorted(points), float)
             references.setdefault(model, points)
-            if (row["key"], row["group"], model) in seen:   # a duplicate member counts once
-                continue
-            label = model if len(groups) <= 1 else f"{row['group']}: {model}"
-            series.setdefault(label, []).append(points)
-            seen.add((row["key"], row["group"], model))
+            by_group.setdefault((row["group"], model), {})[row["key"]] = points   # duplicates once
+    models = [model for _, model in by_group]
+    series = {}
+    for (group_name, model), curves in by_group.items():
+        label = model if models.count(model) == 1 or not group_name else f"{group_name}: {model}"
+        series[label] = list(curves.values())
     return series, references
 
 
