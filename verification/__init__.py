@@ -18,7 +18,9 @@ Layout (one concept per module):
   for sw1d and sph2d; ``common``: helpers);
 * :mod:`verification.compare`     agreement figures (:class:`~verification.compare.Metric`);
 * :mod:`verification.output`      the run folder: case.json, metrics.json, CSVs, PNGs;
-* :mod:`verification.plots`       the figures; :mod:`verification.report` the report.
+* :mod:`verification.plots`       the figures; :mod:`verification.report` the report;
+* :mod:`verification.sweep`       parametric sweeps and uncertainty bands on Dask
+  (``python -m verification sweep``; figures in :mod:`verification.sweep_plots`).
 
 In Python::
 
