@@ -122,6 +122,9 @@ __all__ = ["SweepSpecError", "SweepSpec", "Member", "load_sweep_spec", "parse_sw
 PACKAGE_SCHEME = "package:"
 """Prefix of a file shipped in the package: ``package:PATH`` = ``verification/data/PATH``."""
 
+MAX_MEMBERS = 100_000
+"""Largest sweep accepted (a typo in a grid should not build billions of members)."""
+
 FIXED_COLUMNS = ("member", "key", "group", "sample")
 STATUS_COLUMNS = ("status", "passed", "failed_metrics", "error")
 WALL_COLUMN = "wall_s"
@@ -566,8 +569,7 @@ def parse_sweep_text(text: str, where: str = "sweep spec", base_dir=None,
     sample_rows, subsample, seed = [(None, {})], None, 0
     if "samples" in data:
         sample_rows, subsample, seed = _samples(where, fields, data["samples"], base_dir)
-        for key in {k for _, values in sample_rows for k in values} & set(grid):
-            _fail(where, f"{key} is both in [grid] and a [samples] column")
+    sampled = {k for _, values in sample_rows for k in values}
     raw_groups = data.get("group", [{}])
     if not isinstance(raw_groups, list) or not raw_groups or not all(isinstance(g, dict) for g in raw_groups):
         _fail(where, f"[[group]] must be a non-empty array of tables, got {raw_groups!r}")
@@ -588,6 +590,13 @@ def parse_sweep_text(text: str, where: str = "sweep spec", base_dir=None,
         group_grid = {**grid, **_grid(where, fields, table.get("grid", {}), f"{what} grid")}
         for key in group_grid:
             group_fixed.pop(key, None)
+        for key in sorted(sampled & (set(group_grid) | set(group_fixed))):
+            _fail(where, f"{key} is both a [samples] column and in {'a grid' if key in group_grid else 'a set'}"
+                         f"{'' if not group_name else f' (group {group_name!r})'}: give it one source")
+        count = math.prod(len(v) for v in group_grid.values())
+        if count > MAX_MEMBERS:
+            _fail(where, f"{what if group_name else '[grid]'} has {count} combinations; at most "
+                         f"{MAX_MEMBERS} members per sweep")
         sub, sub_seed = _subsample(where, table, what)
         if "subsample" not in table:
             sub, sub_seed = subsample, seed
@@ -596,6 +605,9 @@ def parse_sweep_text(text: str, where: str = "sweep spec", base_dir=None,
         elif sub > len(sample_rows):
             _fail(where, f"{what}: subsample = {sub} but the samples file has only {len(sample_rows)} rows")
         groups.append((group_name, group_models, group_fixed, group_grid, _pick(sample_rows, sub, sub_seed)))
+    total = sum(math.prod(len(v) for v in g[3].values()) * len(g[4]) for g in groups)
+    if total > MAX_MEMBERS:
+        _fail(where, f"{total} members; at most {MAX_MEMBERS} per sweep (split it)")
     swept = []
     for key in [k for g in groups for k in g[3]] + [k for g in groups for _, v in g[4] for k in v]:
         if key not in swept:

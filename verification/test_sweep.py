@@ -253,6 +253,11 @@ POSTERIOR = ('[samples]\nfile = "package:birnbaum2021_dambreak_MVI4776/'
      r"columns names 'K_Pa_s', not a column of the file; did you mean 'K_Pa_sn'"),
     ('case = "viscous-lock"\n' + POSTERIOR + 'subsample = 301\ncolumns = { K_Pa_sn = "rheology.K", '
      'tauy_Pa = "rheology.tau_c", n = "rheology.n" }\nignore = ["theta_deg"]\n', r"only 300 rows"),
+    ('case = "viscous-lock"\n' + POSTERIOR + 'columns = { K_Pa_sn = "rheology.K", tauy_Pa = '
+     '"rheology.tau_c", n = "rheology.n" }\nignore = ["theta_deg"]\n[grid]\n"rheology.K" = [1.0]\n',
+     r"rheology.K is both a \[samples\] column and in a grid"),
+    (BASE + '[grid]\ndp = [0.01, 0.02]\nrelax_steps = ' + str(list(range(100))) + '\nt_end = '
+     + str([float(t) for t in range(1, 1001)]) + '\n', r"\[grid\] has 200000 combinations; at most 100000"),
     (BASE + '[samples]\nfile = "package:nothing/here.csv"\n', r"does not exist"),
     (BASE + '[samples]\nfile = "package:../verification/sweep.py"\n', r"without '\.\.'"),
     (BASE + '[samples]\nfil = "x.csv"\n', r"unknown key 'fil' in \[samples\]; did you mean 'file'"),
