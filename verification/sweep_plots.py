@@ -179,7 +179,14 @@ def _band_plot(spec, plot, out: Path, log) -> list:
     labels = [label for label in series
               if label.rsplit(": ", 1)[-1] != reference
               and (wanted is None or label.rsplit(": ", 1)[-1] in wanted)]
-    fig, ax = plt.subplots(figsize=(8, 4.8))
+    has_reference = bool(reference) and reference in references
+    if has_reference:
+        fig, (ax, ax_rel) = plt.subplots(2, 1, figsize=(8, 7), sharex=True,
+                                         gridspec_kw={"height_ratios": (2, 1)})
+    else:
+        fig, ax = plt.subplots(figsize=(8, 4.8))
+        ax_rel = None
+    relative_values = []
     summary, band_rows = {}, []
     low, middle, high = options["quantiles"]
     for colour, label in zip(_BAND_COLOURS * 4, labels):
@@ -190,20 +197,41 @@ def _band_plot(spec, plot, out: Path, log) -> list:
         ax.plot(t, q[1], color=colour, linewidth=1.3, label=f"{label}: median")
         band_rows.extend((label, float(a), *map(float, b), int(c)) for a, b, c in zip(t, q.T, count))
         entry = {"members": len(curves)}
-        if reference and reference in references:
+        if has_reference:
             ref = references[reference]
             keep = ref[:, 0] >= options["t_min"]
             entry.update(compare_with_band(ref[keep, 0], ref[keep, 1], t, q, count))
+            valid = count > 0
+            inside = keep & (ref[:, 0] >= t[valid][0]) & (ref[:, 0] <= t[valid][-1])
+            t_ref, x_ref = ref[inside, 0], ref[inside, 1]
+            if t_ref.size:
+                rel = [np.interp(t_ref, t[valid], q[i, valid]) / np.where(x_ref == 0, np.nan, x_ref) - 1
+                       for i in range(3)]
+                ax_rel.fill_between(t_ref, rel[0], rel[2], color=colour, alpha=0.25, linewidth=0)
+                ax_rel.plot(t_ref, rel[1], color=colour, linewidth=1.1)
+                late = t_ref >= t_ref[0] + 0.1 * (t_ref[-1] - t_ref[0])
+                relative_values.extend(np.concatenate([r[late] for r in rel]).tolist())
         summary[label] = entry
-    if reference and reference in references:
+    if has_reference:
         ref = references[reference]
         style = dict(MODEL_STYLE.get(reference, dict(color="black", linestyle="none", marker="o",
                                                      markersize=2.5)))
         style.update(markersize=2)
         ax.plot(ref[:, 0], ref[:, 1], label=f"{reference} (reference)", **style)
+        ax_rel.axhline(0.0, color="black", linewidth=1.0)
+        finite = np.array([v for v in relative_values if math.isfinite(v)])
+        if finite.size:
+            span = max(0.01, 1.15 * float(np.max(np.abs(finite))))
+            ax_rel.set_ylim(-span, span)
+        ax_rel.set_ylabel(f"band / {reference} - 1", fontsize=9)
+        ax_rel.set_xlabel("t [s]")
+        ax_rel.grid(alpha=0.3)
+        ax_rel.set_title(f"relative to {reference} (band, median); y range from the last 90 % of "
+                         "the time", fontsize=8)
     elif reference:
         log(f"note: plot {plot.name}: no member has the reference model {reference!r}")
-    ax.set_xlabel("t [s]")
+    if ax_rel is None:
+        ax.set_xlabel("t [s]")
     ax.set_ylabel(f"{options['value']} [m]")
     ax.set_title(options.get("title", f"sweep {spec.name}: {options['table']} band"), fontsize=10)
     ax.grid(alpha=0.3)
