@@ -61,6 +61,7 @@ def _metric_plot(spec, plot, out: Path, log) -> list:
     rows = [r for r in _sweep_rows(out) if r["status"] == "ok"
             and ("group" not in options or r["group"] == options["group"])]
     x_key, by, ys = options["x"], options.get("by"), options["y"]
+    points_only = any(m.sample is not None for m in spec.members)   # samples: a scatter
     fig, axes = plt.subplots(len(ys), 1, figsize=(7, 3.2 * len(ys)), squeeze=False)
     for ax, y in zip(axes[:, 0], ys):
         lines = {}
@@ -70,7 +71,8 @@ def _metric_plot(spec, plot, out: Path, log) -> list:
         for label, points in sorted(lines.items(), key=lambda item: _number(item[0])):
             points = sorted(p for p in points if math.isfinite(p[0]) and math.isfinite(p[1]))
             if points:
-                ax.plot(*zip(*points), marker="o", markersize=4,
+                ax.plot(*zip(*points), marker="o", markersize=3 if points_only else 4,
+                        linestyle="none" if points_only else "-",
                         label=f"{by} = {_number(label):g}" if by else None)
         if not any(lines.values()) or not any(
                 math.isfinite(_number(r.get(y))) for r in rows):
@@ -248,7 +250,7 @@ def _band_plot(spec, plot, out: Path, log) -> list:
     log(f"wrote {path}")
     for label, entry in summary.items():
         if entry.get("points"):
-            outside = "; ".join(f"{i['side']} over t = {i['t_from']:.3g}-{i['t_to']:.3g} s "
+            outside = "; ".join(f"{reference} {i['side']} it over t = {i['t_from']:.3g}-{i['t_to']:.3g} s "
                                 f"({i['points']} points, up to {100 * i['max_gap_rel']:.1f} %)"
                                 for i in entry["outside"]) or "none outside"
             log(f"  {label}: {100 * entry['inside_fraction']:.1f} % of the {entry['points']} "
