@@ -83,7 +83,7 @@ Output ``OUT`` (default ``verification-output/sweep-NAME``)::
 
     spec.toml        copy of the spec
     sweep.csv        one row per member, in member order (see :data:`FIXED_COLUMNS`):
-                     member, key, group, sample, the swept parameters, status, passed,
+                     member, key, group, sample, the swept parameters (resolved value, also where a group leaves one at its default), status, passed,
                      failed_metrics, error, metric:NAME (each metric's value), derived:NAME
                      (the case's scalar derived quantities), the summary quantities of
                      :func:`summary_quantities` and, last, wall_s (the member's wall time)
@@ -861,8 +861,9 @@ def table_rows(spec: SweepSpec, rows: dict) -> tuple[list, list]:
     """(columns, rows as dicts) of sweep.csv: one row per member in member order."""
     out, result_columns = [], set()
     for member in spec.members:
+        resolved = flatten(member.parameters) if member.parameters is not None else member.values
         row = {"member": member.index, "key": member.key, "group": member.group,
-               "sample": member.sample, **{k: member.values.get(k) for k in spec.swept}}
+               "sample": member.sample, **{k: resolved.get(k) for k in spec.swept}}
         stored = rows.get(member.key)
         if member.parameters is None:
             row.update(status="invalid", error=member.error)
