@@ -83,8 +83,9 @@ Output ``OUT`` (default ``verification-output/sweep-NAME``)::
 
     spec.toml        copy of the spec
     sweep.csv        one row per member, in member order (see :data:`FIXED_COLUMNS`):
-                     member, key, group, sample, the swept parameters (resolved value, also where a group leaves one at its default), status, passed,
-                     failed_metrics, error, metric:NAME (each metric's value), derived:NAME
+                     member, key, group, sample, the swept parameters (each member's
+                     resolved value, also where its group leaves one at the default),
+                     status, passed, failed_metrics, error, metric:NAME (each metric's value), derived:NAME
                      (the case's scalar derived quantities), the summary quantities of
                      :func:`summary_quantities` and, last, wall_s (the member's wall time)
     members/KEY/     the member's run folder (case.json, metrics.json, CSVs, row.json)
