@@ -47,9 +47,9 @@ A sweep is a base case plus parameters to vary. Its spec is a TOML file::
     models = ["sw1d", "sph"]          # optional; default: every model but the reference
     reference = "data"                # optional: a model of the table drawn as measured
 
-``file`` is either ``package:PATH`` (a file shipped in the package, under
-``verification/data/``, read through :mod:`importlib.resources`) or a path relative to
-the spec file. The CSV may start with ``#`` comment lines, then a header; every column
+``file`` is either ``package:DATASET/FILE`` (a file of the reference data shipped with the
+package, :mod:`muddy_data`: read through :mod:`importlib.resources` and checked against its
+SHA-256, or from ``$MUDDY_SHARED_DIR`` when set) or a path relative to the spec file. The CSV may start with ``#`` comment lines, then a header; every column
 is a dotted parameter name, a key of ``columns`` (renamed to its parameter) or listed in
 ``ignore``.
 
@@ -121,7 +121,8 @@ __all__ = ["SweepSpecError", "SweepSpec", "Member", "load_sweep_spec", "parse_sw
            "member_key", "FIXED_COLUMNS", "PACKAGE_SCHEME"]
 
 PACKAGE_SCHEME = "package:"
-"""Prefix of a file shipped in the package: ``package:PATH`` = ``verification/data/PATH``."""
+"""Prefix of a packaged reference data file: ``package:DATASET/FILE`` is the file FILE of the
+data set DATASET of :mod:`muddy_data` (read with its checksum check)."""
 
 MAX_MEMBERS = 100_000
 """Largest sweep accepted (a typo in a grid should not build billions of members)."""
@@ -323,25 +324,28 @@ def _read_resource(where, name, base_dir) -> tuple[str, str]:
     if "\0" in name:
         _fail(where, f"[samples] file {name!r}: not a file name")
     if name.startswith(PACKAGE_SCHEME):
-        parts = [p for p in name[len(PACKAGE_SCHEME):].split("/") if p]
-        if not parts or any(p in (".", "..") for p in parts) or name[len(PACKAGE_SCHEME):].startswith("/"):
-            _fail(where, f"[samples] file {name!r}: package:PATH names a file under "
-                         "verification/data/, without '..'")
-        target = resources.files("verification").joinpath("data", *parts)
-    else:
-        path = Path(name)
-        if base_dir is None and not path.is_absolute():
-            _fail(where, f"[samples] file {name!r}: a relative path needs a spec file")
-        target = path if path.is_absolute() else base_dir.joinpath(name)
+        from muddy_data import DataFileError, manifest, read_text
+
+        relative = name[len(PACKAGE_SCHEME):]
+        dataset, _, file_name = relative.partition("/")
+        if relative not in manifest():
+            _fail(where, f"[samples] file {name!r}: no such file in the packaged reference data "
+                         f"(muddy_data){_did_you_mean(relative, manifest())}")
+        try:
+            return read_text(dataset, file_name), name
+        except (DataFileError, UnicodeDecodeError) as error:
+            _fail(where, f"[samples] file {name!r}: {' '.join(str(error).split())}")
+    path = Path(name)
+    if base_dir is None and not path.is_absolute():
+        _fail(where, f"[samples] file {name!r}: a relative path needs a spec file")
+    target = path if path.is_absolute() else base_dir.joinpath(name)
     try:
         if not target.is_file():
             raise FileNotFoundError
         return target.read_text(encoding="utf-8"), name
     except FileNotFoundError:
-        _fail(where, f"[samples] file {name!r} does not exist"
-                     + (" (package files are under verification/data/)" if name.startswith(PACKAGE_SCHEME)
-                        else ""))
-    except (OSError, UnicodeDecodeError) as error:
+        _fail(where, f"[samples] file {name!r} does not exist")
+    except (OSError, UnicodeDecodeError, ValueError) as error:
         _fail(where, f"[samples] file {name!r} cannot be read: {error}")
 
 

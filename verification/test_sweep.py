@@ -258,8 +258,11 @@ POSTERIOR = ('[samples]\nfile = "package:birnbaum2021_dambreak_MVI4776/'
      r"rheology.K is both a \[samples\] column and in a grid"),
     (BASE + '[grid]\ndp = [0.01, 0.02]\nrelax_steps = ' + str(list(range(100))) + '\nt_end = '
      + str([float(t) for t in range(1, 1001)]) + '\n', r"\[grid\] has 200000 combinations; at most 100000"),
-    (BASE + '[samples]\nfile = "package:nothing/here.csv"\n', r"does not exist"),
-    (BASE + '[samples]\nfile = "package:../verification/sweep.py"\n', r"without '\.\.'"),
+    (BASE + '[samples]\nfile = "package:nothing/here.csv"\n', r"no such file in the packaged reference data"),
+    (BASE + '[samples]\nfile = "package:../verification/sweep.py"\n', r"no such file in the packaged"),
+    (BASE + '[samples]\nfile = "package:birnbaum2021_dambreak_MVI4776/enkf_posterior_samples.csv"\n',
+     r"did you mean 'birnbaum2021_dambreak_MVI4776/enkf_posterior_samples_MVI4776.csv'"),
+    (BASE + '[samples]\nfile = "missing.csv"\n', r"relative path needs a spec file"),
     (BASE + '[samples]\nfil = "x.csv"\n', r"unknown key 'fil' in \[samples\]; did you mean 'file'"),
     (BASE + '[[plot]]\nkind = "metric"\nx = "dp"\ny = "front_t_end:sw1d-exact"\n', r"x must be a swept parameter"),
     (BASE + '[grid]\ndp = [0.01]\n[[plot]]\nkind = "metrik"\n', r"kind must be one of.*did you mean 'metric'"),
