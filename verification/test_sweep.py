@@ -203,7 +203,7 @@ def test_shipped_sweeps_are_valid():
     assert set(shipped) == {"laigle-a-sw1d-rheology", "laigle-a-sph-convergence",
                             "viscous-lock-uncertainty"}
     counts = {name: len(load_sweep_spec(name).members) for name in shipped}
-    assert counts == {"laigle-a-sw1d-rheology": 21, "laigle-a-sph-convergence": 10,
+    assert counts == {"laigle-a-sw1d-rheology": 21, "laigle-a-sph-convergence": 15,
                       "viscous-lock-uncertainty": 320}
     spec = load_sweep_spec("viscous-lock-uncertainty")
     assert all(m.parameters is not None for m in spec.members)
@@ -323,7 +323,7 @@ def test_the_command_line_refuses_a_bad_spec_before_anything_runs(tmp_path, caps
 def test_dry_run_lists_the_members(capsys):
     assert cli.main(["sweep", "laigle-a-sph-convergence", "--dry-run"]) == 0
     out = capsys.readouterr().out
-    assert "10 member(s), 10 valid" in out and "rheology.B=40.0" in out
+    assert "15 member(s), 15 valid" in out and "rheology.B=40.0" in out
 
 
 _ASSIGNMENT = re.compile(r"^([A-Za-z_\"\.]+) = (.*)$")
