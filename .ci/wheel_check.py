@@ -10,7 +10,9 @@
 4. from an empty folder, with ``MUDDY_SHARED_DIR`` and ``PYTHONPATH`` unset: checks that
    the packages imported are the installed ones (``verification.__file__`` ...), runs
    ``python -m muddy_data verify``, ``python -m verification run ritter --ci`` and the
-   data-backed ``python -m verification run viscous-lock --ci``, which must pass;
+   data-backed ``python -m verification run viscous-lock --ci``, which must pass, and
+   ``python -m verification sweep viscous-lock-uncertainty --dry-run`` (the shipped sweep
+   specs and their packaged samples);
 5. truncates an installed data file and checks that ``viscous-lock`` then stops with one
    line naming the file and how to reinstall, exit status 2.
 
@@ -125,6 +127,12 @@ def check_cases(python: Path, empty: Path, env: dict) -> None:
             cwd=empty, env=env)
         if not (empty / case / "metrics.json").is_file():
             raise CheckFailed(f"python -m verification run {case} --ci: no metrics.json in {empty / case}")
+    # the shipped sweep specs and their packaged sample file come with the wheel
+    completed = run("python -m verification sweep viscous-lock-uncertainty --dry-run",
+                    [python, "-m", "verification", "sweep", "viscous-lock-uncertainty", "--dry-run"],
+                    cwd=empty, env=env)
+    if "320 member(s), 320 valid" not in completed.stdout:
+        raise CheckFailed("sweep --dry-run: the shipped viscous-lock sweep did not resolve its 320 members")
 
 
 def check_corrupted_install(python: Path, site_packages: Path, empty: Path, env: dict) -> None:
