@@ -10,7 +10,8 @@ Discretisations (``CONFIGS``):
 
 * ``paper``: the case's own defaults (the paper's walls, eq. 18; no density diffusion);
 * ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``);
-* ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1).
+* ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1);
+* ``delta``: the paper's walls with delta-SPH.
 
     python benchmarks/sph_convergence.py laigle-a --dps 0.008,0.005,0.003 --configs paper,dummy
     python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --set t_end=4
@@ -28,6 +29,7 @@ CONFIGS = {
     "paper": [],
     "dummy": ["sph.wall_model=dummy"],
     "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1"],
+    "delta": ["sph.density_diffusion=0.1"],
 }
 
 RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}

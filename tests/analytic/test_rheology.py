@@ -14,15 +14,19 @@ flow_indices = st.floats(0.15, 3.0)
 shear_rates = st.floats(1e-4, 1e4)
 
 
-@given(tau_c=st.floats(1e-2, 1e3), K=consistencies, n=flow_indices, rate=shear_rates)
-def test_papanastasiou_tends_to_herschel_bulkley_as_B_grows(tau_c, K, n, rate):
+@given(tau_c=st.floats(1e-2, 1e3), K=consistencies, n=flow_indices, rate=shear_rates,
+       B_rate=st.floats(1e-3, 30.0))
+def test_papanastasiou_tends_to_herschel_bulkley_as_B_grows(tau_c, K, n, rate, B_rate):
+    """The governing number is B gamma_dot (drawn directly, 1e-3 .. 30): eta_B / eta =
+    1 - exp(-B gamma_dot), whatever tau_c, K, n and the rate; above B gamma_dot ~ 37 the two
+    agree to double precision."""
     rheology = HerschelBulkley(tau_c, K, n)
     exact = rheology.viscosity(rate)
-    # eta_B / eta = 1 - exp(-B rate): the relative gap is exp(-B rate) exactly
-    for B in (1.0 / rate, 10.0 / rate, 30.0 / rate):
-        regularised = rheology.viscosity(rate, B=B)
-        assert regularised <= exact
-        assert 1.0 - regularised / exact == pytest.approx(math.exp(-B * rate), rel=1e-9, abs=1e-15)
+    B = B_rate / rate
+    regularised = rheology.viscosity(rate, B=B)
+    assert regularised <= exact
+    # 1 - exp(-x) by expm1 is exact to 1e-16 relative; the law's own product adds a few ulps
+    assert -math.expm1(-B_rate) == pytest.approx(regularised / exact, rel=1e-12)
     assert rheology.viscosity(rate, B=50.0 / rate) == pytest.approx(exact, rel=1e-15)
 
 

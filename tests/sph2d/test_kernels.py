@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
@@ -78,14 +78,40 @@ def test_lattice_moments(name, h_over_dp, jitter, seed):
 
 
 @pytest.mark.parametrize("name", KERNEL_NAMES)
-@given(seed=st.integers(0, 2**16), h_over_dp=st.floats(1.0, 2.0))
-def test_gradient_antisymmetry_in_pair_list(name, seed, h_over_dp):
-    """grad_i W_ij = -grad_j W_ij, exactly, as the pair list stores it (F r_ij)."""
+@settings(max_examples=10)
+@given(seed=st.integers(0, 2**16), h_factor=st.floats(1.0, 2.0), periodic=st.booleans())
+def test_the_solver_pair_list_gradients_are_antisymmetric(name, seed, h_factor, periodic):
+    """The pair list a Simulation builds: for each stored pair (i, j), r_ij is x_i - x_j (the
+    minimum image across a periodic side), F is the kernel's gradient factor at |r_ij|, so
+    grad_i W_ij = F r_ij equals minus grad_j W_ji computed afresh from the positions with the
+    pair reversed; every pair within the support appears once. (A mistake in the stored
+    offset, its sign, the periodic image or F fails here.)"""
+    from analytic import newtonian
+    from sph2d import SPHParameters, Simulation
+
     kernel = KERNELS[name]
     rng = np.random.default_rng(seed)
-    xi, xj = rng.uniform(0.0, 2.0 * h_over_dp, size=(2, 2))
-    r = float(np.hypot(*(xi - xj)))
-    gi = kernel.gradient_factor(r, h_over_dp) * (xi - xj)
-    gj = kernel.gradient_factor(r, h_over_dp) * (xj - xi)
-    assert np.array_equal(gi, -gj)
-    assert np.all(gi * (xi - xj) <= 0.0)    # W decreases with distance
+    dp, n_side = 0.01, 13                                     # the period spans >= 3 supports at h = 2 dp
+    length = n_side * dp
+    x = rng.uniform(0.0, length, size=(n_side ** 2, 2))
+    params = SPHParameters(dp=dp, rho0=1000.0, rheology=newtonian(1e-3), sound_speed=1.0, gravity=(0.0, 0.0),
+                           kernel=name, h_factor=h_factor, periodic_x=(0.0, length) if periodic else None,
+                           domain=None if periodic else (-0.1, length + 0.1, -0.1, length + 0.1),
+                           periodic_y=(0.0, length) if periodic else None)
+    sim = Simulation(params, x)
+    pos, fp, h = sim.fluid.x, sim.fluid_pairs, params.h
+    first, second = fp.first[:fp.count], fp.second[:fp.count]
+    reverse = pos[second] - pos[first]                         # r_ji from the positions
+    if periodic:
+        reverse -= length * np.round(reverse / length)
+    distance = np.hypot(reverse[:, 0], reverse[:, 1])
+    grad_j = kernel.gradient_factor(distance, h)[:, None] * reverse
+    grad_i = fp.f[:fp.count, None] * np.column_stack([fp.rx[:fp.count], fp.ry[:fp.count]])
+    assert np.allclose(grad_i, -grad_j, rtol=1e-12, atol=1e-12 * np.abs(grad_i).max())
+    # every pair within the support, once
+    d = pos[:, None, :] - pos[None, :, :]
+    if periodic:
+        d -= length * np.round(d / length)
+    inside = np.triu((d ** 2).sum(-1) < kernel.support_radius(h) ** 2, k=1)
+    assert fp.count == int(inside.sum())
+    assert len({(min(a, b), max(a, b)) for a, b in zip(first, second)}) == fp.count

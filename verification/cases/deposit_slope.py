@@ -344,6 +344,14 @@ def _sph_metrics(params, law, theta, h_c, scale, sph_run, result, sw):
         f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
         "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
         "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"))
+    result.add_metric(Metric(
+        "sph_body_thickness_over_arrest_depth_from_below", body / h_c, 1.0 - h / h_c, "-",
+        "the same median thickness / h_c, bounded from below",
+        "not a law (any layer thinner than h_c is static, and an inertial release can thin "
+        "below it: sw1d's slump median is 0.78 h_c), but every SPH deposit measured sits at h_c + "
+        "O(h) (deposit-slump 1.04-1.24 h_c at dp = 3-6 mm, deposit-slope 1.40-1.62 h_c): a body "
+        "more than one smoothing length below h_c would be a change of model, not of resolution",
+        comparison=">="))
     x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
     error = relative_l1_error(s, h_model, s, h_exact)
     result.derived.update(sph_tip_m=x_tip, sph_front_shape_l1=error)

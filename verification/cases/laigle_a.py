@@ -472,22 +472,25 @@ def _sph_metrics(params, geometry, runs, result):
         for gauge, station in enumerate(params.gauges):
             t_s, h_s = _gauge_series(result, label, gauge)
             t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
-            if h_w.max() <= params.front_threshold or h_s.max() <= 0.0:
+            if h_w.max() <= params.front_threshold:
+                result.notes.append(f"{label}: gauge {gauge + 1} at x = {station:g} m is dry in sw1d up to "
+                                    f"t_end = {params.t_end:g} s; not compared")
                 continue
+            # a gauge that sw1d wets and SPH leaves dry fails: no reading, both differences inf
+            peak = relative_error(h_s.max(), h_w.max()) if h_s.max() > 0.0 else math.inf
             result.add_metric(Metric(
-                f"{label}_vs_sw1d_peak_gauge{gauge + 1}", relative_error(h_s.max(), h_w.max()),
+                f"{label}_vs_sw1d_peak_gauge{gauge + 1}", peak,
                 max(0.25, 1.5 * params.dp / h_w.max()), "-",
-                f"relative difference of the peak thickness at x = {station:g} m",
+                f"relative difference of the peak thickness at x = {station:g} m (inf if SPH stays dry)",
                 "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
-                "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)", asserted=False))
+                "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)"))
             arrival_s = arrival_time(t_s, h_s, 0.5 * params.dp)
             arrival_w = arrival_time(t_w, h_w, params.front_threshold)
+            arrival = abs(arrival_s - arrival_w) / arrival_w if math.isfinite(arrival_s) else math.inf
             result.add_metric(Metric(
-                f"{label}_vs_sw1d_arrival_gauge{gauge + 1}",
-                abs(arrival_s - arrival_w) / arrival_w, 0.2, "-",
-                f"relative difference of the arrival time at x = {station:g} m",
-                "front speeds of the two models agree to ~15 %, arrival within 20 %",
-                asserted=False))
+                f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, 0.2, "-",
+                f"relative difference of the arrival time at x = {station:g} m (inf if SPH stays dry)",
+                "front speeds of the two models agree to ~15 %, arrival within 20 %"))
     forms = [k for k in runs if k.startswith("sph-")]
     if len(forms) == 2:
         a, b = (_volume_front_series(result, f)[1][-1] for f in forms)
