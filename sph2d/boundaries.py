@@ -42,7 +42,7 @@ from analytic import viscosity_scalar
 
 from .equations import morris_split
 from .kernels import kernel_value
-from .threads import twin_kernel
+from .threads import pair_kernel, twin_kernel
 
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
            "wall_forces", "dummy_wall_fields", "dummy_wall_pressure", "dummy_wall_continuity",
@@ -120,9 +120,61 @@ def wall_gradient_moment(offsets, first, wall, rx, ry, f, wall_volume, moment):
             moment[i, 2] -= vol * fy * ry[k]
 
 
-@twin_kernel
-def wall_stress(schedule, offsets, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth,
-                tau_c, K, n, B, n_walls, wall_tau, wall_eta, wall_grad):
+@numba.njit(cache=True, inline="always")
+def _wall_stress_terms(k, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth):
+    """Pair k's terms of the wall particle's gradient and moment sums (see :func:`wall_stress`)."""
+    i = first[k]
+    w = wall[k]
+    vol = mass[i] / rho[i]
+    gx = -f[k] * rx[k]          # grad_w W_wi = -grad_i W_iw
+    gy = -f[k] * ry[k]
+    beta = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
+    dvx = beta * (v[i, 0] - wall_v[w, 0])
+    dvy = beta * (v[i, 1] - wall_v[w, 1])
+    return (vol * dvx * gx, vol * dvx * gy, vol * dvy * gx, vol * dvy * gy,
+            vol * rx[k] * gx, vol * rx[k] * gy, vol * ry[k] * gx, vol * ry[k] * gy)
+
+
+@numba.njit(cache=True)
+def _wall_stress_scatter(count, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth, sums):
+    sums[:, :] = 0.0
+    for k in range(count):
+        terms = _wall_stress_terms(k, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth)
+        w = wall[k]
+        for a in range(8):
+            sums[w, a] += terms[a]
+
+
+@numba.njit(cache=True, parallel=True)
+def _wall_stress_gather(row_offsets, row_pair, first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal,
+                        wall_depth, sums):
+    for w in prange(sums.shape[0]):
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+        for e in range(row_offsets[w], row_offsets[w + 1]):
+            t = _wall_stress_terms(row_pair[e], first, wall, rx, ry, f, v, rho, mass, wall_v, wall_normal, wall_depth)
+            s0 += t[0]
+            s1 += t[1]
+            s2 += t[2]
+            s3 += t[3]
+            s4 += t[4]
+            s5 += t[5]
+            s6 += t[6]
+            s7 += t[7]
+        sums[w, 0] = s0
+        sums[w, 1] = s1
+        sums[w, 2] = s2
+        sums[w, 3] = s3
+        sums[w, 4] = s4
+        sums[w, 5] = s5
+        sums[w, 6] = s6
+        sums[w, 7] = s7
+
+
+_wall_stress_sums = pair_kernel(_wall_stress_scatter, _wall_stress_gather, by="walls")
+
+
+def wall_stress(pairs, n_walls, v, rho, mass, wall_v, wall_normal, wall_depth, tau_c, K, n, B,
+                wall_tau, wall_eta, wall_grad):
     """Deviatoric stress carried by each wall particle (used with eq. 14).
 
     The wall particle's velocity gradient is a one-sided SPH sum over its fluid
@@ -139,32 +191,15 @@ def wall_stress(schedule, offsets, wall, rx, ry, f, v, rho, mass, wall_v, wall_n
     ``wall_grad`` (xx, xy, yx, yy) (for the Morris part of eq. 14, see
     :func:`sph2d.equations.momentum_eq14`).
     """
-    grad = np.zeros((n_walls, 4))
-    moment = np.zeros((n_walls, 4))
-    # sums over each wall particle's fluid neighbours: the fluid cells in colour classes
-    # (a wall particle's fluid neighbours lie in the 3 x 3 cells around it, so two fluid
-    # cells of one class never reach the same wall particle; see sph2d.threads)
-    cells, colour_start, cell_start = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for i in range(cell_start[c], cell_start[c + 1]):
-                vol = mass[i] / rho[i]
-                for k in range(offsets[i], offsets[i + 1]):
-                    w = wall[k]
-                    gx = -f[k] * rx[k]          # grad_w W_wi = -grad_i W_iw
-                    gy = -f[k] * ry[k]
-                    beta = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w])
-                    dvx = beta * (v[i, 0] - wall_v[w, 0])
-                    dvy = beta * (v[i, 1] - wall_v[w, 1])
-                    grad[w, 0] += vol * dvx * gx
-                    grad[w, 1] += vol * dvx * gy
-                    grad[w, 2] += vol * dvy * gx
-                    grad[w, 3] += vol * dvy * gy
-                    moment[w, 0] += vol * rx[k] * gx
-                    moment[w, 1] += vol * rx[k] * gy
-                    moment[w, 2] += vol * ry[k] * gx
-                    moment[w, 3] += vol * ry[k] * gy
+    sums = np.empty((n_walls, 8))         # the gradient (4) and moment (4) sums of each wall particle
+    _wall_stress_sums(pairs, v, rho, mass, wall_v, wall_normal, wall_depth, sums)
+    _wall_stress_from_sums(sums[:, :4], sums[:, 4:], tau_c, K, n, B, wall_tau, wall_eta, wall_grad)
+
+
+@twin_kernel
+def _wall_stress_from_sums(grad, moment, tau_c, K, n, B, wall_tau, wall_eta, wall_grad):
+    """Each wall particle's L_w, eta_w and tau_w from its sums (see :func:`wall_stress`)."""
+    n_walls = grad.shape[0]
     for w in prange(n_walls):
         det = moment[w, 0] * moment[w, 3] - moment[w, 1] * moment[w, 2]
         if det <= 1e-12 * (moment[w, 0] * moment[w, 0] + moment[w, 3] * moment[w, 3]) or det == 0.0:
@@ -292,9 +327,51 @@ def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate,
     return particle_boundary.min(), particle_viscous.min()
 
 
-@twin_kernel
-def dummy_wall_fields(schedule, offsets, wall, rx, ry, h, kernel_code, v, rho, rho0, sound_speed,
-                      gravity_x, gravity_y, wall_v, n_walls, wall_p, wall_rho, wall_v_viscous):
+@numba.njit(cache=True, inline="always")
+def _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y):
+    """Pair k's terms of the dummy wall particle's Shepard sums: W, (p_f + g . (x_w - x_f) rho_f) W,
+    v_f W."""
+    i = first[k]
+    kernel = kernel_value(math.sqrt(rx[k] * rx[k] + ry[k] * ry[k]), h, kernel_code)
+    p_i = c2 * (rho[i] - rho0)
+    # x_w - x_f = -r_fw: g . (x_w - x_f) rho_f W
+    return (kernel, (p_i - (gravity_x * rx[k] + gravity_y * ry[k]) * rho[i]) * kernel,
+            v[i, 0] * kernel, v[i, 1] * kernel)
+
+
+@numba.njit(cache=True)
+def _dummy_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, sums):
+    sums[:, :] = 0.0
+    for k in range(count):
+        terms = _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y)
+        w = wall[k]
+        for a in range(4):
+            sums[w, a] += terms[a]
+
+
+@numba.njit(cache=True, parallel=True)
+def _dummy_gather(row_offsets, row_pair, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, c2, gravity_x,
+                  gravity_y, sums):
+    for w in prange(sums.shape[0]):
+        s0 = s1 = s2 = s3 = 0.0
+        for e in range(row_offsets[w], row_offsets[w + 1]):
+            t = _dummy_terms(row_pair[e], first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x,
+                             gravity_y)
+            s0 += t[0]
+            s1 += t[1]
+            s2 += t[2]
+            s3 += t[3]
+        sums[w, 0] = s0
+        sums[w, 1] = s1
+        sums[w, 2] = s2
+        sums[w, 3] = s3
+
+
+_dummy_sums = pair_kernel(_dummy_scatter, _dummy_gather, by="walls")
+
+
+def dummy_wall_fields(pairs, n_walls, h, kernel_code, v, rho, rho0, sound_speed, gravity_x, gravity_y, wall_v,
+                      wall_p, wall_rho, wall_v_viscous):
     """Dummy wall particles (Adami, Hu & Adams 2012, J. Comput. Phys. 231: 7057), a
     departure from the paper's eq. (18) walls (``SPHParameters.wall_model = "dummy"``).
 
@@ -308,27 +385,21 @@ def dummy_wall_fields(schedule, offsets, wall, rx, ry, h, kernel_code, v, rho, r
     p_w and rho_w enter the pressure term and continuity, v_w the viscous terms and the
     strain rate (the mirrored velocity puts the no-slip point on the wall surface, half-way
     between the first fluid and first wall rows). A wall particle with no fluid neighbour
-    gets p = 0, rho = rho0, v = v_wall. The sums scatter to wall particles and run over the
-    fluid cells in colour classes (sph2d.threads), as :func:`wall_stress`. ``wall_v`` is the
+    gets p = 0, rho = rho0, v = v_wall. The sums over each wall particle's fluid neighbours run as :func:`wall_stress`'s. ``wall_v`` is the
     prescribed wall velocity; the outputs are (n_walls,) / (n_walls, 2) arrays."""
-    weight = np.zeros(n_walls)
-    pressure = np.zeros(n_walls)
-    velocity = np.zeros((n_walls, 2))
+    sums = np.empty((n_walls, 4))        # Shepard weight, pressure, velocity sums
     c2 = sound_speed * sound_speed
-    cells, colour_start, cell_start = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for i in range(cell_start[c], cell_start[c + 1]):
-                p_i = c2 * (rho[i] - rho0)
-                for k in range(offsets[i], offsets[i + 1]):
-                    w = wall[k]
-                    kernel = kernel_value(math.sqrt(rx[k] * rx[k] + ry[k] * ry[k]), h, kernel_code)
-                    weight[w] += kernel
-                    # x_w - x_f = -r_fw: g . (x_w - x_f) rho_f W
-                    pressure[w] += (p_i - (gravity_x * rx[k] + gravity_y * ry[k]) * rho[i]) * kernel
-                    velocity[w, 0] += v[i, 0] * kernel
-                    velocity[w, 1] += v[i, 1] * kernel
+    _dummy_sums(pairs, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, sums)
+    _dummy_from_sums(sums, wall_v, rho0, c2, wall_p, wall_rho, wall_v_viscous)
+
+
+@twin_kernel
+def _dummy_from_sums(sums, wall_v, rho0, c2, wall_p, wall_rho, wall_v_viscous):
+    """Each dummy wall particle's p, rho and mirrored velocity from its Shepard sums."""
+    weight = sums[:, 0]
+    pressure = sums[:, 1]
+    velocity = sums[:, 2:]
+    n_walls = sums.shape[0]
     for w in prange(n_walls):
         if weight[w] > 0.0:
             wall_p[w] = pressure[w] / weight[w]

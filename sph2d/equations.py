@@ -41,7 +41,8 @@ from numba import prange
 
 from analytic import viscosity_scalar
 
-from .threads import twin_kernel
+from .neighbours import _gradient_terms, gather_velocity_gradient
+from .threads import pair_kernel, twin_kernel
 
 __all__ = [
     "continuity",
@@ -56,78 +57,106 @@ __all__ = [
 ]
 
 
-@twin_kernel
-def continuity(schedule, first, second, rx, ry, f, v, mass, drho_dt):
-    """Eq. (11), ``drho_i/dt = sum_j m_j v_ij . grad_i W_ij`` over fluid-fluid pairs
-    (zeroes ``drho_dt`` first). Walls take no part in it."""
+@numba.njit(cache=True, inline="always")
+def _continuity_term(k, first, second, rx, ry, f, v):
+    """v_ij . grad_i W_ij of pair k (= v_ji . grad_j W_ji)."""
+    i = first[k]
+    j = second[k]
+    return ((v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]) * f[k]
+
+
+@numba.njit(cache=True)
+def _continuity_scatter(count, first, second, rx, ry, f, v, mass, drho_dt):
     drho_dt[:] = 0.0
-    cells, colour_start, offsets = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                vdotg = ((v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]) * f[k]
-                drho_dt[i] += mass[j] * vdotg
-                drho_dt[j] += mass[i] * vdotg          # v_ji . grad_j W_ji = v_ij . grad_i W_ij
+    for k in range(count):
+        vdotg = _continuity_term(k, first, second, rx, ry, f, v)
+        drho_dt[first[k]] += mass[second[k]] * vdotg
+        drho_dt[second[k]] += mass[first[k]] * vdotg
 
 
-@twin_kernel
-def velocity_gradient(schedule, first, second, rx, ry, f, v, rho, mass, grad_v):
-    """Difference-form velocity gradient over fluid-fluid pairs,
-    ``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``, L_ab = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b
-    (zeroes ``grad_v`` first). The solver uses the same sum fused into the pair search
-    (:func:`sph2d.neighbours.find_fluid_pairs`); this stand-alone pass is its reference
-    (tests compare the two)."""
+@numba.njit(cache=True, parallel=True)
+def _continuity_gather(row_offsets, row_pair, first, second, rx, ry, f, v, mass, drho_dt):
+    for p in prange(drho_dt.shape[0]):
+        rate = 0.0
+        for e in range(row_offsets[p], row_offsets[p + 1]):
+            k = row_pair[e]
+            vdotg = _continuity_term(k, first, second, rx, ry, f, v)
+            rate += (mass[second[k]] if first[k] == p else mass[first[k]]) * vdotg
+        drho_dt[p] = rate
+
+
+continuity = pair_kernel(_continuity_scatter, _continuity_gather, """Eq. (11), ``drho_i/dt = sum_j m_j v_ij . grad_i W_ij`` over fluid-fluid pairs, written into
+``drho_dt``: ``continuity(pairs, v, mass, drho_dt)``. Walls take no part in it (dummy
+walls add theirs: :func:`sph2d.boundaries.dummy_wall_continuity`).""")
+
+
+@numba.njit(cache=True)
+def _velocity_gradient_scatter(count, first, second, rx, ry, f, v, rho, mass, grad_v):
     grad_v[:, :] = 0.0
-    cells, colour_start, offsets = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                gx = f[k] * rx[k]
-                gy = f[k] * ry[k]
-                dvx = v[i, 0] - v[j, 0]
-                dvy = v[i, 1] - v[j, 1]
-                vol_j = mass[j] / rho[j]
-                vol_i = mass[i] / rho[i]
-                # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
-                grad_v[i, 0] -= vol_j * dvx * gx
-                grad_v[i, 1] -= vol_j * dvx * gy
-                grad_v[i, 2] -= vol_j * dvy * gx
-                grad_v[i, 3] -= vol_j * dvy * gy
-                grad_v[j, 0] -= vol_i * dvx * gx
-                grad_v[j, 1] -= vol_i * dvx * gy
-                grad_v[j, 2] -= vol_i * dvy * gx
-                grad_v[j, 3] -= vol_i * dvy * gy
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        lxx, lxy, lyx, lyy = _gradient_terms(f[k], rx[k], ry[k], v[i, 0], v[i, 1], v[j, 0], v[j, 1])
+        vol_j = mass[j] / rho[j]
+        vol_i = mass[i] / rho[i]
+        # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
+        grad_v[i, 0] -= vol_j * lxx
+        grad_v[i, 1] -= vol_j * lxy
+        grad_v[i, 2] -= vol_j * lyx
+        grad_v[i, 3] -= vol_j * lyy
+        grad_v[j, 0] -= vol_i * lxx
+        grad_v[j, 1] -= vol_i * lxy
+        grad_v[j, 2] -= vol_i * lyx
+        grad_v[j, 3] -= vol_i * lyy
 
 
-@twin_kernel
-def density_gradient_sum(schedule, first, second, rx, ry, f, rho, mass, gradient):
-    """``gradient[i] = sum_j V_j (rho_j - rho_i) grad_i W_ij`` over fluid-fluid pairs
-    (zeroed first): the raw density gradient, to be renormalised by the fluid moment
-    matrix (:func:`renormalise`) for :func:`density_diffusion`."""
+velocity_gradient = pair_kernel(_velocity_gradient_scatter, gather_velocity_gradient, """Difference-form velocity
+gradient over fluid-fluid pairs, ``velocity_gradient(pairs, v, rho, mass, grad_v)``:
+``grad_v[i] = (L_xx, L_xy, L_yx, L_yy)``, L_ab = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b
+(zeroes ``grad_v`` first). The solver uses the same sum fused into the pair search
+(:func:`sph2d.neighbours.find_fluid_pairs`); this stand-alone pass is its reference (tests
+compare the two) and the Picard corrector's (:mod:`sph2d.implicit`).""")
+
+
+@numba.njit(cache=True)
+def _density_gradient_scatter(count, first, second, rx, ry, f, rho, mass, gradient):
     gradient[:, :] = 0.0
-    cells, colour_start, offsets = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                difference = rho[j] - rho[i]
-                gx = f[k] * rx[k]
-                gy = f[k] * ry[k]
-                # grad_j W_ji = -grad_i W_ij and rho_i - rho_j = -difference: the same sign for j
-                vol_j = mass[j] / rho[j]
-                vol_i = mass[i] / rho[i]
-                gradient[i, 0] += vol_j * difference * gx
-                gradient[i, 1] += vol_j * difference * gy
-                gradient[j, 0] += vol_i * difference * gx
-                gradient[j, 1] += vol_i * difference * gy
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        difference = rho[j] - rho[i]
+        gx = f[k] * rx[k]
+        gy = f[k] * ry[k]
+        # grad_j W_ji = -grad_i W_ij and rho_i - rho_j = -difference: the same sign for j
+        vol_j = mass[j] / rho[j]
+        vol_i = mass[i] / rho[i]
+        gradient[i, 0] += vol_j * difference * gx
+        gradient[i, 1] += vol_j * difference * gy
+        gradient[j, 0] += vol_i * difference * gx
+        gradient[j, 1] += vol_i * difference * gy
+
+
+@numba.njit(cache=True, parallel=True)
+def _density_gradient_gather(row_offsets, row_pair, first, second, rx, ry, f, rho, mass, gradient):
+    for p in prange(gradient.shape[0]):
+        gx_sum = 0.0
+        gy_sum = 0.0
+        for e in range(row_offsets[p], row_offsets[p + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            difference = rho[j] - rho[i]
+            volume = mass[j] / rho[j] if p == i else mass[i] / rho[i]
+            gx_sum += volume * difference * (f[k] * rx[k])
+            gy_sum += volume * difference * (f[k] * ry[k])
+        gradient[p, 0] = gx_sum
+        gradient[p, 1] = gy_sum
+
+
+density_gradient_sum = pair_kernel(_density_gradient_scatter, _density_gradient_gather, """``gradient[i] = sum_j V_j
+(rho_j - rho_i) grad_i W_ij`` over fluid-fluid pairs (zeroed first),
+``density_gradient_sum(pairs, rho, mass, gradient)``: the raw density gradient, to be
+renormalised by the fluid moment matrix (:func:`renormalise`) for :func:`density_diffusion`.""")
 
 
 @twin_kernel
@@ -140,32 +169,54 @@ def renormalise(inverse, vectors):
         vectors[i, 1] = inverse[i, 1] * a + inverse[i, 2] * b
 
 
-@twin_kernel
-def density_diffusion(schedule, first, second, rx, ry, f, rho, mass, gradient, coefficient, rate):
-    """delta-SPH density diffusion (Molteni & Colagrossi 2009; Antuono et al. 2010), a
-    departure from the paper's eq. (11), written into ``rate`` (zeroed first)::
+@numba.njit(cache=True, inline="always")
+def _diffusion_term(k, first, second, rx, ry, f, rho, gradient):
+    """psi_ij . grad_i W_ij = -2 (rho_j - rho_i) F - F (G_i + G_j) . r_ij (x_j - x_i = -r_ij)."""
+    i = first[k]
+    j = second[k]
+    return -f[k] * (2.0 * (rho[j] - rho[i]) + (gradient[i, 0] + gradient[j, 0]) * rx[k]
+                    + (gradient[i, 1] + gradient[j, 1]) * ry[k])
 
-        D_i = delta h c sum_j V_j psi_ij . grad_i W_ij,
-        psi_ij = 2 (rho_j - rho_i) (x_j - x_i) / |x_ij|^2 - (G_i + G_j)
 
-    with ``coefficient`` = delta h c and G the renormalised density gradients (``gradient``,
-    :func:`density_gradient_sum` then :func:`renormalise` with the fluid-only moment
-    matrix): the G terms cancel the diffusion of a linear density field, so a hydrostatic
-    column is left alone. Fluid-fluid pairs only; sum_i V_i D_i = 0, and each particle's
-    mass is untouched (the density moves, not the mass)."""
+@numba.njit(cache=True)
+def _diffusion_scatter(count, first, second, rx, ry, f, rho, mass, gradient, coefficient, rate):
     rate[:] = 0.0
-    cells, colour_start, offsets = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                # psi . grad_i W = -2 (rho_j - rho_i) F - F (G_i + G_j) . r_ij   (x_j - x_i = -r_ij)
-                term = -f[k] * (2.0 * (rho[j] - rho[i]) + (gradient[i, 0] + gradient[j, 0]) * rx[k]
-                                + (gradient[i, 1] + gradient[j, 1]) * ry[k])
-                rate[i] += coefficient * mass[j] / rho[j] * term
-                rate[j] -= coefficient * mass[i] / rho[i] * term
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        term = _diffusion_term(k, first, second, rx, ry, f, rho, gradient)
+        rate[i] += coefficient * mass[j] / rho[j] * term
+        rate[j] -= coefficient * mass[i] / rho[i] * term
+
+
+@numba.njit(cache=True, parallel=True)
+def _diffusion_gather(row_offsets, row_pair, first, second, rx, ry, f, rho, mass, gradient, coefficient, rate):
+    for p in prange(rate.shape[0]):
+        total = 0.0
+        for e in range(row_offsets[p], row_offsets[p + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            term = _diffusion_term(k, first, second, rx, ry, f, rho, gradient)
+            if p == i:
+                total += coefficient * mass[j] / rho[j] * term
+            else:
+                total -= coefficient * mass[i] / rho[i] * term
+        rate[p] = total
+
+
+density_diffusion = pair_kernel(_diffusion_scatter, _diffusion_gather, """delta-SPH density diffusion (Molteni &
+Colagrossi 2009; Antuono et al. 2010), a departure from the paper's eq. (11), written into
+``rate`` (``density_diffusion(pairs, rho, mass, gradient, coefficient, rate)``)::
+
+    D_i = delta h c sum_j V_j psi_ij . grad_i W_ij,
+    psi_ij = 2 (rho_j - rho_i) (x_j - x_i) / |x_ij|^2 - (G_i + G_j)
+
+with ``coefficient`` = delta h c and G the renormalised density gradients (``gradient``,
+:func:`density_gradient_sum` then :func:`renormalise` with the fluid-only moment matrix):
+the G terms cancel the diffusion of a linear density field, so a hydrostatic column is left
+alone. Fluid-fluid pairs only; sum_i V_i D_i = 0, and each particle's mass is untouched
+(the density moves, not the mass).""")
 
 
 CORRECTION_MIN_EIGENVALUE = 0.5
@@ -175,32 +226,50 @@ h = 1.3 dp): the correction there is at most the factor 2 of a half support, and
 larger for a particle with even fewer neighbours (a splash droplet)."""
 
 
-@twin_kernel
-def gradient_moment(schedule, first, second, rx, ry, f, rho, mass, moment):
-    """Moment matrix of the fluid neighbours, ``moment[i] = (M_xx, M_xy, M_yy)`` with
-    M_i = -sum_j V_j F_ij r_ij (x) r_ij (zeroes ``moment`` first; walls add theirs with
-    :func:`sph2d.boundaries.wall_gradient_moment`). Dimensionless; 1 on a full lattice."""
+@numba.njit(cache=True)
+def _moment_scatter(count, first, second, rx, ry, f, rho, mass, moment):
     moment[:, :] = 0.0
-    cells, colour_start, offsets = schedule
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                fx = f[k] * rx[k]
-                fy = f[k] * ry[k]
-                mxx = fx * rx[k]
-                mxy = fx * ry[k]
-                myy = fy * ry[k]
-                vol_j = mass[j] / rho[j]
-                vol_i = mass[i] / rho[i]
-                moment[i, 0] -= vol_j * mxx
-                moment[i, 1] -= vol_j * mxy
-                moment[i, 2] -= vol_j * myy
-                moment[j, 0] -= vol_i * mxx
-                moment[j, 1] -= vol_i * mxy
-                moment[j, 2] -= vol_i * myy
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        fx = f[k] * rx[k]
+        fy = f[k] * ry[k]
+        mxx = fx * rx[k]
+        mxy = fx * ry[k]
+        myy = fy * ry[k]
+        vol_j = mass[j] / rho[j]
+        vol_i = mass[i] / rho[i]
+        moment[i, 0] -= vol_j * mxx
+        moment[i, 1] -= vol_j * mxy
+        moment[i, 2] -= vol_j * myy
+        moment[j, 0] -= vol_i * mxx
+        moment[j, 1] -= vol_i * mxy
+        moment[j, 2] -= vol_i * myy
+
+
+@numba.njit(cache=True, parallel=True)
+def _moment_gather(row_offsets, row_pair, first, second, rx, ry, f, rho, mass, moment):
+    for p in prange(moment.shape[0]):
+        m0 = m1 = m2 = 0.0
+        for e in range(row_offsets[p], row_offsets[p + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            fx = f[k] * rx[k]
+            fy = f[k] * ry[k]
+            volume = mass[j] / rho[j] if p == i else mass[i] / rho[i]
+            m0 -= volume * (fx * rx[k])
+            m1 -= volume * (fx * ry[k])
+            m2 -= volume * (fy * ry[k])
+        moment[p, 0] = m0
+        moment[p, 1] = m1
+        moment[p, 2] = m2
+
+
+gradient_moment = pair_kernel(_moment_scatter, _moment_gather, """Moment matrix of the fluid neighbours,
+``gradient_moment(pairs, rho, mass, moment)``: ``moment[i] = (M_xx, M_xy, M_yy)`` with
+M_i = -sum_j V_j F_ij r_ij (x) r_ij (zeroed first; walls add theirs with
+:func:`sph2d.boundaries.wall_gradient_moment`). Dimensionless; 1 on a full lattice.""")
 
 
 @twin_kernel
@@ -279,10 +348,101 @@ def particle_fields(grad_v, rho, rho0, sound_speed, tau_c, K, n, B,
         eta[i] = viscosity_scalar(rate, tau_c, K, n, B)
 
 
-@twin_kernel
-def momentum_eq12(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, h,
+@numba.njit(cache=True, inline="always")
+def _eq12_particle_terms(rho, p, eta, inv_rho, inv_eta, p_over_rho2):
+    for i in prange(rho.shape[0]):
+        inv_rho[i] = 1.0 / rho[i]
+        inv_eta[i] = 1.0 / eta[i] if eta[i] > 0.0 else math.inf
+        p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i]
+
+
+@numba.njit(cache=True)
+def _eq12_scatter(count, first, second, rx, ry, f, v, rho, mass, p, eta, h,
                   sound_speed, alpha, viscous_dt_factor, viscous_weight, acceleration):
-    """Eq. (12): symmetric pressure term plus the Cleary/Monaghan viscous term,
+    # the pair term is written out here and in _eq12_gather (a shared inline function made
+    # such loops up to 3x slower); tests/sph2d/test_threads.py holds the two to the same bits
+    eps2 = 0.01 * h * h
+    n = rho.shape[0]
+    inv_rho, inv_eta, p_over_rho2 = np.empty(n), np.empty(n), np.empty(n)
+    _eq12_particle_terms(rho, p, eta, inv_rho, inv_eta, p_over_rho2)
+    min_ratio = math.inf            # min over pairs of rho_ij / eta_ij
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        rxk = rx[k]
+        ryk = ry[k]
+        r2 = rxk * rxk + ryk * ryk
+        vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
+        # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
+        inv_sum = inv_eta[i] + inv_eta[j]
+        # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
+        viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
+        coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
+        if alpha > 0.0 and vdotr < 0.0:
+            mu = h * vdotr / (r2 + eps2)
+            coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
+        coef *= f[k]
+        # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
+        ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
+        mj = mass[j] * coef
+        mi = mass[i] * coef
+        acceleration[i, 0] += mj * rxk
+        acceleration[i, 1] += mj * ryk
+        acceleration[j, 0] -= mi * rxk
+        acceleration[j, 1] -= mi * ryk
+        if ratio < min_ratio:
+            min_ratio = ratio
+    return viscous_dt_factor * h * h * min_ratio
+
+
+@numba.njit(cache=True, parallel=True)
+def _eq12_gather(row_offsets, row_pair, first, second, rx, ry, f, v, rho, mass, p, eta, h,
+                 sound_speed, alpha, viscous_dt_factor, viscous_weight, acceleration):
+    eps2 = 0.01 * h * h
+    n = rho.shape[0]
+    inv_rho, inv_eta, p_over_rho2 = np.empty(n), np.empty(n), np.empty(n)
+    _eq12_particle_terms(rho, p, eta, inv_rho, inv_eta, p_over_rho2)
+    particle_ratio = np.full(n, math.inf)
+    for q in prange(n):
+        ax = acceleration[q, 0]
+        ay = acceleration[q, 1]
+        min_ratio = math.inf
+        for e in range(row_offsets[q], row_offsets[q + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            rxk = rx[k]
+            ryk = ry[k]
+            r2 = rxk * rxk + ryk * ryk
+            vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
+            # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
+            inv_sum = inv_eta[i] + inv_eta[j]
+            # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
+            viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
+            coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
+            if alpha > 0.0 and vdotr < 0.0:
+                mu = h * vdotr / (r2 + eps2)
+                coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
+            coef *= f[k]
+            # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
+            ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
+            if i == q:
+                mj = mass[j] * coef
+                ax += mj * rxk
+                ay += mj * ryk
+            else:
+                mi = mass[i] * coef
+                ax -= mi * rxk
+                ay -= mi * ryk
+            if ratio < min_ratio:
+                min_ratio = ratio
+        acceleration[q, 0] = ax
+        acceleration[q, 1] = ay
+        particle_ratio[q] = min_ratio
+    return viscous_dt_factor * h * h * particle_ratio.min()
+
+
+momentum_eq12 = pair_kernel(_eq12_scatter, _eq12_gather, """Eq. (12): symmetric pressure term plus the Cleary/Monaghan viscous term,
 
         dv_i/dt = - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
                   + sum_j m_j 8 eta_ij/(rho_i rho_j) (v_ij . r_ij)/(|r_ij|^2 + 0.01 h^2) grad_i W_ij
@@ -297,51 +457,9 @@ def momentum_eq12(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, h,
 
     Adds to ``acceleration`` (not zeroed) and returns the smallest viscous time-step
     limit of eq. (19) over the pairs, ``viscous_dt_factor * rho_ij h^2 / eta_ij``.
-    """
-    eps2 = 0.01 * h * h
-    n_particles = rho.shape[0]
-    inv_rho = np.empty(n_particles)
-    inv_eta = np.empty(n_particles)
-    p_over_rho2 = np.empty(n_particles)
-    for i in prange(n_particles):
-        inv_rho[i] = 1.0 / rho[i]
-        inv_eta[i] = 1.0 / eta[i] if eta[i] > 0.0 else math.inf
-        p_over_rho2[i] = p[i] * inv_rho[i] * inv_rho[i]
-    cells, colour_start, offsets = schedule
-    cell_min_ratio = np.full(cells.shape[0], math.inf)      # per cell: min over pairs of rho_ij / eta_ij
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            min_ratio = math.inf
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                rxk = rx[k]
-                ryk = ry[k]
-                r2 = rxk * rxk + ryk * ryk
-                vdotr = (v[i, 0] - v[j, 0]) * rxk + (v[i, 1] - v[j, 1]) * ryk
-                # eq. (13): eta_ij = 2 eta_i eta_j / (eta_i + eta_j) = 2 / (1/eta_i + 1/eta_j)
-                inv_sum = inv_eta[i] + inv_eta[j]
-                # 8 eta_ij / (rho_i rho_j) (v.r) / (r^2 + eps^2), one division
-                viscous = 16.0 * inv_rho[i] * inv_rho[j] * vdotr / (inv_sum * (r2 + eps2))
-                coef = viscous_weight * viscous - (p_over_rho2[i] + p_over_rho2[j])
-                if alpha > 0.0 and vdotr < 0.0:
-                    mu = h * vdotr / (r2 + eps2)
-                    coef += 2.0 * alpha * sound_speed * mu / (rho[i] + rho[j])
-                coef *= f[k]
-                mj = mass[j] * coef
-                mi = mass[i] * coef
-                acceleration[i, 0] += mj * rxk
-                acceleration[i, 1] += mj * ryk
-                acceleration[j, 0] -= mi * rxk
-                acceleration[j, 1] -= mi * ryk
-                # rho_ij / eta_ij = (rho_i + rho_j) / 2 * (1/eta_i + 1/eta_j) / 2
-                ratio = 0.25 * (rho[i] + rho[j]) * inv_sum
-                if ratio < min_ratio:
-                    min_ratio = ratio
-            cell_min_ratio[qi] = min_ratio
-    dt_viscous = viscous_dt_factor * h * h * cell_min_ratio.min()
-    return dt_viscous
+
+``momentum_eq12(pairs, v, rho, mass, p, eta, h, sound_speed, alpha, viscous_dt_factor,
+viscous_weight, acceleration)``.""")
 
 
 @numba.njit(cache=True, inline="always")
@@ -359,11 +477,150 @@ def morris_split(compact, dvx, dvy, weight_i, grad_i, i, weight_j, grad_j, j, tx
     return compact * dvx - (wxx * tx + wxy * ty), compact * dvy - (wyx * tx + wyy * ty)
 
 
-@twin_kernel
-def momentum_eq14(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
+@numba.njit(cache=True)
+def _eq14_scatter(count, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
                   div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
                   compact_shift, acceleration):
-    """Eq. (14): divergence of the full stress, dv_i/dt = sum_j m_j (sigma_i/rho_i^2 +
+    # the pair term is written out here and in _eq14_gather (a shared inline function made
+    # this loop 3x slower); tests/sph2d/test_threads.py holds the two to the same bits
+    eps2 = 0.01 * h * h
+    corrected = inverse.shape[0] > 0
+    dt_viscous = math.inf
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        gx = f[k] * rx[k]
+        gy = f[k] * ry[k]
+        if corrected:
+            cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
+            cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
+            cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
+            tx = cxx * gx + cxy * gy
+            ty = cxy * gx + cyy * gy
+        else:
+            tx = gx
+            ty = gy
+        rho_i = rho[i]
+        rho_j = rho[j]
+        ai = 1.0 / (rho_i * rho_i)
+        aj = 1.0 / (rho_j * rho_j)
+        pressure = p[i] * ai + p[j] * aj
+        iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
+        iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
+        txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
+        tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
+        txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
+        ax = txx * tx + txy * ty - pressure * gx
+        ay = txy * tx + tyy * ty - pressure * gy
+        if morris_fraction > 0.0 or compact_shift != 0.0:
+            r2 = rx[k] * rx[k] + ry[k] * ry[k]
+            radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
+            compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
+            dvx = v[i, 0] - v[j, 0]
+            dvy = v[i, 1] - v[j, 1]
+            morris_x, morris_y = morris_split(compact, dvx, dvy, eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
+            ax += morris_fraction * morris_x + compact_shift * compact * dvx
+            ay += morris_fraction * morris_y + compact_shift * compact * dvy
+        if alpha > 0.0:
+            vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
+            if vdotr < 0.0:
+                r2 = rx[k] * rx[k] + ry[k] * ry[k]
+                mu = h * vdotr / (r2 + eps2)
+                coef = 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
+                ax += coef * gx
+                ay += coef * gy
+        limit = math.inf
+        eta_sum = eta[i] + eta[j]
+        if eta_sum > 0.0:
+            eta_ij = 2.0 * eta[i] * eta[j] / eta_sum
+            if eta_ij > 0.0:
+                limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
+        acceleration[i, 0] += mass[j] * ax
+        acceleration[i, 1] += mass[j] * ay
+        acceleration[j, 0] -= mass[i] * ax
+        acceleration[j, 1] -= mass[i] * ay
+        if limit < dt_viscous:
+            dt_viscous = limit
+    return dt_viscous
+
+
+@numba.njit(cache=True, parallel=True)
+def _eq14_gather(row_offsets, row_pair, first, second, rx, ry, f, v, rho, mass, p, eta, strain_rate,
+                 div_v, inverse, grad_v, morris_fraction, h, sound_speed, alpha, viscous_dt_factor,
+                 compact_shift, acceleration):
+    eps2 = 0.01 * h * h
+    corrected = inverse.shape[0] > 0
+    n = rho.shape[0]
+    particle_limit = np.full(n, math.inf)
+    for q in prange(n):
+        sum_x = acceleration[q, 0]
+        sum_y = acceleration[q, 1]
+        dt_viscous = math.inf
+        for e in range(row_offsets[q], row_offsets[q + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            gx = f[k] * rx[k]
+            gy = f[k] * ry[k]
+            if corrected:
+                cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
+                cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
+                cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
+                tx = cxx * gx + cxy * gy
+                ty = cxy * gx + cyy * gy
+            else:
+                tx = gx
+                ty = gy
+            rho_i = rho[i]
+            rho_j = rho[j]
+            ai = 1.0 / (rho_i * rho_i)
+            aj = 1.0 / (rho_j * rho_j)
+            pressure = p[i] * ai + p[j] * aj
+            iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
+            iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
+            txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
+            tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
+            txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
+            ax = txx * tx + txy * ty - pressure * gx
+            ay = txy * tx + tyy * ty - pressure * gy
+            if morris_fraction > 0.0 or compact_shift != 0.0:
+                r2 = rx[k] * rx[k] + ry[k] * ry[k]
+                radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
+                compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
+                dvx = v[i, 0] - v[j, 0]
+                dvy = v[i, 1] - v[j, 1]
+                morris_x, morris_y = morris_split(compact, dvx, dvy, eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
+                ax += morris_fraction * morris_x + compact_shift * compact * dvx
+                ay += morris_fraction * morris_y + compact_shift * compact * dvy
+            if alpha > 0.0:
+                vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
+                if vdotr < 0.0:
+                    r2 = rx[k] * rx[k] + ry[k] * ry[k]
+                    mu = h * vdotr / (r2 + eps2)
+                    coef = 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
+                    ax += coef * gx
+                    ay += coef * gy
+            limit = math.inf
+            eta_sum = eta[i] + eta[j]
+            if eta_sum > 0.0:
+                eta_ij = 2.0 * eta[i] * eta[j] / eta_sum
+                if eta_ij > 0.0:
+                    limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
+            if first[k] == q:
+                sum_x += mass[j] * ax
+                sum_y += mass[j] * ay
+            else:
+                sum_x -= mass[i] * ax
+                sum_y -= mass[i] * ay
+            if limit < dt_viscous:
+                dt_viscous = limit
+        acceleration[q, 0] = sum_x
+        acceleration[q, 1] = sum_y
+        particle_limit[q] = dt_viscous
+    return particle_limit.min()
+
+
+momentum_eq14 = pair_kernel(_eq14_scatter, _eq14_gather, """Eq. (14): divergence of the full stress, dv_i/dt = sum_j m_j (sigma_i/rho_i^2 +
     sigma_j/rho_j^2) . grad_i W_ij, with sigma = -p I + tau, tau = 2 eta D - (2/3) eta (div v) I
     (paper eq. 6/10 with the eta that the printed eq. 6 drops on the last term).
 
@@ -399,69 +656,6 @@ def momentum_eq14(schedule, first, second, rx, ry, f, v, rho, mass, p, eta, stra
 
     Same artificial viscosity option and return value as :func:`momentum_eq12`
     (the viscous limit uses eq. 13's eta_ij here too).
-    """
-    eps2 = 0.01 * h * h
-    corrected = inverse.shape[0] > 0
-    cells, colour_start, offsets = schedule
-    cell_limit = np.full(cells.shape[0], math.inf)
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            dt_viscous = math.inf
-            for k in range(offsets[c], offsets[c + 1]):
-                i = first[k]
-                j = second[k]
-                gx = f[k] * rx[k]
-                gy = f[k] * ry[k]
-                if corrected:
-                    cxx = 0.5 * (inverse[i, 0] + inverse[j, 0])
-                    cxy = 0.5 * (inverse[i, 1] + inverse[j, 1])
-                    cyy = 0.5 * (inverse[i, 2] + inverse[j, 2])
-                    tx = cxx * gx + cxy * gy
-                    ty = cxy * gx + cyy * gy
-                else:
-                    tx = gx
-                    ty = gy
-                rho_i = rho[i]
-                rho_j = rho[j]
-                ai = 1.0 / (rho_i * rho_i)
-                aj = 1.0 / (rho_j * rho_j)
-                pressure = p[i] * ai + p[j] * aj
-                iso_i = -(2.0 / 3.0) * eta[i] * div_v[i]
-                iso_j = -(2.0 / 3.0) * eta[j] * div_v[j]
-                txx = (iso_i + 2.0 * eta[i] * strain_rate[i, 0]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 0]) * aj
-                tyy = (iso_i + 2.0 * eta[i] * strain_rate[i, 2]) * ai + (iso_j + 2.0 * eta[j] * strain_rate[j, 2]) * aj
-                txy = 2.0 * eta[i] * strain_rate[i, 1] * ai + 2.0 * eta[j] * strain_rate[j, 1] * aj
-                ax = txx * tx + txy * ty - pressure * gx
-                ay = txy * tx + tyy * ty - pressure * gy
-                if morris_fraction > 0.0 or compact_shift != 0.0:
-                    r2 = rx[k] * rx[k] + ry[k] * ry[k]
-                    radial = (rx[k] * tx + ry[k] * ty) / r2 if r2 > 0.0 else 0.0
-                    compact = (eta[i] + eta[j]) / (rho_i * rho_j) * radial
-                    dvx = v[i, 0] - v[j, 0]
-                    dvy = v[i, 1] - v[j, 1]
-                    morris_x, morris_y = morris_split(compact, dvx, dvy,
-                                                      eta[i] * ai, grad_v, i, eta[j] * aj, grad_v, j, tx, ty)
-                    ax += morris_fraction * morris_x + compact_shift * compact * dvx
-                    ay += morris_fraction * morris_y + compact_shift * compact * dvy
-                if alpha > 0.0:
-                    vdotr = (v[i, 0] - v[j, 0]) * rx[k] + (v[i, 1] - v[j, 1]) * ry[k]
-                    if vdotr < 0.0:
-                        r2 = rx[k] * rx[k] + ry[k] * ry[k]
-                        mu = h * vdotr / (r2 + eps2)
-                        coef = 2.0 * alpha * sound_speed * mu / (rho_i + rho_j)
-                        ax += coef * gx
-                        ay += coef * gy
-                acceleration[i, 0] += mass[j] * ax
-                acceleration[i, 1] += mass[j] * ay
-                acceleration[j, 0] -= mass[i] * ax
-                acceleration[j, 1] -= mass[i] * ay
-                eta_sum = eta[i] + eta[j]
-                if eta_sum > 0.0:
-                    eta_ij = 2.0 * eta[i] * eta[j] / eta_sum
-                    if eta_ij > 0.0:
-                        limit = viscous_dt_factor * 0.5 * (rho_i + rho_j) * h * h / eta_ij
-                        if limit < dt_viscous:
-                            dt_viscous = limit
-            cell_limit[qi] = dt_viscous
-    return cell_limit.min()
+
+``momentum_eq14(pairs, v, rho, mass, p, eta, strain_rate, div_v, inverse, grad_v,
+morris_fraction, h, sound_speed, alpha, viscous_dt_factor, compact_shift, acceleration)``.""")

@@ -49,17 +49,16 @@ solved by one of two routes (``implicit_solver``):
    matrix-free conjugate gradients with a 2x2 block-Jacobi preconditioner converge;
    warm-started from v_n + dt a_n (the last step's acceleration); the pair tensors are
    built once per step and reused by every product. Products are gathers per particle
-   over a per-particle neighbour list (:func:`neighbour_rows`), so no two writes
-   collide and the sums have a fixed order.
+   over the pair list's particle rows (:func:`sph2d.neighbours.particle_rows`), so no two
+   writes collide and the sums have a fixed order.
 2. ``"pairwise"``: operator splitting (Litvinov, Ellero, Hu & Adams 2010; the pairwise
    damping of SPHinXsys): each pair's two-body backward-Euler exchange
    (I - tau (m_i + m_j) T) u' = u, u = v_i - v_j, solved exactly, applied pair after pair
    in a forward sweep with tau = dt/2 and a backward sweep with tau = dt/2. Each exchange
    conserves m_i v_i + m_j v_j exactly and never raises the kinetic energy, for any dt.
    The half steps matter: two sweeps of dt each would double the viscosity (a factor-2
-   mismatch users of one implementation reported). The sweep order is fixed: cells by
-   colour class (3 x 3 in 2D, no two cells of one class share a particle), then each
-   cell's pairs in pair-list order, so a threaded sweep gives the same bits.
+   mismatch users of one implementation reported). The sweep order is fixed (cells in
+   index order, each cell's pairs in pair-list order); the sweep is serial.
 
 Both routes conserve linear momentum of the fluid exactly in exact arithmetic (CG to
 its tolerance, the splitting to round-off) when no wall is involved.
@@ -77,8 +76,7 @@ from .state import IMPLICIT_SOLVERS, VISCOUS_INTEGRATIONS
 from .threads import BLOCK, twin_kernel
 
 __all__ = ["VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "fluid_viscous_tensors", "wall_viscous_tensors",
-           "neighbour_rows", "row_coefficients", "wall_rows", "viscous_operator", "conjugate_gradient", "pairwise_sweeps",
-           "cell_colour_schedule"]
+           "row_coefficients", "wall_rows", "viscous_operator", "conjugate_gradient", "pairwise_sweeps"]
 
 MORRIS_FORM = 14
 CLEARY_FORM = 12
@@ -152,32 +150,6 @@ def wall_viscous_tensors(count, first, wall, rx, ry, f, rho, eta, inverse, wall_
 
 
 # ---------------------------------------------------------------------------- neighbour rows
-@numba.njit(cache=True)
-def neighbour_rows(count, first, second, n):
-    """Per-particle rows of the half pair list (compressed: ``offsets`` (n + 1),
-    ``partner``, ``pair``): particle i's entries are its pairs in pair-list order, each
-    with the other particle. A gather over a row touches only particle i."""
-    offsets = np.zeros(n + 1, np.int64)
-    for k in range(count):
-        offsets[first[k] + 1] += 1
-        offsets[second[k] + 1] += 1
-    for i in range(n):
-        offsets[i + 1] += offsets[i]
-    fill = offsets[:n].copy()
-    partner = np.empty(2 * count, np.int64)
-    pair = np.empty(2 * count, np.int64)
-    for k in range(count):
-        i = first[k]
-        j = second[k]
-        partner[fill[i]] = j
-        pair[fill[i]] = k
-        fill[i] += 1
-        partner[fill[j]] = i
-        pair[fill[j]] = k
-        fill[j] += 1
-    return offsets, partner, pair
-
-
 @twin_kernel
 def wall_rows(offsets, wall_tensor, wall_v):
     """Per fluid particle, the wall part of the operator from its wall pairs
@@ -408,20 +380,6 @@ def conjugate_gradient(offsets, partner, coef, mass, diagonal, rhs, dt, toleranc
 
 
 # ---------------------------------------------------------------------------- splitting
-def cell_colour_schedule(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
-    """(cells, colour_start): the cells ordered by colour class (cx mod 3) + 3 (cy mod 3),
-    ascending within a class; class q is ``cells[colour_start[q]:colour_start[q + 1]]``.
-    The pairs of one cell touch only that cell and the next one in x and in y (the half
-    stencil of :func:`sph2d.neighbours.find_fluid_pairs`), so two cells of one class
-    share no particle (periodic grids have multiples of 3 cells, see ``CellGrid``)."""
-    cx, cy = np.meshgrid(np.arange(nx), np.arange(ny))
-    cells = (cx + nx * cy).ravel()
-    colour = ((cx % 3) + 3 * (cy % 3)).ravel()
-    order = np.argsort(colour, kind="stable")
-    colour_start = np.searchsorted(colour[order], np.arange(10))
-    return cells[order].astype(np.int64), colour_start.astype(np.int64)
-
-
 @numba.njit(cache=True, inline="always")
 def _exchange(v, i, j, mi, mj, txx, txy, tyy, tau):
     """Backward Euler for the two-body exchange over tau: (I - tau (m_i + m_j) T) u' = u."""
@@ -483,19 +441,17 @@ def _sweep_cell(c, forward, cell_start, pair_offsets, first, second, tensor, mas
             _exchange(v, i, j, mass[i], mass[j], tensor[k, 0], tensor[k, 1], tensor[k, 2], tau)
 
 
-@twin_kernel
-def pairwise_sweeps(cells, colour_start, cell_start, pair_offsets, first, second, tensor, mass,
+@numba.njit(cache=True)
+def pairwise_sweeps(n_cells, cell_start, pair_offsets, first, second, tensor, mass,
                     wall_offsets, wall_first, wall_tensor, wall_v, dt, v):
-    """Litvinov et al. (2010) splitting in place on ``v``: a forward sweep with tau = dt/2
-    (colour classes in order, the cells of a class in parallel: they share no particle),
-    then the exact reverse sweep with tau = dt/2."""
+    """Litvinov et al. (2010) splitting in place on ``v``: a forward sweep over the cells in
+    index order with tau = dt/2, then the exact reverse sweep with tau = dt/2. A sweep is a
+    chain of exchanges, each on the last one's result, so it runs serially (on any number
+    of threads: the same bits; the conjugate-gradient route is the threaded one)."""
     tau = 0.5 * dt
-    n_colours = colour_start.shape[0] - 1
-    for q in range(n_colours):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            _sweep_cell(cells[qi], True, cell_start, pair_offsets, first, second, tensor, mass,
-                        wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
-    for q in range(n_colours - 1, -1, -1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            _sweep_cell(cells[qi], False, cell_start, pair_offsets, first, second, tensor, mass,
-                        wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
+    for c in range(n_cells):
+        _sweep_cell(c, True, cell_start, pair_offsets, first, second, tensor, mass,
+                    wall_offsets, wall_first, wall_tensor, wall_v, v, tau)
+    for c in range(n_cells - 1, -1, -1):
+        _sweep_cell(c, False, cell_start, pair_offsets, first, second, tensor, mass,
+                    wall_offsets, wall_first, wall_tensor, wall_v, v, tau)

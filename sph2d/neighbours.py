@@ -10,11 +10,10 @@ in its own cell or one of the 8 around it. Each step:
 2. :func:`find_fluid_pairs` -- each fluid-fluid pair once (``i < j``): the own cell and
    half of the 8 neighbour cells (right, upper-left, upper, upper-right). The pair list
    stores ``r_ij = r_i - r_j`` and ``F`` with ``grad_i W_ij = F r_ij`` and is reused by
-   every pass of the step (continuity and velocity gradient, then forces). Each cell
-   writes its pairs into room for all its candidate pairs (counted from the cell
-   occupancies), then the cells' pairs are packed; the pairs of a cell stay contiguous
-   (``PairList.offsets``), which is what the colour-class loops of :mod:`sph2d.threads`
-   run over.
+   every pass of the step (continuity and velocity gradient, then forces). The cells are
+   visited in index order, so a cell's pairs are contiguous (``PairList.offsets``);
+   serially in one pass, on threads by counting, then filling each cell's slice
+   (:mod:`sph2d.threads`: the same pair list either way).
 3. :func:`find_wall_pairs` -- for each fluid particle, the wall particles of the 9 cells
    around it (walls have their own sorted list); a particle's wall pairs are contiguous.
 
@@ -34,10 +33,12 @@ import numpy as np
 from numba import prange
 
 from .kernels import kernel_gradient_factor
-from .threads import twin_kernel
+from .threads import threads, twin_kernel
 
-__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList", "candidate_counts",
-           "fill_fluid_pairs", "compact_pairs", "count_wall_pairs", "fill_wall_pairs"]
+__all__ = ["CellGrid", "sort_by_cell", "find_fluid_pairs", "find_wall_pairs", "PairList", "search_fluid_pairs",
+           "count_fluid_pairs", "fill_fluid_pairs", "particle_rows", "second_rows", "gather_velocity_gradient",
+           "count_wall_pairs",
+           "fill_wall_pairs"]
 
 
 @dataclass(frozen=True)
@@ -63,9 +64,7 @@ class CellGrid:
         def axis(lo, hi, period):
             if period is not None:
                 lo, hi = period
-                # a multiple of 3 cells, so that the colour classes of sph2d.threads hold
-                # across the periodic seam (the period spans >= 3 support radii)
-                n = 3 * int(math.floor((hi - lo) / support / 3.0))
+                n = int(math.floor((hi - lo) / support))       # >= 3: the period spans >= 3 supports
                 return lo, (hi - lo) / n, n, True, hi - lo
             n = max(1, int(math.ceil((hi - lo) / support)))
             return lo, support, n, False, 0.0
@@ -160,118 +159,205 @@ def stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y):
     return ncx + nx * ncy
 
 
-@twin_kernel
-def candidate_counts(cell_start, nx, ny, periodic_x, periodic_y, counts):
-    """``counts[c]``: the candidate pairs of cell c (every particle pair of its half
-    stencil, within the support or not): an upper bound on its pairs, from the cell
-    occupancies alone."""
-    for c in prange(nx * ny):
-        cx = c % nx
-        cy = c // nx
-        own = cell_start[c + 1] - cell_start[c]
-        candidates = own * (own - 1) // 2
-        for k in range(1, 5):
-            nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
-            if nc >= 0:
-                candidates += own * (cell_start[nc + 1] - cell_start[nc])
-        counts[c] = candidates
+@numba.njit(cache=True, inline="always")
+def _gradient_terms(fk, dx, dy, vxi, vyi, vxj, vyj):
+    """(v_j - v_i) (x) grad_i W_ij as (xx, xy, yx, yy) with grad_i W_ij = F r_ij."""
+    gx = fk * dx
+    gy = fk * dy
+    dvx = vxi - vxj
+    dvy = vyi - vyj
+    return dvx * gx, dvx * gy, dvy * gx, dvy * gy
 
 
-@twin_kernel
-def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
-                     h, kernel_code, support, cells, colour_start, slot_start, v, rho, mass, grad_v,
-                     pair_counts, pair_i, pair_j, pair_rx, pair_ry, pair_f):
-    """Fluid-fluid pairs within the support, each once (``i < j``): cell c's pairs go to
-    the slots from ``slot_start[c]`` (room for its candidates, :func:`candidate_counts`)
-    and their number to ``pair_counts[c]``; :func:`compact_pairs` then packs them.
+@numba.njit(cache=True)
+def search_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
+                       h, kernel_code, support, v, rho, mass, grad_v, cell_offsets,
+                       pair_i, pair_j, pair_rx, pair_ry, pair_f):
+    """Fluid-fluid pairs within the support, each once (``i < j``), in one serial pass over
+    the cells in index order; returns how many were found. ``cell_offsets[c]`` receives the
+    index of cell c's first pair (its pairs are contiguous; ``cell_offsets[n_cells]`` the
+    total). Writes at most ``len(pair_i)`` pairs: a larger return value means grow the
+    arrays and call again.
 
-    ``x`` must be sorted by cell (see :func:`sort_by_cell`). While a pair is at hand, it
-    also accumulates the difference-form velocity gradient into ``grad_v`` (N, 4)
-    (zeroed here; same formula as :func:`sph2d.equations.velocity_gradient`, fused to
-    save a pass over the pairs); pass ``grad_v`` with 0 rows to skip it. The cells run in
-    colour classes (``cells``, ``colour_start``, see :mod:`sph2d.threads`), so the
-    gradient's scatter to both particles is the same on any number of threads.
+    ``x`` must be sorted by cell (see :func:`sort_by_cell`). While a pair is at hand it also
+    accumulates the difference-form velocity gradient into ``grad_v`` (N, 4), zeroed here,
+    pair after pair in pair order (the same sum as :func:`sph2d.equations.velocity_gradient`,
+    fused to save a pass); pass ``grad_v`` with 0 rows to skip it.
     """
     with_gradient = grad_v.shape[0] > 0
     if with_gradient:
-        for i in prange(grad_v.shape[0]):
-            grad_v[i, 0] = 0.0
-            grad_v[i, 1] = 0.0
-            grad_v[i, 2] = 0.0
-            grad_v[i, 3] = 0.0
+        grad_v[:, :] = 0.0
+    capacity = pair_i.shape[0]
     support2 = support * support
-    for q in range(colour_start.shape[0] - 1):
-        for qi in prange(colour_start[q], colour_start[q + 1]):
-            c = cells[qi]
-            cx = c % nx
-            cy = c // nx
-            s0 = cell_start[c]
-            s1 = cell_start[c + 1]
-            count = slot_start[c]
-            for k in range(5):
-                nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
-                if nc < 0 or s0 == s1:
-                    continue
-                t1 = cell_start[nc + 1]
-                for i in range(s0, s1):
-                    t0 = i + 1 if k == 0 else cell_start[nc]
-                    xi = x[i, 0]
-                    yi = x[i, 1]
-                    if with_gradient:
-                        vxi = v[i, 0]
-                        vyi = v[i, 1]
-                        vol_i = mass[i] / rho[i]
-                    else:
-                        vxi = vyi = vol_i = 0.0
-                    l0 = l1 = l2 = l3 = 0.0        # this particle's gradient, summed locally
-                    for j in range(t0, t1):
-                        dx = minimum_image(xi - x[j, 0], periodic_x, length_x)
-                        dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
-                        r2 = dx * dx + dy * dy
-                        if r2 < support2:
-                            fk = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
+    count = 0
+    for c in range(nx * ny):
+        cell_offsets[c] = count
+        cx = c % nx
+        cy = c // nx
+        s0 = cell_start[c]
+        s1 = cell_start[c + 1]
+        if s0 == s1:
+            continue
+        for k in range(5):
+            nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
+            if nc < 0:
+                continue
+            t1 = cell_start[nc + 1]
+            for i in range(s0, s1):
+                t0 = i + 1 if k == 0 else cell_start[nc]
+                xi = x[i, 0]
+                yi = x[i, 1]
+                for j in range(t0, t1):
+                    dx = minimum_image(xi - x[j, 0], periodic_x, length_x)
+                    dy = minimum_image(yi - x[j, 1], periodic_y, length_y)
+                    r2 = dx * dx + dy * dy
+                    if r2 < support2:
+                        fk = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
+                        if count < capacity:
                             pair_i[count] = i
                             pair_j[count] = j
                             pair_rx[count] = dx
                             pair_ry[count] = dy
                             pair_f[count] = fk
-                            count += 1
-                            if with_gradient:
-                                # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets V_i times the same
-                                gx = fk * dx
-                                gy = fk * dy
-                                dvx = vxi - v[j, 0]
-                                dvy = vyi - v[j, 1]
-                                vol_j = mass[j] / rho[j]
-                                l0 += vol_j * dvx * gx
-                                l1 += vol_j * dvx * gy
-                                l2 += vol_j * dvy * gx
-                                l3 += vol_j * dvy * gy
-                                grad_v[j, 0] -= vol_i * dvx * gx
-                                grad_v[j, 1] -= vol_i * dvx * gy
-                                grad_v[j, 2] -= vol_i * dvy * gx
-                                grad_v[j, 3] -= vol_i * dvy * gy
-                    if with_gradient:
-                        grad_v[i, 0] -= l0
-                        grad_v[i, 1] -= l1
-                        grad_v[i, 2] -= l2
-                        grad_v[i, 3] -= l3
-            pair_counts[c] = count - slot_start[c]
+                        count += 1
+                        if with_gradient:
+                            # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets V_i times the same
+                            lxx, lxy, lyx, lyy = _gradient_terms(fk, dx, dy, v[i, 0], v[i, 1], v[j, 0], v[j, 1])
+                            vol_j = mass[j] / rho[j]
+                            vol_i = mass[i] / rho[i]
+                            grad_v[i, 0] -= vol_j * lxx
+                            grad_v[i, 1] -= vol_j * lxy
+                            grad_v[i, 2] -= vol_j * lyx
+                            grad_v[i, 3] -= vol_j * lyy
+                            grad_v[j, 0] -= vol_i * lxx
+                            grad_v[j, 1] -= vol_i * lxy
+                            grad_v[j, 2] -= vol_i * lyx
+                            grad_v[j, 3] -= vol_i * lyy
+    cell_offsets[nx * ny] = count
+    return count
 
 
-@twin_kernel
-def compact_pairs(slot_start, offsets, slot_i, slot_j, slot_rx, slot_ry, slot_f,
-                  pair_i, pair_j, pair_rx, pair_ry, pair_f):
-    """Pack each cell's pairs from its slots into ``offsets[c]:offsets[c + 1]``."""
-    for c in prange(offsets.shape[0] - 1):
-        source = slot_start[c]
-        for k in range(offsets[c], offsets[c + 1]):
-            pair_i[k] = slot_i[source]
-            pair_j[k] = slot_j[source]
-            pair_rx[k] = slot_rx[source]
-            pair_ry[k] = slot_ry[source]
-            pair_f[k] = slot_f[source]
-            source += 1
+@numba.njit(cache=True, parallel=True)
+def count_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y, support, counts):
+    """``counts[c]``: the pairs :func:`search_fluid_pairs` finds for cell c (threaded)."""
+    support2 = support * support
+    for c in prange(nx * ny):
+        cx = c % nx
+        cy = c // nx
+        s0 = cell_start[c]
+        s1 = cell_start[c + 1]
+        found = 0
+        for k in range(5):
+            nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
+            if nc < 0 or s0 == s1:
+                continue
+            t1 = cell_start[nc + 1]
+            for i in range(s0, s1):
+                t0 = i + 1 if k == 0 else cell_start[nc]
+                for j in range(t0, t1):
+                    dx = minimum_image(x[i, 0] - x[j, 0], periodic_x, length_x)
+                    dy = minimum_image(x[i, 1] - x[j, 1], periodic_y, length_y)
+                    if dx * dx + dy * dy < support2:
+                        found += 1
+        counts[c] = found
+
+
+@numba.njit(cache=True, parallel=True)
+def fill_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y, h, kernel_code,
+                     support, cell_offsets, pair_i, pair_j, pair_rx, pair_ry, pair_f):
+    """The pairs of :func:`search_fluid_pairs`, in the same order, each cell writing its
+    slice ``cell_offsets[c]:cell_offsets[c + 1]`` (threaded; from :func:`count_fluid_pairs`)."""
+    support2 = support * support
+    for c in prange(nx * ny):
+        cx = c % nx
+        cy = c // nx
+        s0 = cell_start[c]
+        s1 = cell_start[c + 1]
+        count = cell_offsets[c]
+        for k in range(5):
+            nc = stencil_cell(cx, cy, k, nx, ny, periodic_x, periodic_y)
+            if nc < 0 or s0 == s1:
+                continue
+            t1 = cell_start[nc + 1]
+            for i in range(s0, s1):
+                t0 = i + 1 if k == 0 else cell_start[nc]
+                for j in range(t0, t1):
+                    dx = minimum_image(x[i, 0] - x[j, 0], periodic_x, length_x)
+                    dy = minimum_image(x[i, 1] - x[j, 1], periodic_y, length_y)
+                    r2 = dx * dx + dy * dy
+                    if r2 < support2:
+                        pair_i[count] = i
+                        pair_j[count] = j
+                        pair_rx[count] = dx
+                        pair_ry[count] = dy
+                        pair_f[count] = kernel_gradient_factor(math.sqrt(r2), h, kernel_code)
+                        count += 1
+
+
+@numba.njit(cache=True)
+def particle_rows(count, first, second, n):
+    """Each particle's pairs in pair order (compressed rows: ``offsets`` (n + 1), ``partner``,
+    ``pair``): particle p's entries are the pairs it belongs to, in increasing pair index,
+    each with the other particle. A gather over p's row visits p's pairs in exactly the
+    order in which a serial pass over the pair list adds to p (sph2d.threads)."""
+    offsets = np.zeros(n + 1, np.int64)
+    for k in range(count):
+        offsets[first[k] + 1] += 1
+        offsets[second[k] + 1] += 1
+    for i in range(n):
+        offsets[i + 1] += offsets[i]
+    fill = offsets[:n].copy()
+    partner = np.empty(2 * count, np.int64)
+    pair = np.empty(2 * count, np.int64)
+    for k in range(count):
+        i = first[k]
+        j = second[k]
+        partner[fill[i]] = j
+        pair[fill[i]] = k
+        fill[i] += 1
+        partner[fill[j]] = i
+        pair[fill[j]] = k
+        fill[j] += 1
+    return offsets, partner, pair
+
+
+@numba.njit(cache=True)
+def second_rows(count, second, n):
+    """(offsets, pair): for each of the n second-index particles (the wall particles of a
+    fluid-wall pair list), its pairs in increasing pair index."""
+    offsets = np.zeros(n + 1, np.int64)
+    for k in range(count):
+        offsets[second[k] + 1] += 1
+    for w in range(n):
+        offsets[w + 1] += offsets[w]
+    fill = offsets[:n].copy()
+    pair = np.empty(count, np.int64)
+    for k in range(count):
+        pair[fill[second[k]]] = k
+        fill[second[k]] += 1
+    return offsets, pair
+
+
+@numba.njit(cache=True, parallel=True)
+def gather_velocity_gradient(row_offsets, row_pair, first, second, rx, ry, f, v, rho, mass, grad_v):
+    """The fused gradient of :func:`search_fluid_pairs`, per particle over its row (threaded,
+    the same bits)."""
+    for p in prange(grad_v.shape[0]):
+        g0 = g1 = g2 = g3 = 0.0
+        for e in range(row_offsets[p], row_offsets[p + 1]):
+            k = row_pair[e]
+            i = first[k]
+            j = second[k]
+            lxx, lxy, lyx, lyy = _gradient_terms(f[k], rx[k], ry[k], v[i, 0], v[i, 1], v[j, 0], v[j, 1])
+            volume = mass[j] / rho[j] if p == i else mass[i] / rho[i]
+            g0 -= volume * lxx
+            g1 -= volume * lxy
+            g2 -= volume * lyx
+            g3 -= volume * lyy
+        grad_v[p, 0] = g0
+        grad_v[p, 1] = g1
+        grad_v[p, 2] = g2
+        grad_v[p, 3] = g3
 
 
 @numba.njit(cache=True, inline="always")
@@ -352,13 +438,17 @@ def _offsets(counts) -> np.ndarray:
 
 class PairList:
     """Growable pair arrays: first index, second index, r_ij (x, y), gradient factor F;
-    ``count`` pairs in use and ``offsets``: the pairs of block b (a cell for fluid pairs,
-    a fluid particle for wall pairs) are ``offsets[b]:offsets[b + 1]``."""
+    ``count`` pairs in use; ``offsets``: the pairs of group g (cell g for fluid pairs, fluid
+    particle g for wall pairs) are ``offsets[g]:offsets[g + 1]``; :meth:`rows` the
+    particle rows (:func:`particle_rows`), built on demand once per search."""
 
     def __init__(self, capacity: int):
         self.allocate(max(int(capacity), 16))
         self.count = 0
         self.offsets = np.zeros(1, np.int64)
+        self.n_particles = 0      # fluid particles of the last search (the rows' length)
+        self.n_walls = 0          # wall particles of the last wall-pair search
+        self._rows = None
 
     def allocate(self, capacity: int) -> None:
         self.first = np.empty(capacity, np.int64)
@@ -372,9 +462,10 @@ class PairList:
         return self.first.shape[0]
 
     def reserve(self, counts) -> None:
-        """Offsets from the per-block ``counts``; grow the arrays when they are short."""
+        """Offsets from the per-group ``counts``; grow the arrays when they are short."""
         self.offsets = _offsets(counts)
         self.count = int(self.offsets[-1])
+        self._rows = None
         if self.count > self.capacity:
             self.allocate(int(1.3 * self.count) + 16)
 
@@ -382,28 +473,55 @@ class PairList:
     def arrays(self) -> tuple:
         return self.first, self.second, self.rx, self.ry, self.f
 
+    def rows(self, n: int) -> tuple:
+        """(offsets, partner, pair) of :func:`particle_rows`: each of the n fluid particles'
+        pairs, both sides, in pair order."""
+        if self._rows is None:
+            self._rows = particle_rows(self.count, self.first, self.second, n)
+        return self._rows
 
-def find_fluid_pairs(pairs: PairList, grid: CellGrid, x, cell_start, h, kernel_code, support, cells,
-                     colour_start, v, rho, mass, grad_v, slots: PairList | None = None) -> None:
-    """Fill ``pairs`` with the fluid-fluid pairs (and ``grad_v`` with the fluid part of the
-    velocity gradient, unless it has 0 rows): each cell's pairs into room for its
-    candidates (``slots``, a work PairList kept between calls), then packed cell by cell."""
+    def wall_rows(self) -> tuple:
+        """(offsets, pair): each wall particle's pairs (fluid-wall pairs) in pair order."""
+        if self._rows is None:
+            self._rows = second_rows(self.count, self.second, self.n_walls)
+        return self._rows
+
+
+def find_fluid_pairs(pairs: PairList, grid: CellGrid, x, cell_start, h, kernel_code, support,
+                     v, rho, mass, grad_v) -> None:
+    """Fill ``pairs`` with the fluid-fluid pairs (cell by cell in index order) and ``grad_v``
+    with the fluid part of the velocity gradient (unless it has 0 rows). Serially one pass
+    (:func:`search_fluid_pairs`, retried with larger arrays when they were short); on
+    threads count, fill and gather (:func:`count_fluid_pairs`, :func:`fill_fluid_pairs`,
+    :func:`gather_velocity_gradient`), with the same pairs in the same order and the same
+    gradient bits."""
     g = grid
-    slots = PairList(16) if slots is None else slots
-    candidates = np.empty(g.n_cells, np.int64)
-    candidate_counts(cell_start, g.nx, g.ny, g.periodic_x, g.periodic_y, candidates)
-    slots.reserve(candidates)
+    geometry = (g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y)
+    pairs.n_particles = x.shape[0]
+    if threads() == 1:
+        cell_offsets = np.empty(g.n_cells + 1, np.int64)
+        count = search_fluid_pairs(x, cell_start, *geometry, h, kernel_code, support, v, rho, mass, grad_v,
+                                   cell_offsets, *pairs.arrays)
+        if count > pairs.capacity:
+            pairs.allocate(int(1.3 * count) + 16)
+            count = search_fluid_pairs(x, cell_start, *geometry, h, kernel_code, support, v, rho, mass, grad_v,
+                                       cell_offsets, *pairs.arrays)
+        pairs.offsets, pairs.count, pairs._rows = cell_offsets, count, None
+        return
     counts = np.empty(g.n_cells, np.int64)
-    fill_fluid_pairs(x, cell_start, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y, h,
-                     kernel_code, support, cells, colour_start, slots.offsets, v, rho, mass, grad_v, counts,
-                     *slots.arrays)
+    count_fluid_pairs(x, cell_start, *geometry, support, counts)
     pairs.reserve(counts)
-    compact_pairs(slots.offsets, pairs.offsets, *slots.arrays, *pairs.arrays)
+    fill_fluid_pairs(x, cell_start, *geometry, h, kernel_code, support, pairs.offsets, *pairs.arrays)
+    if grad_v.shape[0] > 0:
+        offsets, _, pair = pairs.rows(x.shape[0])
+        gather_velocity_gradient(offsets, pair, pairs.first, pairs.second, pairs.rx, pairs.ry, pairs.f, v, rho,
+                                 mass, grad_v)
 
 
 def find_wall_pairs(pairs: PairList, grid: CellGrid, x, wall_x, wall_cell_start, h, kernel_code, support) -> None:
     """Fill ``pairs`` with the fluid-wall pairs, grouped by fluid particle."""
     g = grid
+    pairs.n_particles, pairs.n_walls = x.shape[0], wall_x.shape[0]
     counts = np.empty(x.shape[0], np.int64)
     grid_args = (g.x0, g.y0, g.cell_x, g.cell_y, g.nx, g.ny, g.periodic_x, g.length_x, g.periodic_y, g.length_y)
     count_wall_pairs(x, wall_x, wall_cell_start, *grid_args, support, counts)

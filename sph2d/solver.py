@@ -146,12 +146,9 @@ class Simulation:
 
         self.implicit = params.viscous_integration == "implicit"
         self._diffusion = None          # delta-SPH rate of the last evaluation (density_diffusion > 0)
-        # cells in colour classes: the order every pair loop follows (sph2d.threads)
-        self._colour_cells, self._colour_start = implicit.cell_colour_schedule(g.nx, g.ny)
         self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
         self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
         self.fluid_pairs = neighbours.PairList(30 * n)
-        self._pair_slots = neighbours.PairList(90 * n)     # work space of the pair search
         self.wall_pairs = neighbours.PairList(10 * n)
         self.time = 0.0
         self.step_count = 0
@@ -201,10 +198,9 @@ class Simulation:
         h, code, support = self.h, self.kernel.code, self.support
         # 1. neighbours, and (fused into the same pass) the fluid part of the velocity gradient
         grad_v = np.empty((n, 4))
-        neighbours.find_fluid_pairs(self.fluid_pairs, g, x, self._cell_start, h, code, support, self._colour_cells,
-                                    self._colour_start, v, rho, fluid.mass, grad_v, self._pair_slots)
+        neighbours.find_fluid_pairs(self.fluid_pairs, g, x, self._cell_start, h, code, support, v, rho, fluid.mass,
+                                    grad_v)
         fp = self.fluid_pairs
-        schedule = self._schedule()
         walls = self._wall_cells()
         wp = self.wall_pairs
         if walls.n:
@@ -221,8 +217,7 @@ class Simulation:
         inverse = np.empty((0, 3))       # Bonet-Lok M_i^-1 (none: the paper's plain sums)
         if P.gradient_correction != "off" or P.density_diffusion > 0.0:
             moment = np.empty((n, 3))
-            equations.gradient_moment(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
-                                      fluid.mass, moment)
+            equations.gradient_moment(fp, rho, fluid.mass, moment)
             fluid_moment = moment.copy()
             if wp.count:
                 boundaries.wall_gradient_moment(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f,
@@ -246,13 +241,11 @@ class Simulation:
         acceleration[:, 1] = P.gravity[1]
         implicit_step = self.implicit
         if P.momentum == "eq12":
-            dt_viscous = equations.momentum_eq12(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
-                                                 fluid.mass, fluid.p, fluid.eta, h, P.sound_speed,
+            dt_viscous = equations.momentum_eq12(fp, v, rho, fluid.mass, fluid.p, fluid.eta, h, P.sound_speed,
                                                  P.artificial_viscosity, P.viscous_dt_factor,
                                                  0.0 if implicit_step else 1.0, acceleration)
         else:
-            dt_viscous = equations.momentum_eq14(schedule, fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho,
-                                                 fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
+            dt_viscous = equations.momentum_eq14(fp, v, rho, fluid.mass, fluid.p, fluid.eta, fluid.strain_rate,
                                                  fluid.div_v, stress_inverse, grad_v, P.morris_fraction, h,
                                                  P.sound_speed, P.artificial_viscosity,
                                                  P.viscous_dt_factor, -1.0 if implicit_step else 0.0,
@@ -263,9 +256,8 @@ class Simulation:
         if wp.count:
             wall_tau, wall_grad = np.zeros((walls.n, 3)), np.zeros((walls.n, 4))
             if stress_form_walls:
-                boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
-                                       fluid.mass, wall_v, walls.sorted_normal, wall_depth,
-                                       law.tau_c, law.K, law.n, P.B, walls.n, wall_tau, wall_eta, wall_grad)
+                boundaries.wall_stress(wp, walls.n, v, rho, fluid.mass, wall_v, walls.sorted_normal, wall_depth,
+                                       law.tau_c, law.K, law.n, P.B, wall_tau, wall_eta, wall_grad)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
@@ -289,10 +281,10 @@ class Simulation:
         self.binding_limit = min(applied, key=applied.get)
         self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, applied["viscous"], dt_boundary)
 
-    def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls, rows=None):
+    def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls):
         """Pair tensors, neighbour rows and wall terms of the implicit viscous operator at
-        the current viscosity (:mod:`sph2d.implicit`); ``rows``: the neighbour rows of the
-        same pair list, when already built."""
+        the current viscosity (:mod:`sph2d.implicit`); the rows are the pair list's own
+        (built once per search)."""
         P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
         n = fluid.mass.shape[0]
         form = implicit.CLEARY_FORM if P.momentum == "eq12" else implicit.MORRIS_FORM
@@ -310,12 +302,9 @@ class Simulation:
         system = {"tensor": tensor, "wall_tensor": wall_tensor, "wall_v": wall_v, "diagonal": diagonal,
                   "source": source}
         if P.implicit_solver == "cg":
-            if rows is None:
-                rows = implicit.neighbour_rows(fp.count, fp.first, fp.second, n)
-            offsets, partner, pair = rows
+            offsets, partner, pair = fp.rows(n)
             coef = implicit.row_coefficients(offsets, partner, pair, tensor, fluid.mass, form == implicit.MORRIS_FORM)
             system["rows"] = (offsets, partner, coef)
-            system["pair_rows"] = rows
         return system
 
     def _correct_viscosity(self, fluid, x, v, rho):
@@ -324,8 +313,7 @@ class Simulation:
         P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
         n = v.shape[0]
         grad_v = np.empty((n, 4))
-        equations.velocity_gradient(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, rho, fluid.mass,
-                                    grad_v)
+        equations.velocity_gradient(fp, v, rho, fluid.mass, grad_v)
         wall_v, wall_depth = self._wall_fields(x, v, rho)
         if wp.count:
             boundaries.wall_velocity_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v,
@@ -340,13 +328,11 @@ class Simulation:
         stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
         wall_eta = np.zeros(walls.n)
         if wp.count and stress_form_walls:
-            boundaries.wall_stress(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, rho,
-                                   fluid.mass, wall_v, walls.sorted_normal, wall_depth,
-                                   law.tau_c, law.K, law.n, P.B, walls.n, np.zeros((walls.n, 3)), wall_eta,
+            boundaries.wall_stress(wp, walls.n, v, rho, fluid.mass, wall_v, walls.sorted_normal, wall_depth,
+                                   law.tau_c, law.K, law.n, P.B, np.zeros((walls.n, 3)), wall_eta,
                                    np.zeros((walls.n, 4)))
         stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
-        self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls,
-                                                     self._viscous_system.get("pair_rows"))
+        self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls)
 
     def _implicit_kick(self, fluid, previous_acceleration, dt, x_half, rho_half):
         """v_{n+1} of the implicit path: the explicit kick v* = v_n + dt a_explicit, then the
@@ -373,7 +359,7 @@ class Simulation:
         if P.implicit_solver == "pairwise":
             v = v_star.copy()
             wp, fp = self.wall_pairs, self.fluid_pairs
-            implicit.pairwise_sweeps(self._colour_cells, self._colour_start, self._cell_start, fp.offsets, fp.first,
+            implicit.pairwise_sweeps(self.grid.n_cells, self._cell_start, fp.offsets, fp.first,
                                      fp.second, system["tensor"], mass, wp.offsets, wp.first,
                                      system["wall_tensor"], system["wall_v"], dt, v)
             self.implicit_iterations = 1
@@ -399,22 +385,12 @@ class Simulation:
         self.implicit_iterations = iterations
         return v
 
-    def _schedule(self):
-        """(cells by colour class, class starts, each cell's pair offsets): the order of every
-        fluid-pair loop (sph2d.threads)."""
-        return self._colour_cells, self._colour_start, self.fluid_pairs.offsets
-
-    def _fluid_cell_schedule(self):
-        """(cells by colour class, class starts, each cell's fluid particles): for loops over
-        the fluid particles' wall pairs that write to the wall particles."""
-        return self._colour_cells, self._colour_start, self._cell_start
-
     def _continuity(self, v, mass):
         """Eq. (11) on the current pair list with velocities v, plus the dummy walls and the
         density diffusion of the last evaluation (when enabled)."""
         fp, wp, walls = self.fluid_pairs, self.wall_pairs, self.walls
         drho_dt = np.empty(v.shape[0])
-        equations.continuity(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, v, mass, drho_dt)
+        equations.continuity(fp, v, mass, drho_dt)
         if self.params.wall_model == "dummy" and wp.count:
             boundaries.dummy_wall_continuity(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, v, walls.sorted_v,
                                              self._dummy_walls[1], walls.sorted_volume, drho_dt)
@@ -432,9 +408,8 @@ class Simulation:
             self._wall_viscous_velocity, self._wall_depth = walls.sorted_v, walls.sorted_depth
             return walls.sorted_v, walls.sorted_depth
         wall_p, wall_rho, wall_v = np.empty(walls.n), np.empty(walls.n), np.empty((walls.n, 2))
-        boundaries.dummy_wall_fields(self._fluid_cell_schedule(), wp.offsets, wp.second, wp.rx, wp.ry, self.h,
-                                     self.kernel.code, v, rho, P.rho0, P.sound_speed, P.gravity[0], P.gravity[1],
-                                     walls.sorted_v, walls.n, wall_p, wall_rho, wall_v)
+        boundaries.dummy_wall_fields(wp, walls.n, self.h, self.kernel.code, v, rho, P.rho0, P.sound_speed,
+                                     P.gravity[0], P.gravity[1], walls.sorted_v, wall_p, wall_rho, wall_v)
         self._dummy_walls = (wall_p, wall_rho)
         self._wall_viscous_velocity, self._wall_depth = wall_v, np.zeros(walls.n)
         return wall_v, self._wall_depth
@@ -450,8 +425,7 @@ class Simulation:
         inverse = np.empty((n, 3))
         equations.floored_inverse_moment(fluid_moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
         gradient = np.empty((n, 2))
-        equations.density_gradient_sum(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, rho,
-                                       fluid.mass, gradient)
+        equations.density_gradient_sum(fp, rho, fluid.mass, gradient)
         wp, walls = self.wall_pairs, self.walls
         dummy = P.wall_model == "dummy" and wp.count > 0
         if dummy:
@@ -461,8 +435,7 @@ class Simulation:
         equations.renormalise(inverse, gradient)
         self._diffusion = np.empty(n)
         coefficient = P.density_diffusion * self.h * P.sound_speed
-        equations.density_diffusion(self._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, rho, fluid.mass,
-                                    gradient, coefficient, self._diffusion)
+        equations.density_diffusion(fp, rho, fluid.mass, gradient, coefficient, self._diffusion)
         if dummy:
             boundaries.dummy_wall_density_diffusion(wp.offsets, wp.second, wp.rx, wp.ry, wp.f, rho, wall_rho,
                                                     walls.sorted_volume, gradient, coefficient, self._diffusion)

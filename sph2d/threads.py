@@ -5,20 +5,25 @@ How the bits stay the same:
 
 * per-particle loops (a fluid particle's own fields, its wall pairs) write only that
   particle: any thread may take any particle;
-* pair loops write both particles of a pair. They run cell by cell in *colour classes*:
-  cell (cx, cy) has colour (cx mod 3) + 3 (cy mod 3); the pairs of a cell touch only that
-  cell and its neighbours, so two cells of one colour never touch the same particle
-  (:func:`sph2d.implicit.cell_colour_schedule`). The colours run one after the other,
-  the cells of one colour in parallel, each cell's pairs in their fixed order: every
-  particle receives its contributions in the same order whatever the thread count;
+* pair loops write both particles of a pair. Serially they scatter: pair after pair in
+  pair-list order, each pair's term added to both particles. On threads they gather: each
+  particle sums the terms of its own pairs (``PairList.rows``, in increasing pair index)
+  with the same operations, so every particle receives the same terms in the same order
+  as in the serial pass (:class:`PairKernel`). The gather computes each pair's term twice
+  (once per particle): it pays off from ~3 threads, and leaves the serial path as fast as
+  it was (a colour-class scheme, cells coloured so that threads never share a particle,
+  was tried first: it made the serial step 40 % slower). Loops that write wall particles
+  (:func:`sph2d.boundaries.wall_stress`, the dummy walls) gather over each wall particle's
+  pairs the same way;
 * sums over particles (kinetic energy, conjugate-gradient dot products) are summed in
   blocks of fixed length (:data:`BLOCK`), then the block sums in order.
 
-Each kernel is compiled twice from one source (:func:`twin_kernel`): without
-``parallel`` (``prange`` is then ``range``) and with it; calls take the parallel one when
-more than one thread is asked for. The two follow the same order, so they agree bit for
-bit (``tests/sph2d/test_threads.py`` compares every array on 1 and 2 threads). The serial
-twin has no thread start-up cost, which matters for small runs.
+Per-particle kernels are compiled twice from one source (:func:`twin_kernel`): without
+``parallel`` (``prange`` is then ``range``) and with it; pair loops are written twice
+(:func:`pair_kernel`). Calls take the parallel version when more than one thread is asked
+for; both follow the same order, so they agree bit for bit
+(``tests/sph2d/test_threads.py`` compares every array on 1 and 2 threads). The serial
+versions have no thread start-up cost, which matters for small runs.
 
 The thread count: :func:`set_threads` (the command lines' ``--threads N``), else
 ``NUMBA_NUM_THREADS`` if it is set in the environment, else 1.
@@ -30,7 +35,7 @@ import types
 
 import numba
 
-__all__ = ["twin_kernel", "set_threads", "threads", "BLOCK"]
+__all__ = ["twin_kernel", "pair_kernel", "set_threads", "threads", "BLOCK"]
 
 BLOCK = 2048
 """Block length of the ordered sums over particles."""
@@ -108,3 +113,32 @@ class TwinKernel:
 def twin_kernel(func):
     """Decorator: compile ``func`` as a serial and a parallel numba kernel (see the module)."""
     return TwinKernel(func)
+
+
+class PairKernel:
+    """A loop over the fluid pair list, as a serial scatter and a threaded gather that give
+    the same bits (see the module docstring); called as ``kernel(pairs, *args)`` with a
+    :class:`sph2d.neighbours.PairList`. The scatter adds each pair's term to both of its
+    particles in pair order; the gather visits each particle's pairs in the same order
+    (``PairList.rows``) and adds the same terms with the same operations."""
+
+    def __init__(self, serial, parallel, doc, by):
+        self.serial, self.parallel, self.by = serial, parallel, by
+        self.__doc__ = doc
+        self.__name__ = serial.__name__.lstrip("_").replace("_scatter", "")
+
+    def __call__(self, pairs, *args):
+        if threads() > 1:
+            offsets, pair = pairs.rows(pairs.n_particles)[::2] if self.by == "particles" else pairs.wall_rows()
+            return self.parallel(offsets, pair, pairs.first, pairs.second, pairs.rx, pairs.ry, pairs.f, *args)
+        return self.serial(pairs.count, pairs.first, pairs.second, pairs.rx, pairs.ry, pairs.f, *args)
+
+    def __repr__(self):
+        return f"<sph2d pair kernel {self.__name__}>"
+
+
+def pair_kernel(serial, parallel, doc: str = "", by: str = "particles") -> PairKernel:
+    """A pair loop from its serial scatter and threaded gather (see :class:`PairKernel`);
+    ``by = "walls"``: a loop over fluid-wall pairs that writes the wall particles, gathered
+    over each wall particle's pairs (``PairList.wall_rows``)."""
+    return PairKernel(serial, parallel, doc, by)

@@ -101,7 +101,7 @@ def test_density_diffusion_vanishes_on_a_linear_field_and_smooths_a_wave():
     f = sim.fluid
     fp = sim.fluid_pairs
     plain = np.empty(f.n)
-    equations.density_diffusion(sim._schedule(), fp.first, fp.second, fp.rx, fp.ry, fp.f, f.rho, f.mass,
+    equations.density_diffusion(fp, f.rho, f.mass,
                                 np.zeros((f.n, 2)), 0.1 * sim.h * 10.0, plain)
     away = (f.x[:, 0] > 0.1) & (f.x[:, 0] < 0.2)
     interior = away & (f.x[:, 1] > 0.1) & (f.x[:, 1] < 0.2)

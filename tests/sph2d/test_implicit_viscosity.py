@@ -87,7 +87,7 @@ def test_the_solvers_are_calibrated_as_dt_goes_to_zero(solver, momentum, wall_st
     sim = Simulation(dataclasses.replace(params, viscous_integration="implicit", implicit_solver=solver,
                                          implicit_tolerance=1e-13), x, walls=walls, fluid_velocities=v)
     f, system = sim.fluid, sim._viscous_system
-    rows = implicit.neighbour_rows(sim.fluid_pairs.count, sim.fluid_pairs.first, sim.fluid_pairs.second, f.n)
+    rows = sim.fluid_pairs.rows(f.n)
     coef = implicit.row_coefficients(*rows, system["tensor"], f.mass, momentum == "eq14")
     exact_rate = np.empty_like(f.v)
     implicit.viscous_operator(rows[0], rows[1], coef, system["diagonal"], f.v, exact_rate)

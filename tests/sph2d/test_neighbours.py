@@ -5,7 +5,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from sph2d import neighbours
-from sph2d.implicit import cell_colour_schedule
 from sph2d.kernels import KERNELS
 
 
@@ -34,8 +33,7 @@ def test_pairs_match_brute_force(seed, n, px, py, cells):
     assert sorted(order) == list(range(n))
     xs = x[order]
     pairs = neighbours.PairList(4)   # too small on purpose: exercises the regrowth
-    cells, colour_start = cell_colour_schedule(grid.nx, grid.ny)
-    neighbours.find_fluid_pairs(pairs, grid, xs, start, h, KERNELS["wendland_c2"].code, support, cells, colour_start,
+    neighbours.find_fluid_pairs(pairs, grid, xs, start, h, KERNELS["wendland_c2"].code, support,
                                 np.empty((0, 2)), np.empty(0), np.empty(0), np.empty((0, 4)))
     found = {(min(order[a], order[b]), max(order[a], order[b]))
              for a, b in zip(pairs.first[:pairs.count], pairs.second[:pairs.count])}
@@ -62,9 +60,7 @@ def test_fused_velocity_gradient_equals_pair_pass(seed):
     x, v, rho, mass = x[order], v[order], rho[order], mass[order]
     fused = np.empty((n, 4))
     pairs = neighbours.PairList(10)
-    cells, colour_start = cell_colour_schedule(grid.nx, grid.ny)
-    neighbours.find_fluid_pairs(pairs, grid, x, start, h, 0, 2 * h, cells, colour_start, v, rho, mass, fused)
+    neighbours.find_fluid_pairs(pairs, grid, x, start, h, 0, 2 * h, v, rho, mass, fused)
     separate = np.empty((n, 4))
-    velocity_gradient((cells, colour_start, pairs.offsets), pairs.first, pairs.second, pairs.rx, pairs.ry, pairs.f,
-                      v, rho, mass, separate)
+    velocity_gradient(pairs, v, rho, mass, separate)
     np.testing.assert_allclose(fused, separate, rtol=1e-12, atol=1e-12 * np.abs(separate).max())

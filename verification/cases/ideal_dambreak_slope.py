@@ -60,7 +60,12 @@ class IdealDamBreakParameters(ParameterSet):
                                  doc="SPH damped steps with the gate closed")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
-    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
+    sph: SPHNumerics = parameter(SPHNumerics(density_diffusion=0.1), unit="-",
+                                 doc="SPH walls and density diffusion. delta = 0.1 by default: with the "
+                                     "paper's eq. (11) alone the one-particle tip of the water sheet can "
+                                     "lose 40 % of its density in a step (dp = 5 mm, t = 1.15 s) and stop "
+                                     "the run; delta-SPH keeps it smooth at the same errors "
+                                     "(sph.density_diffusion=0 gives the paper's)")
 
     def check_consistency(self):
         from analytic import ancey_front_position, ancey_scales
