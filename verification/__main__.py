@@ -1,14 +1,18 @@
-"""Command line: ``python -m verification list | show | run | report | animate``.
+"""Command line: ``python -m verification list | show | spec | run | score | report | animate``.
 
 ::
 
     python -m verification list
     python -m verification show CASE [--set k=v] > case.toml   # the case as a TOML case file
+    python -m verification spec CASE [--set k=v] [--ci]        # what an outside code must write
     python -m verification run CASE|FILE.toml [--dp DP] [--models sph,sw1d,analytic]
                                     [--set key=value ...] [--out DIR] [--overwrite]
                                     [--quiet] [--no-figures] [--ci] [--vtk]
                                     [--checkpoint-minutes M] [--threads N]
     python -m verification run --resume DIR [--quiet]
+    python -m verification score CASE|FILE.toml RESULTS_DIR [--as sph|sw1d] [--model NAME ...]
+                                    [--set key=value ...] [--ci] [--reference DIR] [--out DIR]
+                                    [--overwrite] [--quiet] [--no-figures]
     python -m verification report [--full | --ci] [--cases a,b] [--out DIR] [--overwrite] [--quiet]
                                   [--threads N]
     python -m verification animate DIR [--field speed] [--model sph-eq12] [--format gif|mp4]
@@ -17,8 +21,9 @@
 the model fixed (:func:`main_single_model`).
 
 Exit status: 0 when every asserted metric passed, 1 when a metric failed, 2 for a usage
-error (unknown case/key/model, invalid value or case file, output folder not empty) or a
-missing or corrupted reference data file (``muddy_data``: reinstall, the message says how),
+error (unknown case/key/model, invalid value or case file, output folder not empty, results
+that ``score`` cannot read: a missing or extra column, a NaN, a wrong unit, a time outside
+the case window) or a missing or corrupted reference data file (``muddy_data``: reinstall, the message says how),
 3 when a model went unstable (its last good snapshot and checkpoint are kept), 130
 when stopped by Ctrl-C or SIGTERM (checkpoint written: ``--resume DIR`` continues).
 Usage errors are one line on stderr, never a traceback.
@@ -102,6 +107,69 @@ def _command_show(args) -> int:
     case = get_case(args.case)
     params = resolve_parameters(case, overrides=args.set or (), ci=args.ci)
     sys.stdout.write(case_file_text(case, params))
+    return 0
+
+
+def _command_spec(args) -> int:
+    from .spec import spec_text
+
+    case = get_case(args.case)
+    params = resolve_parameters(case, overrides=args.set or (), ci=args.ci)
+    sys.stdout.write(spec_text(case, params))
+    return 0
+
+
+def _score_request(args):
+    """(case, params, notes): the case (name or case file), parameters from RESULTS_DIR/case.toml
+    (a run folder of ours) or the defaults, then --ci and --set."""
+    notes = []
+    if is_case_file(args.case):
+        request = load_case_file(args.case)
+        case, base = get_case(request.case_name), request.parameters
+    else:
+        case, base = get_case(args.case), None
+        run_file = Path(args.results) / "case.toml"
+        if run_file.is_file():
+            request = load_case_file(run_file)
+            if request.case_name != case.name:
+                raise UsageError(f"{run_file} is a run of case {request.case_name}, not {case.name}")
+            base = request.parameters
+            notes.append(f"parameters from {run_file}")
+    params = resolve_parameters(case, overrides=args.set or (), ci=args.ci, base=base)
+    return case, params, notes
+
+
+def _command_score(args) -> int:
+    from .score import metric_line, score_results, write_score
+
+    case, params, notes = _score_request(args)
+    results = Path(args.results)
+    out_dir = Path(args.out) if args.out else Path("verification-output") / f"score-{case.name}"
+    if out_dir.resolve() == results.resolve():
+        raise UsageError("--out must not be the results folder (score never writes into your files)")
+    if not results.is_dir():
+        raise UsageError(f"results folder {str(results)!r} does not exist or is not a folder")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not args.overwrite:
+        prepare_output_folder(out_dir)            # the usual "not empty" error, before any work
+    log = (lambda *a, **k: None) if args.quiet else print
+    outcome = score_results(case, params, results, models=args.model, role=args.role,
+                            reference_dir=Path(args.reference) if args.reference else None,
+                            progress=not args.quiet, log=log)
+    outcome.notes[:0] = notes
+    prepare_output_folder(out_dir, overwrite=args.overwrite)
+    write_score(out_dir, case, params, outcome, draw_figures=not args.no_figures)
+    for metric in outcome.metrics:
+        log(metric_line(outcome, metric))
+    for label, metric, why in outcome.result.unscored:
+        if label in outcome.scored:
+            log(f"not scored: {metric} ({why})")
+    log(f"wrote {out_dir / 'metrics.json'} and {out_dir / 'score.md'}")
+    failures = outcome.failures()
+    if failures:
+        print(f"{case.name}: {len(failures)} metric(s) failed: " + ", ".join(m.name for m in failures),
+              file=sys.stderr)
+        return 1
+    log(f"{case.name}: all scored metrics passed")
     return 0
 
 
@@ -268,8 +336,31 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("case")
     show.add_argument("--set", action="append", metavar="KEY=VALUE")
     show.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides")
+    spec = commands.add_parser("spec", help="print what an outside code must simulate and write to be scored")
+    spec.add_argument("case")
+    spec.add_argument("--set", action="append", metavar="KEY=VALUE")
+    spec.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides")
     run = commands.add_parser("run", help="run every applicable model on a case")
     _add_run_arguments(run, single_model=False)
+    score = commands.add_parser("score", help="compute a case's metrics on results written by any code")
+    score.add_argument("case", help="case name (see list) or case file (.toml)")
+    score.add_argument("results", metavar="RESULTS_DIR",
+                       help="folder of long-format CSVs (profiles.csv, front.csv, ...: see spec CASE)")
+    score.add_argument("--as", dest="role", choices=("sph", "sw1d"),
+                       help="score outside models like our sph (a 2D code) or sw1d (depth-averaged); "
+                            "default: the case's first role (see spec CASE)")
+    score.add_argument("--model", action="append", metavar="NAME",
+                       help="score only this model of the files (repeatable; default: every model)")
+    score.add_argument("--set", action="append", metavar="KEY=VALUE",
+                       help="a case parameter of your run, e.g. dp=0.005 (as for run)")
+    score.add_argument("--ci", action="store_true", help="apply the case's CI-sized overrides first")
+    score.add_argument("--reference", metavar="DIR",
+                       help="a run folder of ours to compare with (default: our models run on demand "
+                            "where the case compares models)")
+    score.add_argument("--out", help="output folder (default verification-output/score-CASE)")
+    score.add_argument("--overwrite", action="store_true", help="allow a non-empty output folder")
+    score.add_argument("--quiet", action="store_true")
+    score.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     report = commands.add_parser("report", help="run every case and write report.md")
     report.add_argument("--full", action="store_true",
                         help="paper resolution (dp = 3 mm for laigle-a): long")
@@ -303,8 +394,8 @@ def _dispatch(handler, args) -> int:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    handlers = {"list": _command_list, "show": _command_show, "run": _command_run,
-                "report": _command_report, "animate": _command_animate}
+    handlers = {"list": _command_list, "show": _command_show, "spec": _command_spec, "run": _command_run,
+                "score": _command_score, "report": _command_report, "animate": _command_animate}
     return _dispatch(handlers[args.command], args)
 
 

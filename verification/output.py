@@ -10,16 +10,23 @@ Layout of ``DIR`` after ``python -m verification run CASE --out DIR``::
     gauges.csv            model,gauge,x,t,h      (gauge = station index, x its position)
     front.csv             model,t,x_front
     velocity_profile.csv  model,t,y,u            (channel cases)
+    ...                   the case's other tables (verification.cases.base.TABLES:
+                          volume_front, volume_gauges, coarse_profiles, discharge,
+                          diagnostics model,quantity,value)
     *.png                 figures, each with a caption line (case, resolution, model)
+
+Floats are written losslessly (the shortest text that reads back to the same double,
+:mod:`verification.tables`), so ``python -m verification score CASE DIR`` reproduces
+``metrics.json`` from the CSVs bit for bit.
 
 A non-empty folder is never overwritten unless ``overwrite=True``.
 """
-import csv
 import json
 import math
 from pathlib import Path
 
 from .parameters import flatten, units
+from .tables import write_table
 
 __all__ = ["OutputFolderError", "prepare_output_folder", "write_results"]
 
@@ -76,11 +83,7 @@ def write_results(folder: Path, case, params, models, result, draw_figures: bool
         if not table.rows:
             continue
         path = folder / f"{stem}.csv"
-        with path.open("w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(table.columns)
-            for row in table.rows:
-                writer.writerow([f"{v:.9g}" if isinstance(v, float) else v for v in row])
+        write_table(path, table)
         written.append(path)
     if draw_figures:
         for stem, draw in result.figures.items():

@@ -31,12 +31,15 @@ def resample(times, values, n_samples: int):
                               for k in range(values.shape[1])], axis=1)
 
 
-def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, n_samples: int = 400) -> None:
+def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, n_samples: int = 400,
+                 front_every_step: bool = False) -> None:
     """Copy a ``sw1d.run`` result into the case's long-format tables.
 
     Profiles at every output time (``model,t,x,h``), gauge series (``model,gauge,x,t,h``)
     and the front (``model,t,x_front``), the time series resampled onto ``n_samples``
-    uniform times (sw1d samples every step). ``x_offset`` is added to positions.
+    uniform times (sw1d samples every step); with ``front_every_step`` the front is the
+    series of every step (for a case whose metric reads the front between samples).
+    ``x_offset`` is added to positions.
     """
     profiles = result.table("profiles")
     for t, h in zip(run.times, run.h):
@@ -49,7 +52,9 @@ def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, n_samples: int 
                           times, depths[:, k])
     positions = np.asarray(run.front_positions, float)
     keep = np.isfinite(positions)
-    if np.count_nonzero(keep) > 1:
+    if front_every_step:
+        result.table("front").extend(model, np.asarray(run.front_times, float)[keep], positions[keep] + x_offset)
+    elif np.count_nonzero(keep) > 1:
         times, fronts = resample(np.asarray(run.front_times, float)[keep], positions[keep], n_samples)
         result.table("front").extend(model, times, fronts + x_offset)
 

@@ -66,6 +66,13 @@ alone. The suspect is the paper's single-line bed (eq. 18's repulsion keeps the 
 subject of the wall-boundary work (Adami et al. 2012 dummy particles), not of the time
 integration (implicit and explicit agree at 2 mm). The SPH deposit is verified on
 ``deposit-slump`` (:mod:`verification.cases.deposit_slump`), a release SPH resolves.
+
+Tables: ``profiles`` (sw1d at its output times; the SPH volume thickness at ``sph_t_end``;
+Coussot's profile placed at sw1d's tip as ``analytic``), ``volume_front`` (x_5 % of each
+model at its outputs), ``front`` (sw1d, drawn only) and ``diagnostics`` (``max_speed_t_end_m_s``:
+each model's largest speed at its end time, which the at-rest metrics read). An outside code
+is scored like ``sw1d`` (a depth-averaged code, its final time t_end) or like ``sph`` (a 2D code,
+its final time ``sph_t_end``, its spacing ``sph_dp``).
 """
 import math
 from dataclasses import dataclass
@@ -74,12 +81,14 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
-from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult, front_table
+from ..runtime import LOGGER
+from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import damped_start
+from .flume import (RectangularLock, Sampling, add_sph_samples, damped_start, lock_in_tank, run_release,
+                    run_sw1d_flume)
 
-__all__ = ["DepositParameters", "CASE", "run", "creep_shear_rate", "deposit_body"]
+__all__ = ["DepositParameters", "CASE", "run", "simulate", "score", "spec", "scales", "creep_shear_rate",
+           "deposit_body", "DEPOSIT_TABLES"]
 
 
 @dataclass(frozen=True)
@@ -140,89 +149,49 @@ class DepositParameters(ParameterSet):
                                  f"sph_dp = {self.sph_dp:g} m: the SPH lattice fills the lock exactly")
 
 
-def run(params: DepositParameters, models, progress=False, case_name="deposit-slope") -> CaseResult:
+DEPOSIT_TABLES = ("profiles", "volume_front", "front", "diagnostics")
+
+
+def _material(params):
     from analytic import arrest_depth
 
-    result = CaseResult()
     law = params.rheology.law()
     theta = math.atan(params.slope_percent / 100.0)
     h_c = arrest_depth(slope=theta, rho=params.rho, rheology=law, g=GRAVITY)
     scale = law.tau_c * math.cos(theta) / (params.rho * GRAVITY * math.sin(theta) ** 2)
-    volume = params.lock_thickness * params.reservoir_length
-    result.derived.update(arrest_depth_m=h_c, coussot_length_scale_m=scale, lock_volume_m2=volume,
-                          deposit_length_if_all_at_h_c_m=volume / h_c)
+    return law, theta, h_c, scale
+
+
+# ----------------------------------------------------------------------------- simulate
+def simulate(params: DepositParameters, models, progress=False) -> CaseResult:
+    from sph2d.gauges import downstream_volume_front
+
+    result = CaseResult()
+    law, theta, _, _ = _material(params)
+    if "analytic" in models:
+        result.add_model("analytic")     # Coussot's profile is placed at sw1d's tip by score
     if "sw1d" in models:
+        result.add_model("sw1d", "sw1d", "sw1d")
         dx = params.dp / params.sw1d_refinement
         with timed(result, "sw1d"):
             sw = _run_sw1d(params, theta, law, dx, progress)
         add_sw1d_run(result, "sw1d", sw)
-        h_final, u_final = sw.h[-1], sw.u[-1]
-        max_speed = float(np.max(np.abs(u_final)))
-        result.add_metric(Metric(
-            "sw1d_at_rest", max_speed, params.rest_speed, "m/s", "max |u| at t_end",
-            "the friction step stops cells whose driving stress is below tau_c; a deposit that "
-            "still moves at t_end is not a deposit"))
-        wet = h_final > params.front_threshold
-        result.add_metric(Metric(
-            "sw1d_max_thickness_over_arrest_depth", float(h_final.max()) / h_c, 1.0, "-",
-            "max deposit h / h_c",
-            "a static layer thicker than h_c would yield (its driving stress exceeds tau_c), so "
-            "no cell of the deposit may exceed h_c"))
-        result.add_metric(Metric(
-            "sw1d_median_thickness_over_arrest_depth", float(np.median(h_final[wet])) / h_c, 0.85,
-            "-", "median deposit h / h_c (wet cells)",
-            "the body of the deposit sits near h_c; inertia lets the tail thin below h_c before it "
-            "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85; "
-            "informational for an inertial release (quasi_static = false)",
-            comparison=">=", asserted=params.quasi_static))
-        x_tip, s, h_model, h_exact = _front_shape(sw.x, h_final, params.front_threshold, params, law,
-                                                  theta, scale)
-        error = relative_l1_error(s, h_model, s, h_exact)
-        result.derived.update(sw1d_tip_m=x_tip, sw1d_front_shape_l1=error)
-        result.add_metric(Metric(
-            "sw1d_front_shape", error, 0.08, "-",
-            f"relative L1 of h over {params.front_window:g} Coussot lengths ({1e3 * params.front_window * scale:.3g} mm) "
-            "behind the tip vs Coussot, Proust & Ancey (1996)",
-            "same static balance in both (shallow-water yield criterion with the pressure "
-            f"gradient); the profile is resolved by {params.front_window * scale / dx:.0f} cells but its "
-            "sqrt(x) tip rises over ~3 cells that a cell average cannot follow, and the stopped "
-            "state depends on the last time steps at the 2 % level (sw1d's test: 4.7 % at "
-            "dx = 2 mm): 8 %; informational for an inertial release (quasi_static = false)",
-            asserted=params.quasi_static))
-        if "analytic" in models:
-            result.table("profiles").extend("analytic", np.full(s.size, params.t_end), x_tip - s, h_exact)
+        result.table("volume_front").extend("sw1d", np.asarray(sw.times, float), [
+            downstream_volume_front(sw.faces[:-1], sw.faces[1:], h * sw.dx) for h in sw.h])
+        result.add_diagnostic("sw1d", "max_speed_t_end_m_s", float(np.max(np.abs(sw.u[-1]))))
     if "sph" in models:
+        result.add_model("sph", "sph", "sph")
         with timed(result, "sph"):
-            sph_run = _run_sph(params, theta, result, progress)
-        _sph_metrics(params, law, theta, h_c, scale, sph_run, result, sw if "sw1d" in models else None)
-    text = caption(case_name, params, models)
-    if "sph" in models:
-        text += f" | SPH dp = {1e3 * params.sph_dp:g} mm, t = {params.sph_t_end:g} s"
-
-    def draw_profiles(path):
-        from ..plots import plot_profiles
-        plot_profiles(path, result.table("profiles"), text,
-                      title=f"deposit on {params.slope_percent:g} %: arrest depth {1e3 * h_c:.2f} mm",
-                      x_label="x along the bed from the gate [m]", h_label="bed-normal thickness h [m]")
-
-    result.figures["profiles"] = draw_profiles
+            _run_sph(params, theta, result, progress)
     return result
 
 
 def _run_sw1d(params, theta, law, dx, progress):
-    from sw1d import Friction, Grid, ShallowWaterParameters, rectangular_lock, run as run_sw1d
-
-    x_min = -params.reservoir_length - 4 * dx
-    n_cells = int(math.ceil((params.flume_length - x_min) / dx))
-    grid = Grid(x_min, x_min + n_cells * dx, n_cells)
-    model = ShallowWaterParameters(g=GRAVITY, slope=theta, rho=params.rho,
-                                   friction=Friction(law, method="exact"), scheme=params.sw1d_scheme,
-                                   boundary_left="wall", boundary_right="outflow")
-    h0 = rectangular_lock(grid, x_gate=0.0, depth=params.lock_thickness,
-                          x_start=-params.reservoir_length)
+    lock = RectangularLock(params.reservoir_length, params.lock_thickness, theta, x_start=-params.reservoir_length)
     times = sorted({t for t in (1.0, 4.0, params.sph_t_end) if t < params.t_end} | {params.t_end})
-    return run_sw1d(model, grid, h0, t_end=params.t_end, output_times=times,
-                    front_threshold=params.front_threshold, progress=progress)
+    return run_sw1d_flume(lock, dx=dx, flume_length=params.flume_length, rho=params.rho, friction_law=law,
+                          friction_method="exact", scheme=params.sw1d_scheme, t_end=params.t_end,
+                          output_times=times, front_threshold=params.front_threshold, progress=progress)
 
 
 def creep_shear_rate(law, B: float) -> float:
@@ -246,21 +215,15 @@ def build_sph(params: DepositParameters, theta: float):
     Bed-aligned frame (``verification.cases.flume``): fluid on a cell-centred lattice of
     spacing ``sph_dp`` filling [-L, 0] x [0, lock_thickness]; single lines of boundary
     particles at dp/3 (the paper's): the bed (y = 0, from x = -L to the flume end), the
-    upstream wall (x = -L) and the gate (x = 0), both 1.5 lock thicknesses high. Sound
-    speed c = U_ref / mach with U_ref = 2 sqrt(g cos(theta) h_0) (the frictionless front
-    speed of the lock, an upper bound for any velocity of the release); K_b = g h_0.
+    upstream wall (x = -L) and the gate (x = 0), both 1.5 lock thicknesses high
+    (:func:`~verification.cases.flume.lock_in_tank`). Sound speed c = U_ref / mach with
+    U_ref = 2 sqrt(g cos(theta) h_0) (the frictionless front speed of the lock, an upper
+    bound for any velocity of the release); K_b = g h_0.
     """
-    from sph2d import SPHParameters, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d import SPHParameters
 
     dp, length, depth = params.sph_dp, params.reservoir_length, params.lock_thickness
-    spacing = dp / 3.0
-    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
-    walls = [
-        Wall("bed", wall_segment((-length, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("upstream", wall_segment((-length, spacing), (-length, 1.5 * depth), spacing)),
-        Wall("gate", wall_segment((0.0, spacing), (0.0, 1.5 * depth), spacing)),
-    ]
+    fluid, walls = lock_in_tank(dp, length, depth, params.flume_length)
     margin = 10 * dp
     sph = SPHParameters(
         dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
@@ -273,35 +236,28 @@ def build_sph(params: DepositParameters, theta: float):
 
 
 def _run_sph(params, theta, result, progress):
-    """Damped start, gate removal, run to sph_t_end; samples every 0.05 s."""
-    from sph2d.gauges import volume_front
+    """Damped start, gate removal, run to sph_t_end; samples every 0.05 s; the volume
+    thickness profile of the final state (bins of 3 dp, one dry bin past the tip)."""
+    from sph2d.gauges import DEFAULT_VOLUME_FRACTION, volume_thickness_profile
 
     sph, fluid, walls = build_sph(params, theta)
     sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps, params.relax_B)
     LOGGER.info("sph: %d particles, dt ~ %.3g s (eq. 19 at rest): ~%.3g steps to %g s",
                 fluid.shape[0], sim.dt_next, params.sph_t_end / sim.dt_next, params.sph_t_end)
-    sim.remove_wall("gate")
-    sim.time = 0.0
-    samples = {"t": [], "volume_front": []}
-    final = {}
-
-    def on_output(s):
-        x, v = s.fluid.x, s.fluid.v
-        samples["t"].append(s.time)
-        samples["volume_front"].append(volume_front(x[:, 0], sph.dp, volume=s.fluid.mass / params.rho))
-        if abs(s.time - params.sph_t_end) < 1e-9:
-            final.update(x=x.copy(), volume=s.fluid.mass / params.rho,
-                         max_speed=float(np.max(np.hypot(v[:, 0], v[:, 1]))))
-
     n = max(int(round(params.sph_t_end / 0.05)), 1)
-    run_sph("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, n + 1).tolist(),
-            on_output, {"samples": samples, "final": final}, progress=progress)
+    samples = run_release("sph", sim, params.sph_t_end, np.linspace(0.0, params.sph_t_end, n + 1).tolist(),
+                          Sampling(sph.dp, params.rho, volume_front=DEFAULT_VOLUME_FRACTION,
+                                   final_time=params.sph_t_end), progress=progress)
     result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count),
                           sph_smoothing_length_m=sph.h)
-    t = np.asarray(samples["t"])
-    result.tables.setdefault("volume_front", front_table()).extend(
-        "sph", t, np.asarray(samples["volume_front"]))
-    return dict(final, dp=sph.dp, h=sph.h)
+    add_sph_samples(result, "sph", samples)
+    final = samples["final"]
+    dp, width = sph.dp, 3.0 * sph.dp
+    x = final["x"][:, 0]
+    centres, thickness = volume_thickness_profile(x, dp, width=width, volume=final["volume"],
+                                                  x_max=x.max() + 0.5 * dp + width)
+    result.table("profiles").extend("sph", np.full(centres.size, params.sph_t_end), centres, thickness)
+    result.add_diagnostic("sph", "max_speed_t_end_m_s", final["max_speed"])
 
 
 def deposit_body(centres, thickness, width):
@@ -317,57 +273,139 @@ def deposit_body(centres, thickness, width):
     return float(np.median(thickness[body])), rear, tip
 
 
-def _sph_metrics(params, law, theta, h_c, scale, sph_run, result, sw):
-    from sph2d.gauges import downstream_volume_front, volume_thickness_profile
+# ----------------------------------------------------------------------------- score
+def score(params: DepositParameters, result: CaseResult, case_name="deposit-slope") -> CaseResult:
+    law, theta, h_c, scale = _material(params)
+    volume = params.lock_thickness * params.reservoir_length
+    result.derived.update(arrest_depth_m=h_c, coussot_length_scale_m=scale, lock_volume_m2=volume,
+                          deposit_length_if_all_at_h_c_m=volume / h_c)
+    dx = params.dp / params.sw1d_refinement
+    anchored = False
+    for label in result.labels("sw1d"):
+        x, h_final = result.curve_at("profiles", label, params.t_end)
+        max_speed = result.diagnostic(label, "max_speed_t_end_m_s")
+        if max_speed is None:
+            result.skip(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
+        else:
+            result.add_metric(Metric(
+                f"{label}_at_rest", max_speed, params.rest_speed, "m/s", "max |u| at t_end",
+                "the friction step stops cells whose driving stress is below tau_c; a deposit that "
+                "still moves at t_end is not a deposit"), model=label)
+        wet = h_final > params.front_threshold
+        result.add_metric(Metric(
+            f"{label}_max_thickness_over_arrest_depth", float(h_final.max()) / h_c, 1.0, "-",
+            "max deposit h / h_c",
+            "a static layer thicker than h_c would yield (its driving stress exceeds tau_c), so "
+            "no cell of the deposit may exceed h_c"), model=label)
+        result.add_metric(Metric(
+            f"{label}_median_thickness_over_arrest_depth", float(np.median(h_final[wet])) / h_c, 0.85,
+            "-", "median deposit h / h_c (wet cells)",
+            "the body of the deposit sits near h_c; inertia lets the tail thin below h_c before it "
+            "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85; "
+            "informational for an inertial release (quasi_static = false)",
+            comparison=">=", asserted=params.quasi_static), model=label)
+        x_tip, s, h_model, h_exact = _front_shape(x, h_final, params.front_threshold, params, law,
+                                                  theta, scale)
+        error = relative_l1_error(s, h_model, s, h_exact)
+        result.derived.update({f"{label}_tip_m": x_tip, f"{label}_front_shape_l1": error})
+        result.add_metric(Metric(
+            f"{label}_front_shape", error, 0.08, "-",
+            f"relative L1 of h over {params.front_window:g} Coussot lengths ({1e3 * params.front_window * scale:.3g} mm) "
+            "behind the tip vs Coussot, Proust & Ancey (1996)",
+            "same static balance in both (shallow-water yield criterion with the pressure "
+            f"gradient); the profile is resolved by {params.front_window * scale / dx:.0f} cells but its "
+            "sqrt(x) tip rises over ~3 cells that a cell average cannot follow, and the stopped "
+            "state depends on the last time steps at the 2 % level (sw1d's test: 4.7 % at "
+            "dx = 2 mm): 8 %; informational for an inertial release (quasi_static = false)",
+            asserted=params.quasi_static), model=label)
+        if "analytic" in result.models and not anchored:
+            # Coussot's profile drawn at this model's tip, after its rows (profiles.csv order)
+            rows = [("analytic", t, xx, hh) for t, xx, hh in zip(np.full(s.size, params.t_end), x_tip - s, h_exact)]
+            table = result.table("profiles")
+            last = max(k for k, row in enumerate(table.rows) if row[0] == label)
+            table.rows[last + 1:last + 1] = rows
+            anchored = True
+    references = result.labels("sw1d")
+    for label in result.labels("sph"):
+        _sph_metrics(params, law, theta, h_c, scale, result, label, references[0] if references else None)
+    text = caption(case_name, params, result.models)
+    if result.labels("sph"):
+        text += f" | SPH dp = {1e3 * params.sph_dp:g} mm, t = {params.sph_t_end:g} s"
 
-    dp, h = sph_run["dp"], sph_run["h"]
+    def draw_profiles(path):
+        from ..plots import plot_profiles
+        plot_profiles(path, result.table("profiles"), text,
+                      title=f"deposit on {params.slope_percent:g} %: arrest depth {1e3 * h_c:.2f} mm",
+                      x_label="x along the bed from the gate [m]", h_label="bed-normal thickness h [m]")
+
+    result.figures["profiles"] = draw_profiles
+    return result
+
+
+def _smoothing_length(params, theta):
+    """sph2d's smoothing length h of the case's SPH set-up [m] (h_factor x sph_dp)."""
+    return build_sph(params, theta)[0].h
+
+
+def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
+    dp = params.sph_dp
+    h = _smoothing_length(params, theta)
     width = 3.0 * dp
-    x = sph_run["x"][:, 0]
-    # one dry bin past the tip, for the front shape
-    centres, thickness = volume_thickness_profile(x, dp, width=width, volume=sph_run["volume"],
-                                                  x_max=x.max() + 0.5 * dp + width)
-    result.table("profiles").extend("sph", np.full(centres.size, params.sph_t_end), centres, thickness)
+    centres, thickness = result.curve_at("profiles", label, params.sph_t_end, "volume thickness profile")
     body, rear, tip = deposit_body(centres, thickness, width)
     creep = creep_shear_rate(law, params.rheology.B)
     creep_speed = creep * float(thickness.max())
-    result.derived.update(sph_creep_shear_rate_1_s=creep, sph_creep_speed_bound_m_s=creep_speed,
-                          sph_max_speed_at_end_m_s=sph_run["max_speed"],
-                          sph_body_thickness_m=body, sph_body_from_m=rear, sph_body_to_m=tip,
-                          sph_max_thickness_m=float(thickness.max()))
+    max_speed = result.diagnostic(label, "max_speed_t_end_m_s")
+    result.derived.update({f"{label}_creep_shear_rate_1_s": creep, f"{label}_creep_speed_bound_m_s": creep_speed,
+                           f"{label}_max_speed_at_end_m_s": max_speed,
+                           f"{label}_body_thickness_m": body, f"{label}_body_from_m": rear,
+                           f"{label}_body_to_m": tip, f"{label}_max_thickness_m": float(thickness.max())})
+    if max_speed is None:
+        result.skip(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
+    else:
+        result.add_metric(Metric(
+            f"{label}_at_rest", max_speed / creep_speed, 1.0, "-",
+            f"max particle speed at sph_t_end = {params.sph_t_end:g} s / (gamma* h_max), "
+            f"gamma* = {creep:.3g} 1/s",
+            "the regularised law (B finite) has no rest state: below tau_c it creeps at shear rates "
+            "<= gamma*, so a deposit h_max thick moves at <= gamma* h_max; a faster particle means "
+            "the release is still flowing"), model=label)
     result.add_metric(Metric(
-        "sph_at_rest", sph_run["max_speed"] / creep_speed, 1.0, "-",
-        f"max particle speed at sph_t_end = {params.sph_t_end:g} s / (gamma* h_max), "
-        f"gamma* = {creep:.3g} 1/s",
-        "the regularised law (B finite) has no rest state: below tau_c it creeps at shear rates "
-        "<= gamma*, so a deposit h_max thick moves at <= gamma* h_max; a faster particle means "
-        "the release is still flowing"))
-    result.add_metric(Metric(
-        "sph_body_thickness_over_arrest_depth", body / h_c, 1.0 + h / h_c, "-",
+        f"{label}_body_thickness_over_arrest_depth", body / h_c, 1.0 + h / h_c, "-",
         f"median volume thickness of the SPH deposit between its 90 % and 10 % volume fronts / "
         f"h_c, dp = {1e3 * dp:g} mm (h_c = {h_c / dp:.2g} dp)",
         f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
         "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
-        "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"))
+        "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"),
+        model=label)
     x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
     error = relative_l1_error(s, h_model, s, h_exact)
-    result.derived.update(sph_tip_m=x_tip, sph_front_shape_l1=error)
+    result.derived.update({f"{label}_tip_m": x_tip, f"{label}_front_shape_l1": error})
     result.add_metric(Metric(
-        "sph_front_shape", error, 0.08, "-",
+        f"{label}_front_shape", error, 0.08, "-",
         f"relative L1 of the SPH volume thickness over {params.front_window:g} Coussot lengths "
         "behind its tip (where it falls through dp/2) vs Coussot, Proust & Ancey (1996) (informational)",
         "sw1d's tolerance; informational: the SPH deposit stands h_c + O(dp) thick (measured on "
-        "deposit-slump 0.29 / 0.16 at dp = 6 / 3 mm: first order)", asserted=False))
-    if sw is not None:
-        k = int(np.argmin(np.abs(np.asarray(sw.times) - params.sph_t_end)))
-        sw_front = downstream_volume_front(sw.faces[:-1], sw.faces[1:], sw.h[k] * sw.dx)
-        sph_front = downstream_volume_front(x - 0.5 * dp, x + 0.5 * dp, sph_run["volume"])
-        result.derived.update(sw1d_volume_front_at_sph_t_end_m=sw_front, sph_volume_front_m=sph_front)
-        result.add_metric(Metric(
-            "sph_vs_sw1d_volume_front", abs(sph_front - sw_front) / abs(sw_front), 0.15, "-",
-            f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(sw.times[k]):g} s (informational)",
-            "laigle-a's SPH vs sw1d tolerance; informational: the models arrest at different "
-            "thicknesses (SPH at h_c + O(dp), sw1d below h_c by inertia) and for a given volume "
-            "the deposit length goes as 1 / thickness", asserted=False))
+        "deposit-slump 0.29 / 0.16 at dp = 6 / 3 mm: first order)", asserted=False), model=label)
+    if reference is None:
+        return
+    t_sw, x_sw = result.series("volume_front", reference, "t", "x_front")
+    t_sph, x_sph = result.series("volume_front", label, "t", "x_front")
+    match = result.matching_time("volume_front", label, params.sph_t_end)
+    if t_sw.size == 0 or match is None:
+        result.skip(label, f"{label}_vs_sw1d_volume_front", f"no volume_front.csv row at sph_t_end")
+        return
+    k = int(np.argmin(np.abs(t_sw - params.sph_t_end)))
+    sw_front = float(x_sw[k])
+    sph_front = float(x_sph[list(t_sph).index(match)])
+    result.derived.update({f"{reference}_volume_front_at_sph_t_end_m": sw_front,
+                           f"{label}_volume_front_m": sph_front})
+    result.add_metric(Metric(
+        f"{label}_vs_sw1d_volume_front", abs(sph_front - sw_front) / abs(sw_front), 0.15, "-",
+        f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(t_sw[k]):g} s (informational)",
+        "laigle-a's SPH vs sw1d tolerance; informational: the models arrest at different "
+        "thicknesses (SPH at h_c + O(dp), sw1d below h_c by inertia) and for a given volume "
+        "the deposit length goes as 1 / thickness", asserted=False), model=label)
 
 
 def _front_shape(x, h, threshold, params, law, theta, scale):
@@ -390,12 +428,83 @@ def _front_shape(x, h, threshold, params, law, theta, scale):
     return x_tip, s, h_model, np.asarray(h_exact)
 
 
+# ----------------------------------------------------------------------------- spec
+def spec(params: DepositParameters) -> str:
+    law, theta, h_c, scale = _material(params)
+    return f"""\
+## What to simulate
+
+* Geometry: a bed at slope {params.slope_percent:g} % (theta = {theta:.6g} rad); bed-aligned frame x along
+  the bed (downstream positive, gate at x = 0), y normal to it, gravity (g sin(theta),
+  -g cos(theta)), g = {GRAVITY:g} m/s^2. A wall at x = -{params.reservoir_length:g} m, the gate normal to the
+  bed at x = 0, the flume open at x = {params.flume_length:g} m. No-slip bed (a depth-averaged code:
+  the exact HB bed stress of a uniform layer, `analytic.bed_shear_stress`).
+* Reservoir: a rectangular lock {params.reservoir_length:g} m long, {params.lock_thickness:g} m thick
+  (bed-normal), at rest; the gate disappears at t = 0 (ours: after a damped start).
+* Material: rho = {params.rho:g} kg/m^3, Herschel-Bulkley tau_c = {law.tau_c:g} Pa, K = {law.K:g} Pa s^n,
+  n = {law.n:.6g} (our SPH regularises it, B = {params.rheology.B:g} s).
+* Run until the mass is at rest: to t_end = {params.t_end:g} s (a depth-averaged code) or
+  sph_t_end = {params.sph_t_end:g} s (a 2D code).
+
+## What to write
+
+* `profiles.csv`: the final deposit h(x), at t_end (sw1d-like) or sph_t_end (sph-like), with at
+  least one dry point past the tip. Sph-like: the volume per bed length in bins 3 sph_dp
+  wide (`sph2d.gauges.volume_thickness_profile`).
+* `diagnostics.csv`: `max_speed_t_end_m_s`, the largest speed at that final time.
+* `volume_front.csv` (sph-like, optional): x_5 %, the x beyond which 5 % of the volume lies,
+  at least at sph_t_end.
+
+## How it is scored (MODEL = your model name)
+
+References: the arrest depth h_c = tau_c / (rho g sin(theta)) = {1e3 * h_c:.4g} mm and Coussot, Proust &
+Ancey (1996)'s front X = -H - ln(1 - H) (`analytic.deposit_front_profile`), length scale
+tau_c cos(theta) / (rho g sin^2(theta)) = {1e3 * scale:.4g} mm. The front shape: the tip is where your h
+falls through a threshold, shifted by the exact distance from Coussot's tip at which his
+profile has that depth; then the relative L1 difference over {params.front_window:g} length scales
+upslope (200 points).
+
+`--as sw1d` (threshold front_threshold = {1e3 * params.front_threshold:g} mm, cell size dx = dp / sw1d_refinement):
+* `MODEL_at_rest` = max_speed_t_end_m_s; must be <= rest_speed = {params.rest_speed:g} m/s.
+* `MODEL_max_thickness_over_arrest_depth` = max h / h_c; must be <= 1.
+* `MODEL_median_thickness_over_arrest_depth` = median h / h_c over h > threshold; must be >= 0.85
+  ({"asserted" if params.quasi_static else "informational: quasi_static = false"}).
+* `MODEL_front_shape`: must be <= 0.08 ({"asserted" if params.quasi_static else "informational"}).
+
+`--as sph` (spacing sph_dp = {1e3 * params.sph_dp:g} mm, threshold sph_dp / 2):
+* `MODEL_at_rest` = max_speed_t_end_m_s / (gamma* max h), gamma* the regularised law's creep
+  shear rate at the yield stress; must be <= 1.
+* `MODEL_body_thickness_over_arrest_depth`: the median h between the 90 % and the 10 % volume
+  fronts of your profile (bins 3 sph_dp wide) / h_c; must be <= 1 + 1.3 sph_dp / h_c.
+* `MODEL_front_shape` (informational) and `MODEL_vs_sw1d_volume_front` (informational:
+  |x_5 % - x_5 %(sw1d)| / |x_5 %(sw1d)| at sph_t_end, our sw1d run on demand).
+"""
+
+
+def scales(params: DepositParameters) -> dict:
+    theta = math.atan(params.slope_percent / 100.0)
+    return dict(length=params.reservoir_length + params.flume_length, depth=params.lock_thickness,
+                speed=2.0 * math.sqrt(GRAVITY * math.cos(theta) * params.lock_thickness),
+                t_max=max(params.t_end, params.sph_t_end))
+
+
 CASE = Case(
     name="deposit-slope",
     title="HB mass released on a 21 % slope until rest vs arrest depth and Coussot's deposit front",
     parameters=DepositParameters(),
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     default_models=("analytic", "sw1d"),  # SPH only when asked for (module doc)
     full_models=("analytic", "sw1d", "sph"),
+    tables=DEPOSIT_TABLES,
+    roles=("sw1d", "sph"),
+    references={"sph": ("sw1d",)},
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: DepositParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

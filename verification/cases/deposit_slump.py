@@ -26,9 +26,9 @@ from dataclasses import replace
 
 from ..parameters import RheologyParameters
 from .base import Case
-from .deposit_slope import DepositParameters, run as run_deposit
+from .deposit_slope import DEPOSIT_TABLES, DepositParameters, scales, score as score_deposit, simulate, spec
 
-__all__ = ["CASE", "SLUMP_PARAMETERS"]
+__all__ = ["CASE", "SLUMP_PARAMETERS", "run", "simulate", "score"]
 
 SLUMP_PARAMETERS = replace(
     DepositParameters(),
@@ -37,8 +37,8 @@ SLUMP_PARAMETERS = replace(
     sph_dp=0.006, sph_t_end=1.5, quasi_static=False)
 
 
-def run(params, models, progress=False):
-    return run_deposit(params, models, progress, case_name="deposit-slump")
+def score(params, result):
+    return score_deposit(params, result, case_name="deposit-slump")
 
 
 CASE = Case(
@@ -46,6 +46,17 @@ CASE = Case(
     title="stiff HB lock slumping on a 21 % slope to rest: SPH and sw1d deposits vs the arrest depth",
     parameters=SLUMP_PARAMETERS,
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     full_overrides=("dp=0.001", "sph_dp=0.003"),
+    tables=DEPOSIT_TABLES,
+    roles=("sw1d", "sph"),
+    references={"sph": ("sw1d",)},
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params, models, progress=False):
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -1,14 +1,33 @@
-"""The inclined flume with a wedge reservoir behind a gate, for sw1d and sph2d.
+"""The flume dam breaks, shared by six cases: reservoirs, model runners, fronts and gauges.
 
-Shared by ``laigle-a``, ``ideal-dambreak-slope`` and ``deposit-slope``. Bed-aligned frame:
-x along the bed (downstream positive, gate at x = 0), y normal to the bed (bed at y = 0),
-gravity (g sin(theta), -g cos(theta)).
+``ritter``, ``ideal-dambreak-slope``, ``viscous-lock``, ``deposit-slope``, ``deposit-slump``
+and ``laigle-a`` are one experiment: a reservoir behind a gate at x = 0 in a flume, released
+at t = 0, sampled by fronts, gauges and profiles. What they share lives here; each case
+module keeps its parameters, its references, its metrics and its tolerances.
 
-The reservoir is the flume behind the gate filled up to a horizontal free surface that
-lies ``vertical_depth`` = H_v above the gate's bed point (measured vertically). The
-gate is normal to the bed, so in the bed frame the reservoir is the wedge with vertices
-(-L, 0), (0, 0), (0, h_g), with L = H_v / sin(theta) along the bed and h_g = H_v / cos(theta)
-the bed-normal depth at the gate (Ancey et al. 2008's H = L tan(theta)); area L h_g / 2.
+Bed-aligned frame: x along the bed (downstream positive, gate at x = 0), y normal to the
+bed (bed at y = 0), gravity (g sin(theta), -g cos(theta)).
+
+Reservoirs:
+
+* :class:`WedgeReservoir` (``laigle-a``, ``ideal-dambreak-slope``): the flume behind the
+  gate filled up to a horizontal free surface that lies ``vertical_depth`` = H_v above the
+  gate's bed point (measured vertically). The gate is normal to the bed, so in the bed
+  frame the reservoir is the wedge with vertices (-L, 0), (0, 0), (0, h_g), with
+  L = H_v / sin(theta) along the bed and h_g = H_v / cos(theta) the bed-normal depth at
+  the gate (Ancey et al. 2008's H = L tan(theta)); area L h_g / 2.
+* :class:`RectangularLock` (``ritter``, ``viscous-lock``, ``deposit-*``): a lock ``length``
+  long and ``depth`` deep (bed-normal) behind the gate, on a bed at angle ``theta``.
+
+Models:
+
+* sw1d: :func:`run_sw1d_flume` (wall upstream, outflow downstream) on the grid the case
+  chooses (:func:`padded_grid`: from 4 cells behind the reservoir);
+* SPH: :func:`build_sph_flume` (the wedge), :func:`lock_in_tank` (a lock between a back
+  wall and the gate), :func:`damped_start`, and :func:`run_release`, which removes the gate
+  and samples what the case asks for (:class:`Sampling`: fronts, volume fronts, gauges,
+  volume gauges, thickness profiles, particle snapshots) into the long-format tables
+  (:func:`add_sph_samples`).
 """
 import dataclasses
 import math
@@ -18,8 +37,9 @@ import numpy as np
 
 from .common import GRAVITY
 
-__all__ = ["WedgeReservoir", "wedge_reservoir", "run_sw1d_flume", "build_sph_flume", "bed_rows",
-           "damped_start"]
+__all__ = ["WedgeReservoir", "wedge_reservoir", "RectangularLock", "padded_grid", "run_sw1d_flume",
+           "build_sph_flume", "bed_rows", "lock_in_tank", "damped_start", "Sampling", "run_release",
+           "add_sph_samples"]
 
 
 @dataclass(frozen=True)
@@ -35,6 +55,35 @@ class WedgeReservoir:
         height = -np.asarray(x) * math.sin(self.theta) + np.asarray(y) * math.cos(self.theta)
         return rho * g * np.maximum(self.vertical_depth - height, 0.0)
 
+    def initial_depth(self, model, grid):
+        """sw1d cell depths of the wedge at rest (:func:`sw1d.sloping_reservoir`)."""
+        from sw1d import sloping_reservoir
+
+        return sloping_reservoir(model, grid, x_gate=0.0, gate_depth=self.normal_depth)
+
+
+@dataclass(frozen=True)
+class RectangularLock:
+    """A lock ``length`` [m] long and ``depth`` [m] deep behind the gate at x = 0, on a bed
+    at ``theta`` [rad]. ``x_start``: where sw1d's lock starts (None: the grid's left end)."""
+
+    length: float
+    depth: float
+    theta: float = 0.0
+    x_start: float | None = None
+
+    @property
+    def area(self) -> float:
+        return self.length * self.depth
+
+    def initial_depth(self, model, grid):
+        """sw1d cell depths: exact cell averages of the lock (:func:`sw1d.rectangular_lock`)."""
+        from sw1d import rectangular_lock
+
+        if self.x_start is None:
+            return rectangular_lock(grid, x_gate=0.0, depth=self.depth)
+        return rectangular_lock(grid, x_gate=0.0, depth=self.depth, x_start=self.x_start)
+
 
 def wedge_reservoir(slope_percent: float, vertical_depth: float) -> WedgeReservoir:
     theta = math.atan(slope_percent / 100.0)
@@ -43,18 +92,32 @@ def wedge_reservoir(slope_percent: float, vertical_depth: float) -> WedgeReservo
     return WedgeReservoir(theta, vertical_depth, normal_depth, length, 0.5 * length * normal_depth)
 
 
-def run_sw1d_flume(reservoir, *, dx, flume_length, rho, friction_law, friction_method, t_end,
-                   output_times, gauges, front_threshold, progress=False, scheme="muscl"):
-    """sw1d on [-L - 4 dx, flume_length] with the wedge reservoir (wall upstream, outflow)."""
-    from sw1d import Friction, Grid, ShallowWaterParameters, run, sloping_reservoir
+def padded_grid(reservoir, dx, flume_length):
+    """sw1d grid of cell size ``dx`` from 4 cells behind the reservoir to at least
+    ``flume_length`` (a whole number of cells)."""
+    from sw1d import Grid
 
     x_min = -reservoir.length - 4 * dx
     n_cells = int(math.ceil((flume_length - x_min) / dx))
-    grid = Grid(x_min, x_min + n_cells * dx, n_cells)
+    return Grid(x_min, x_min + n_cells * dx, n_cells)
+
+
+def run_sw1d_flume(reservoir, *, dx=None, flume_length=None, grid=None, rho, friction_law,
+                   friction_method="exact", t_end, output_times, gauges=(), front_threshold,
+                   progress=False, scheme="muscl"):
+    """sw1d with the reservoir at rest behind the gate (wall upstream, outflow downstream).
+
+    The grid is ``grid``, or :func:`padded_grid` of ``dx`` and ``flume_length``;
+    ``friction_law`` None: frictionless, else the HB bed stress ``friction_method``.
+    """
+    from sw1d import Friction, ShallowWaterParameters, run
+
+    if grid is None:
+        grid = padded_grid(reservoir, dx, flume_length)
     friction = None if friction_law is None else Friction(friction_law, method=friction_method)
     model = ShallowWaterParameters(g=GRAVITY, slope=reservoir.theta, rho=rho, friction=friction,
                                    scheme=scheme, boundary_left="wall", boundary_right="outflow")
-    h0 = sloping_reservoir(model, grid, x_gate=0.0, gate_depth=reservoir.normal_depth)
+    h0 = reservoir.initial_depth(model, grid)
     return run(model, grid, h0, t_end=t_end, output_times=output_times, gauges=list(gauges),
                front_threshold=front_threshold, progress=progress)
 
@@ -172,3 +235,120 @@ def damped_start(sph, fluid, walls, relax_steps: int, relax_B: float = 0.0):
         sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
                          fluid_masses=relaxed["mass"])
     return sim, relaxed, dt_limits
+
+
+def lock_in_tank(dp, length, depth, flume_length, wall_offset=0.0, back_name="upstream"):
+    """(fluid, walls) of a rectangular lock between a back wall and the gate, for sph2d.
+
+    Fluid: cell-centred lattice of spacing dp filling [-length, 0] x [0, depth] at rho0.
+    Walls: single lines of boundary particles at dp/3 (the paper's): the bed (y = 0, from
+    the back wall to ``flume_length``), the back wall (``back_name``) at x = -length -
+    ``wall_offset`` and the gate ("gate") at x = ``wall_offset``, both 1.5 depth high.
+    """
+    from sph2d import Wall
+    from sph2d.cases import lattice_in_box, wall_segment
+
+    spacing = dp / 3.0
+    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
+    x_back = -length - wall_offset
+    walls = [
+        Wall("bed", wall_segment((x_back, 0.0), (flume_length, 0.0), spacing)),
+        Wall(back_name, wall_segment((x_back, spacing), (x_back, 1.5 * depth), spacing)),
+        Wall("gate", wall_segment((wall_offset, spacing), (wall_offset, 1.5 * depth), spacing)),
+    ]
+    return fluid, walls
+
+
+@dataclass(frozen=True)
+class Sampling:
+    """What :func:`run_release` samples at each output time of an SPH release.
+
+    ``dp`` [m] the particle spacing of the sampling windows; ``rho`` [kg/m^3] turns masses
+    into volumes. ``front``: :func:`sph2d.gauges.front_position` (the edge of the layer one
+    particle thick); ``volume_front``: the fraction q of :func:`sph2d.gauges.volume_front`
+    (None: not sampled); ``gauges``: stations [m] of :func:`sph2d.gauges.layer_thickness`
+    and, with ``volume_gauges``, :func:`sph2d.gauges.volume_thickness`; ``profile_times``:
+    :func:`sph2d.gauges.thickness_profile` at those times; ``snapshot_times``: particle
+    snapshots (for figures); ``final_time``: positions, volumes and the largest speed then.
+    """
+
+    dp: float
+    rho: float = 1.0
+    front: bool = False
+    volume_front: float | None = None
+    gauges: tuple = ()
+    volume_gauges: bool = False
+    profile_times: tuple = ()
+    snapshot_times: tuple = ()
+    final_time: float | None = None
+
+
+def run_release(label, sim, t_end, output_times, sampling: Sampling, progress=False, snapshots=None):
+    """Open the gate (the clock restarts at t = 0), run to ``t_end`` and sample.
+
+    Returns the samples: lists ``t``, ``front``, ``volume_front``, ``h`` (per output, per
+    station), ``h_volume``, ``profiles`` [(t, centres, thickness)] and ``final``; particle
+    snapshots go into ``snapshots`` (a dict, keyed by the requested time). Checkpoints and
+    resume (:func:`verification.runtime.run_sph`) keep both.
+    """
+    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front, volume_thickness
+
+    from ..runtime import LOGGER, run_sph
+
+    sim.remove_wall("gate")
+    sim.time = 0.0
+    LOGGER.info("%s: gate removed at once; the clock restarts at t = 0 s", label)
+    samples = {"t": [], "front": [], "volume_front": [], "h": [], "h_volume": [], "profiles": [],
+               "final": {}}
+    snapshots = {} if snapshots is None else snapshots
+    dp, stations = sampling.dp, list(sampling.gauges)
+
+    def on_output(s):
+        x = s.fluid.x
+        samples["t"].append(s.time)
+        if stations:
+            samples["h"].append(layer_thickness(x[:, 0], x[:, 1], dp, stations))
+            if sampling.volume_gauges:
+                samples["h_volume"].append(volume_thickness(x[:, 0], dp, stations,
+                                                            volume=s.fluid.mass / sampling.rho))
+        if sampling.front:
+            samples["front"].append(front_position(x[:, 0], x[:, 1], dp))
+        if sampling.volume_front is not None:
+            samples["volume_front"].append(volume_front(x[:, 0], dp, sampling.volume_front,
+                                                        volume=s.fluid.mass / sampling.rho))
+        if any(abs(s.time - t) < 1e-9 for t in sampling.profile_times) and not any(
+                abs(s.time - p[0]) < 1e-9 for p in samples["profiles"]):
+            centres, thickness = thickness_profile(x[:, 0], x[:, 1], dp)
+            samples["profiles"].append((s.time, centres, thickness))
+        for t in sampling.snapshot_times:
+            if abs(s.time - t) < 1e-9 and t not in snapshots:
+                snapshots[t] = s.snapshot()
+        if sampling.final_time is not None and abs(s.time - sampling.final_time) < 1e-9:
+            v = s.fluid.v
+            samples["final"].update(x=x.copy(), volume=s.fluid.mass / sampling.rho,
+                                    max_speed=float(np.max(np.hypot(v[:, 0], v[:, 1]))))
+
+    run_sph(label, sim, t_end, output_times, on_output, {"samples": samples, "snapshots": snapshots},
+            progress=progress)
+    return samples
+
+
+def add_sph_samples(result, label, samples, stations=()):
+    """Copy :func:`run_release`'s samples into the long-format tables: gauges.csv and
+    volume_gauges.csv (``model,gauge,x,t,h``), front.csv and volume_front.csv
+    (``model,t,x_front``), profiles.csv (``model,t,x,h``)."""
+    t = np.asarray(samples["t"])
+    if samples["h"]:
+        h = np.asarray(samples["h"])
+        h_volume = np.asarray(samples["h_volume"]) if samples["h_volume"] else None
+        for k, station in enumerate(stations):
+            result.table("gauges").extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
+            if h_volume is not None:
+                result.table("volume_gauges").extend(label, np.full(t.size, k), np.full(t.size, station), t,
+                                                     h_volume[:, k])
+    if samples["front"]:
+        result.table("front").extend(label, t, np.asarray(samples["front"]))
+    if samples["volume_front"]:
+        result.table("volume_front").extend(label, t, np.asarray(samples["volume_front"]))
+    for time_, centres, thickness in samples["profiles"]:
+        result.table("profiles").extend(label, np.full(centres.size, time_), centres, thickness)

@@ -20,6 +20,10 @@ exactly Ancey's initial state h = H (1 + x/L) on -L <= x <= 0.
   profiles and the front. SPH is 2D (no long-wave assumption: near the gate in the first
   instants the flow is not shallow), its layer is quantised at dp, and its front is one
   particle layer: tolerances are loose and stated.
+
+Tables: ``profiles`` at the Ancey times t <= t_end, ``front`` (sw1d: every step, since its
+metric reads the front at the last Ancey time, between samples). An outside code is scored
+like ``sph`` (a 2D code) or like ``sw1d`` (a depth-averaged one).
 """
 from dataclasses import dataclass
 
@@ -27,12 +31,11 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import ParameterSet, ViscousParameters, parameter
-from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import build_sph_flume, run_sw1d_flume, wedge_reservoir
+from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
 
-__all__ = ["IdealDamBreakParameters", "CASE", "run"]
+__all__ = ["IdealDamBreakParameters", "CASE", "run", "simulate", "score"]
 
 
 @dataclass(frozen=True)
@@ -75,17 +78,23 @@ class IdealDamBreakParameters(ParameterSet):
                              f"(t = 0.2 T = {0.2 * scales.time:.3g} s)")
 
 
-def run(params: IdealDamBreakParameters, models, progress=False) -> CaseResult:
-    from analytic import ancey_front_position, ancey_scales, load_ancey2008_profiles
+def _references(params):
+    """(reservoir, Ancey scales, {dimensionless t: profile} for t <= t_end, sorted times)."""
+    from analytic import ancey_scales, load_ancey2008_profiles
 
-    result = CaseResult()
     reservoir = wedge_reservoir(params.slope_percent, params.gate_depth)
     scales = ancey_scales(reservoir.length, reservoir.theta, g=GRAVITY)
     profiles = {t: p for t, p in load_ancey2008_profiles().items() if t * scales.time <= params.t_end + 1e-9}
-    times = sorted(profiles)
-    result.derived.update(L_m=scales.length, H_m=scales.depth, T_s=scales.time,
-                          U_m_s=scales.velocity, compared_dimensionless_times=times)
+    return reservoir, scales, profiles, sorted(profiles)
+
+
+def simulate(params: IdealDamBreakParameters, models, progress=False) -> CaseResult:
+    from analytic import ancey_front_position
+
+    result = CaseResult()
+    reservoir, scales, profiles, times = _references(params)
     if "analytic" in models:
+        result.add_model("analytic")
         for t in times:
             p = profiles[t]
             result.table("profiles").extend("analytic", np.full(p.x.size, t * scales.time),
@@ -93,16 +102,8 @@ def run(params: IdealDamBreakParameters, models, progress=False) -> CaseResult:
         t_front = np.linspace(0.0, params.t_end, 41)
         result.table("front").extend("analytic", t_front,
                                      ancey_front_position(t_front, scales=scales))
-
-    def compare_profiles(model, profile_at):
-        errors = {}
-        for t in times:
-            x, h = profile_at(t)
-            errors[t] = relative_l1_error(x / scales.length, h / scales.depth, profiles[t].x, profiles[t].h)
-        result.derived[f"{model}_l1_errors_by_dimensionless_time"] = errors
-        return errors
-
     if "sw1d" in models:
+        result.add_model("sw1d", "sw1d", "sw1d")
         dx = params.dp / params.sw1d_refinement
         with timed(result, "sw1d"):
             sw = run_sw1d_flume(reservoir, dx=dx, flume_length=params.flume_length, rho=params.rho,
@@ -110,60 +111,90 @@ def run(params: IdealDamBreakParameters, models, progress=False) -> CaseResult:
                                 output_times=[t * scales.time for t in times] + (
                                     [params.t_end] if times[-1] * scales.time < params.t_end - 1e-9 else []),
                                 gauges=(), front_threshold=params.front_threshold, progress=progress)
-        add_sw1d_run(result, "sw1d", sw)
-        errors = compare_profiles("sw1d", lambda t: (sw.x, sw.h[times.index(t)]))
+        add_sw1d_run(result, "sw1d", sw, front_every_step=True)
+    if "sph" in models:
+        result.add_model("sph", "sph", "sph")
+        with timed(result, "sph"):
+            _run_sph(params, reservoir, scales, times, result, progress)
+    return result
+
+
+def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
+    from analytic import ancey_front_position
+
+    reservoir, scales, profiles, times = _references(params)
+    result.derived.update(L_m=scales.length, H_m=scales.depth, T_s=scales.time,
+                          U_m_s=scales.velocity, compared_dimensionless_times=times)
+
+    def compare_profiles(model):
+        errors = {}
+        for t in times:
+            x, h = result.curve_at("profiles", model, t * scales.time)
+            errors[t] = relative_l1_error(x / scales.length, h / scales.depth, profiles[t].x, profiles[t].h)
+        result.derived[f"{model}_l1_errors_by_dimensionless_time"] = errors
+        return errors
+
+    t_last = times[-1] * scales.time
+    for label in result.labels("sw1d"):
+        dx = params.dp / params.sw1d_refinement
+        errors = compare_profiles(label)
         worst = max(errors.values())
         result.add_metric(Metric(
-            "sw1d_max_l1_h", worst, 0.03, "-",
+            f"{label}_max_l1_h", worst, 0.03, "-",
             f"max over Ancey times t/T in {times} of the relative L1 error of h, dx = {1e3 * dx:g} mm",
             "first-order L1 convergence (kinks at the rarefaction head, dry front h ~ (x_f - x)^2) "
             "as for Ritter, where C dx/L ~ 0.9 dx/L; here L = 0.68 m and the early profiles "
             "are short (front at 0.42 L for t = 0.2 T), so the relative error is largest there; 3 %",
-        ))
-        t_last = times[-1] * scales.time
-        front = float(np.interp(t_last, sw.front_times, sw.front_positions))
+        ), model=label)
+        front_times, front_positions = result.series("front", label, "t", "x_front")
+        if front_times.size == 0:
+            result.skip(label, f"{label}_front", "no front.csv rows")
+            continue
+        front = float(np.interp(t_last, front_times, front_positions))
         exact = _threshold_position(profiles[times[-1]], params.front_threshold / scales.depth)
         exact *= scales.length
-        result.derived.update(sw1d_front_m=front, exact_threshold_front_m=exact,
-                              exact_dry_front_m=float(ancey_front_position(t_last, scales=scales)))
+        result.derived.update({f"{label}_front_m": front, "exact_threshold_front_m": exact,
+                               "exact_dry_front_m": float(ancey_front_position(t_last, scales=scales))})
         result.add_metric(Metric(
-            "sw1d_front", abs(front - exact) / exact, 0.02, "-",
+            f"{label}_front", abs(front - exact) / exact, 0.02, "-",
             f"|x_front - x(h = threshold) of Ancey| / x at t = {t_last:.3g} s (t/T = {times[-1]:g})",
             "compared with the exact position where h = front_threshold (the dry front 2t + t^2/2 "
             "lies ahead of it by the thin tip, 3 sqrt(g h_threshold) t in Ritter's terms); numerical "
-            "diffusion of the tip moves it by a few cells: 2 %"))
-    if "sph" in models:
-        with timed(result, "sph"):
-            _run_sph(params, reservoir, scales, times, result, progress)
-        errors = compare_profiles("sph", lambda t: _sph_profile(result, t * scales.time))
+            "diffusion of the tip moves it by a few cells: 2 %"), model=label)
+    for label in result.labels("sph"):
+        errors = compare_profiles(label)
         thick = [t for t in times if t <= 1.0]
         thin = [t for t in times if t > 1.0]
         if thick:
             result.add_metric(Metric(
-                "sph_max_l1_h", max(errors[t] for t in thick), 0.25, "-",
+                f"{label}_max_l1_h", max(errors[t] for t in thick), 0.25, "-",
                 f"max over the Ancey times t/T in {thick} of the relative L1 error of the SPH "
                 "column thickness",
                 "loose by design (issue 5): water SPH without artificial viscosity; the column "
                 "thickness is quantised at dp (error up to dp/2 per column, <= 12 % while the mean "
                 "depth is >= 4 dp, i.e. t <= T at dp = 5 mm), and the first instants after the "
-                "gate removal are not shallow; 25 %"))
+                "gate removal are not shallow; 25 %"), model=label)
         for t in thin:
             result.add_metric(Metric(
-                f"sph_l1_h_t{t:g}T", errors[t], 0.25, "-",
+                f"{label}_l1_h_t{t:g}T", errors[t], 0.25, "-",
                 f"relative L1 error of the SPH column thickness at t/T = {t:g} (informational)",
                 "the layer is then only 2-3 particles thick on average: the dp quantisation "
-                "alone is ~20 %, so this is not asserted", asserted=False))
-        t_last = times[-1] * scales.time
-        front_sph = _sph_front(result, t_last)
+                "alone is ~20 %, so this is not asserted", asserted=False), model=label)
+        front_times, front_positions = result.series("front", label, "t", "x_front")
+        if front_times.size == 0:
+            result.skip(label, f"{label}_front", "no front.csv rows")
+            continue
+        front_sph = float(np.interp(t_last, front_times, front_positions))
         exact = scales.length * _threshold_position(profiles[times[-1]], params.dp / scales.depth)
-        result.derived.update(sph_front_m=front_sph, exact_front_at_dp_depth_m=exact)
+        result.derived.update({f"{label}_front_m": front_sph, "exact_front_at_dp_depth_m": exact})
         result.add_metric(Metric(
-            "sph_front", abs(front_sph - exact) / exact, 0.2, "-",
+            f"{label}_front", abs(front_sph - exact) / exact, 0.2, "-",
             f"|x_front(SPH) - x(h = dp) of Ancey| / x at t = {t_last:.3g} s",
             "SPH front = downstream edge of the continuous layer one particle (dp) thick, compared "
-            "with where the exact h = dp; loose (20 %): the tip is only one to two particles thick"))
+            "with where the exact h = dp; loose (20 %): the tip is only one to two particles thick"),
+            model=label)
 
-    text = caption("ideal-dambreak-slope", params, models)
+    text = caption("ideal-dambreak-slope", params, result.models)
 
     def draw_profiles(path):
         from ..plots import plot_profiles
@@ -189,45 +220,69 @@ def _threshold_position(profile, threshold):
     return float(x0 + (h0 - threshold) / (h0 - h1) * (x1 - x0))
 
 
-def _sph_profile(result, t):
-    rows = [r for r in result.table("profiles").select(model="sph") if abs(r[1] - t) < 1e-9]
-    return np.array([r[2] for r in rows]), np.array([r[3] for r in rows])
-
-
-def _sph_front(result, t):
-    rows = result.table("front").select(model="sph")
-    return float(np.interp(t, [r[1] for r in rows], [r[2] for r in rows]))
-
-
 def _run_sph(params, reservoir, scales, times, result, progress):
     from analytic import newtonian
-    from sph2d import Simulation
-    from sph2d.gauges import front_position, thickness_profile
 
     sph, fluid, walls = build_sph_flume(
         reservoir, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
         law=newtonian(params.sph_viscosity), B=10.0, mach=params.mach, cfl=0.5, momentum="eq12",
         boundary_stiffness=GRAVITY * params.gate_depth,
         u_ref=scales.velocity * (2.0 + params.t_end / scales.time), viscous=params.viscous)
-    sim = Simulation(sph, fluid, walls=walls)
     result.derived["sph_fluid_particles"] = int(fluid.shape[0])
-    sim.relax(n_steps=params.relax_steps)
-    sim.remove_wall("gate")
-    sim.time = 0.0
+    sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps)
     profile_times = [t * scales.time for t in times]
     front_times = np.linspace(0.0, params.t_end, 41).tolist()
-
-    def on_output(s):
-        x = s.fluid.x
-        if any(abs(s.time - t) < 1e-9 for t in profile_times):
-            centres, thickness = thickness_profile(x[:, 0], x[:, 1], params.dp)
-            result.table("profiles").extend("sph", np.full(centres.size, s.time), centres, thickness)
-        result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], params.dp))
-
-    run_sph("sph", sim, params.t_end, sorted(set(profile_times + front_times)), on_output,
-            {"profiles": result.table("profiles").rows, "front": result.table("front").rows},
-            progress=progress)
+    samples = run_release("sph", sim, params.t_end, sorted(set(profile_times + front_times)),
+                          Sampling(params.dp, front=True, profile_times=tuple(profile_times)),
+                          progress=progress)
+    add_sph_samples(result, "sph", samples)
     result.derived["sph_steps"] = int(sim.step_count)
+
+
+def spec(params: IdealDamBreakParameters) -> str:
+    reservoir, scales, profiles, times = _references(params)
+    return f"""\
+## What to simulate
+
+* Geometry: a frictionless bed at slope {params.slope_percent:g} % (theta = {reservoir.theta:.6g} rad),
+  bed-aligned frame x along the bed (downstream positive), y normal to it; gravity
+  (g sin(theta), -g cos(theta)), g = {GRAVITY:g} m/s^2. The gate is normal to the bed at x = 0, a wall
+  closes the reservoir upstream, the flume runs {params.flume_length:g} m downstream (open end).
+* Reservoir: the wedge behind the gate under a horizontal free surface {params.gate_depth:g} m above
+  the gate's bed point: vertices (-L, 0), (0, 0), (0, H) with L = {reservoir.length:.6g} m along the bed
+  and H = L tan(theta) = {reservoir.normal_depth:.6g} m bed-normal at the gate (h = H (1 + x/L)
+  on -L <= x <= 0, Ancey et al. 2008's initial state), at rest; the gate disappears at t = 0.
+* Material: water, rho = {params.rho:g} kg/m^3 (ours: {params.sph_viscosity:g} Pa s, the frictionless limit).
+* Run to t_end = {params.t_end:g} s; Ancey's time scale T = sqrt(L / (g sin(theta))) = {scales.time:.6g} s.
+
+## What to write
+
+* `profiles.csv`: h(x) at the Ancey times t = {", ".join(f"{t * scales.time:.6g}" for t in times)} s
+  (t/T = {", ".join(f"{t:g}" for t in times)}).
+* `front.csv`: x_front(t) from 0 to at least t = {times[-1] * scales.time:.6g} s (linearly
+  interpolated there). Sph-like: the edge of the layer one particle thick; sw1d-like: the
+  downstream face of the last cell deeper than front_threshold = {params.front_threshold:g} m.
+
+## How it is scored (MODEL = your model name)
+
+Each profile is compared in Ancey's dimensionless variables (x / L, h / H) on his 41
+points per time (your profile linearly interpolated, 0 outside it): relative L1 error.
+
+`--as sph` (particle spacing dp = {params.dp:g} m):
+* `MODEL_max_l1_h`: max of the L1 errors over t/T <= 1; must be <= 0.25.
+* `MODEL_l1_h_tNT` (informational) at each later t/T = N.
+* `MODEL_front` = |x_front - x_dp| / x_dp at the last Ancey time, x_dp where Ancey's h = dp; <= 0.2.
+
+`--as sw1d` (cell size dx = dp / sw1d_refinement):
+* `MODEL_max_l1_h`: max over all the Ancey times <= t_end; must be <= 0.03.
+* `MODEL_front` = |x_front - x_thr| / x_thr, x_thr where Ancey's h = front_threshold; must be <= 0.02.
+"""
+
+
+def scales(params: IdealDamBreakParameters) -> dict:
+    reservoir, ancey, _, _ = _references(params)
+    return dict(length=reservoir.length + params.flume_length, depth=reservoir.normal_depth,
+                speed=ancey.velocity * (2.0 + params.t_end / ancey.time), t_max=params.t_end)
 
 
 CASE = Case(
@@ -235,6 +290,16 @@ CASE = Case(
     title="frictionless dam break of a wedge on a 21 % slope vs Ancey et al. (2008)",
     parameters=IdealDamBreakParameters(),
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     ci_overrides=(),
+    tables=("profiles", "front"),
+    roles=("sph", "sw1d"),
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: IdealDamBreakParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -79,6 +79,12 @@ the paper's path): 18,300 steps to 3 s at the acoustic limit, measured 393 s of 
 on this shared 2-core machine (benchmarks/implicit_viscosity.py runs both side by side). The
 default is the paper's resolution dp = 3 mm to t_end = 1.5 s (a few minutes); CI runs
 dp = 8 mm to 1 s; ``report --full`` runs to t_end = 3 s on a 6 m flume.
+
+Tables: ``volume_front``, ``front``, ``gauges``, ``volume_gauges`` (SPH), ``profiles`` (at the
+snapshot times and t_end) and ``diagnostics``: sw1d's ``volume_t0_m2``, ``volume_t_end_m2``
+and ``outflow_m2`` (the volume balance), SPH's ``relaxed_pressure_error`` and ``max_x_t_end_m``.
+An outside code is scored like ``sph`` (against our sw1d-exact, run on demand or read with
+``--reference``) or like ``sw1d`` (its own volume balance, and against sw1d-exact).
 """
 import dataclasses
 import math
@@ -88,12 +94,12 @@ import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
-from ..runtime import LOGGER, run_sph
-from .base import Case, CaseResult, Table, front_table, gauges_table
+from ..runtime import LOGGER
+from .base import Case, CaseResult, Table, front_table
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import build_sph_flume, damped_start, run_sw1d_flume, wedge_reservoir
+from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
 
-__all__ = ["LaigleParameters", "CASE", "run", "reservoir_geometry", "volume_front_table"]
+__all__ = ["LaigleParameters", "CASE", "run", "simulate", "score", "reservoir_geometry", "volume_front_table"]
 
 
 def volume_front_table() -> Table:
@@ -173,36 +179,6 @@ def _sph_forms(params):
     return ("eq12", "eq14") if params.momentum == "both" else (params.momentum,)
 
 
-def run(params: LaigleParameters, models, progress=False) -> CaseResult:
-    from analytic import arrest_depth
-
-    result = CaseResult()
-    geometry = reservoir_geometry(params)
-    law = params.rheology.law()
-    result.derived.update(
-        theta_rad=geometry.theta, gate_normal_depth_m=geometry.normal_depth,
-        reservoir_length_along_bed_m=geometry.length, reservoir_area_m2=geometry.area,
-        arrest_depth_m=arrest_depth(slope=geometry.theta, rho=params.rho, rheology=law, g=GRAVITY),
-    )
-    runs = {}
-    if "sw1d" in models:
-        for method, label in (("exact", "sw1d-exact"), ("coussot1994", "sw1d-coussot")):
-            with timed(result, label):
-                runs[label] = _run_sw1d(params, geometry, method, progress)
-            result.tables.setdefault("volume_front", volume_front_table()).extend(
-                label, *_sw1d_volume_fronts(params, runs[label]))
-            add_sw1d_run(result, label, _at_snapshot_times(params, runs[label]))
-        _sw1d_metrics(params, geometry, runs, result)
-    if "sph" in models:
-        for form in _sph_forms(params):
-            with timed(result, f"sph-{form}"):
-                runs[f"sph-{form}"] = _run_sph(params, geometry, form, result, progress)
-        _sph_metrics(params, geometry, runs, result)
-    _figures(params, models, result, runs)
-    return result
-
-
-# ----------------------------------------------------------------------------- sw1d
 def _sample_times(params):
     """The output times of the front/gauge series: every ``sample_interval`` from 0 to t_end."""
     n_samples = int(round(params.t_end / params.sample_interval))
@@ -211,6 +187,32 @@ def _sample_times(params):
 
 def _profile_times(params):
     return sorted({t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end})
+
+
+# ----------------------------------------------------------------------------- simulate
+def simulate(params: LaigleParameters, models, progress=False) -> CaseResult:
+    result = CaseResult()
+    geometry = reservoir_geometry(params)
+    if "sw1d" in models:
+        result.add_model("sw1d")
+        for method, label in (("exact", "sw1d-exact"), ("coussot1994", "sw1d-coussot")):
+            result.add_model("sw1d", label, "sw1d")
+            with timed(result, label):
+                run_ = _run_sw1d(params, geometry, method, progress)
+            result.tables.setdefault("volume_front", volume_front_table()).extend(
+                label, *_sw1d_volume_fronts(params, run_))
+            add_sw1d_run(result, label, _at_snapshot_times(params, run_))
+            result.add_diagnostic(label, "volume_t0_m2", float(run_.mass_history[0]))
+            result.add_diagnostic(label, "volume_t_end_m2", float(run_.mass_history[-1]))
+            result.add_diagnostic(label, "outflow_m2", float(np.asarray(run_.boundary_outflow)[-1]))
+    if "sph" in models:
+        result.add_model("sph")
+        for form in _sph_forms(params):
+            label = f"sph-{form}"
+            result.add_model("sph", label, "sph")
+            with timed(result, label):
+                _run_sph(params, geometry, form, result, progress)
+    return result
 
 
 def _run_sw1d(params, geometry, method, progress):
@@ -240,84 +242,6 @@ def _at_snapshot_times(params, run_):
     return dataclasses.replace(run_, times=run_.times[keep], h=run_.h[keep], q=run_.q[keep])
 
 
-def _wedge_volume_front(geometry, fraction):
-    """Exact volume front of the wedge at rest: h grows linearly from 0 at x = -L to h_g at
-    the gate, so the volume beyond x is 1 - ((x + L) / L)^2 of the total and
-    x_q = L (sqrt(1 - q) - 1) [m] (-0.0172 m for q = 5 %)."""
-    return geometry.length * (math.sqrt(1.0 - fraction) - 1.0)
-
-
-def _add_initial_volume_front_metric(params, geometry, result, model, spacing, what):
-    t, x_q = _volume_front_series(result, model)
-    exact = _wedge_volume_front(geometry, params.front_volume_fraction)
-    result.add_metric(Metric(
-        f"{model}_initial_volume_front", abs(float(x_q[0]) - exact), spacing, "m",
-        "|x_q(t = 0) - L (sqrt(1 - q) - 1)|: the volume front of the wedge at rest vs exact",
-        f"checks the volume front's definition on this model's discretisation at t = 0: {what}"))
-
-
-def _volume_front_series(result, model):
-    rows = result.tables["volume_front"].select(model=model)
-    return np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
-
-
-def _gauge_series(result, model, gauge):
-    rows = result.table("gauges").select(model=model, gauge=gauge)
-    return np.array([r[3] for r in rows]), np.array([r[4] for r in rows])
-
-
-def _front_at(result, model, t):
-    rows = result.table("front").select(model=model)
-    times = np.array([r[1] for r in rows])
-    fronts = np.array([r[2] for r in rows])
-    return float(np.interp(t, times, fronts))
-
-
-def _sw1d_metrics(params, geometry, runs, result):
-    exact = runs["sw1d-exact"]
-    mass0 = float(exact.mass_history[0])
-    result.derived["sw1d_initial_volume_m2"] = mass0
-    for label, run_ in runs.items():
-        outflow = float(np.asarray(run_.boundary_outflow)[-1])  # cumulative
-        balance = abs(float(run_.mass_history[-1]) + outflow - mass0) / mass0
-        result.add_metric(Metric(
-            f"{label}_volume_balance", balance, 1e-10, "-",
-            "|volume(t_end) + outflow - volume(0)| / volume(0)",
-            "finite volumes with a wall upstream conserve volume to round-off"))
-        result.add_metric(Metric(
-            f"{label}_outflow", outflow / mass0, 1e-9, "-",
-            "volume that left the flume's downstream end / initial volume",
-            "the flume must be long enough that nothing leaves before t_end (issue 5)"))
-    peak_deviation, arrival_deviation = 0.0, 0.0
-    for gauge in range(len(params.gauges)):
-        t_e, h_e = _gauge_series(result, "sw1d-exact", gauge)
-        t_c, h_c = _gauge_series(result, "sw1d-coussot", gauge)
-        if h_e.max() <= params.front_threshold:
-            continue
-        peak_deviation = max(peak_deviation, relative_error(h_c.max(), h_e.max()))
-        arrival_e = arrival_time(t_e, h_e, params.front_threshold)
-        arrival_c = arrival_time(t_c, h_c, params.front_threshold)
-        arrival_deviation = max(arrival_deviation, abs(arrival_c - arrival_e) / arrival_e)
-    justification = ("the Coussot (1994) fit is within ~2 % of the exact uniform-flow bed stress "
-                     "for h <= 2 cm of material A and 4-12 % low at 5-14 cm (NOTES.md section 2); "
-                     "the gauges see h <= 3 cm, so the models should agree within 5 %")
-    result.add_metric(Metric("sw1d_coussot_vs_exact_peak_thickness", peak_deviation, 0.05, "-",
-                             "max over gauges of |peak h (Coussot) - peak h (exact)| / peak h (exact)",
-                             justification))
-    result.add_metric(Metric("sw1d_coussot_vs_exact_arrival", arrival_deviation, 0.05, "-",
-                             "max over gauges of the relative difference in arrival time",
-                             justification))
-    front_e = _front_at(result, "sw1d-exact", params.t_end)
-    front_c = _front_at(result, "sw1d-coussot", params.t_end)
-    result.derived.update(sw1d_exact_front_t_end_m=front_e, sw1d_coussot_front_t_end_m=front_c)
-    result.add_metric(Metric("sw1d_coussot_vs_exact_front", relative_error(front_c, front_e), 0.05,
-                             "-", "relative difference of the fronts at t_end", justification))
-    _add_initial_volume_front_metric(params, geometry, result, "sw1d-exact", params.dp / params.sw1d_refinement,
-                                     "sw1d.sloping_reservoir's cell depths follow the wedge to O(dx) "
-                                     "(measured 0.8 mm at dx = 2 mm); tolerance one cell dx")
-
-
-# ----------------------------------------------------------------------------- sph
 def _build_sph(params, geometry, momentum):
     return build_sph_flume(geometry, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
                            law=params.rheology.law(), B=params.rheology.B, mach=params.mach,
@@ -329,8 +253,6 @@ def _build_sph(params, geometry, momentum):
 
 
 def _run_sph(params, geometry, momentum, result, progress):
-    from sph2d.gauges import front_position, layer_thickness, thickness_profile, volume_front, volume_thickness
-
     label = f"sph-{momentum}"
     sph, fluid, walls = _build_sph(params, geometry, momentum)
     LOGGER.info("%s: damped start with the gate closed", label)
@@ -343,91 +265,212 @@ def _run_sph(params, geometry, momentum, result, progress):
     result.derived[f"{label}_dt_limits_after_relaxation_s"] = relax_dt_limits
     x, y = relaxed["positions"][:, 0], relaxed["positions"][:, 1]
     hydrostatic = geometry.hydrostatic_pressure(x, y, params.rho)
-    result.derived[f"{label}_relaxed_pressure_error"] = float(
-        np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
-    sim.remove_wall("gate")
-    sim.time = 0.0
-    LOGGER.info("%s: gate removed at once; the clock restarts at t = 0 s", label)
+    pressure_error = float(np.mean(np.abs(relaxed["pressure"] - hydrostatic)) / hydrostatic.max())
+    result.derived[f"{label}_relaxed_pressure_error"] = pressure_error
+    result.add_diagnostic(label, "relaxed_pressure_error", pressure_error)
 
-    samples = {"t": [], "h": [], "h_volume": [], "front": [], "volume_front": []}
     snapshots = {"relaxed": relaxed}
     snapshot_times = [t for t in params.snapshot_times if t <= params.t_end]
-
-    def on_output(s):
-        snap_x = s.fluid.x
-        samples["t"].append(s.time)
-        samples["h"].append(layer_thickness(snap_x[:, 0], snap_x[:, 1], params.dp, params.gauges))
-        samples["h_volume"].append(volume_thickness(snap_x[:, 0], params.dp, params.gauges,
-                                                    volume=s.fluid.mass / params.rho))
-        samples["front"].append(front_position(snap_x[:, 0], snap_x[:, 1], params.dp))
-        samples["volume_front"].append(volume_front(snap_x[:, 0], params.dp, params.front_volume_fraction,
-                                                    volume=s.fluid.mass / params.rho))
-        for t in snapshot_times + [params.t_end]:
-            if abs(s.time - t) < 1e-9 and t not in snapshots:
-                snapshots[t] = s.snapshot()
-
     n_samples = int(round(params.t_end / params.sample_interval))
     times = sorted(set(np.linspace(0.0, params.t_end, n_samples + 1).tolist()) | set(snapshot_times))
-    run_sph(label, sim, params.t_end, times, on_output, {"samples": samples, "snapshots": snapshots},
-            progress=progress)
-    t = np.asarray(samples["t"])
-    h = np.asarray(samples["h"])
-    gauges = result.table("gauges")
-    volume_gauges = result.tables.setdefault("volume_gauges", gauges_table())
-    h_volume = np.asarray(samples["h_volume"])
-    for k, station in enumerate(params.gauges):
-        gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h[:, k])
-        volume_gauges.extend(label, np.full(t.size, k), np.full(t.size, station), t, h_volume[:, k])
-    result.table("front").extend(label, t, np.asarray(samples["front"]))
-    result.tables.setdefault("volume_front", volume_front_table()).extend(
-        label, t, np.asarray(samples["volume_front"]))
-    for time_ in sorted(k for k in snapshots if k != "relaxed"):
-        px = snapshots[time_]["positions"]
-        centres, thickness = thickness_profile(px[:, 0], px[:, 1], params.dp)
-        result.table("profiles").extend(label, np.full(centres.size, time_), centres, thickness)
+    sampling = Sampling(params.dp, params.rho, front=True, volume_front=params.front_volume_fraction,
+                        gauges=tuple(params.gauges), volume_gauges=True,
+                        profile_times=tuple(_profile_times(params)),
+                        snapshot_times=tuple(snapshot_times + [params.t_end]))
+    samples = run_release(label, sim, params.t_end, times, sampling, progress=progress, snapshots=snapshots)
+    add_sph_samples(result, label, samples, params.gauges)
     diagnostics = sim.diagnostics
     result.derived[f"{label}_steps"] = int(sim.step_count)
     result.derived[f"{label}_mass_drift"] = float(
         abs(diagnostics["total_mass"][-1] - diagnostics["total_mass"][0]) / diagnostics["total_mass"][0])
-    result.derived[f"{label}_max_x_m"] = float(sim.fluid.x[:, 0].max())
-    return {"snapshots": snapshots, "walls": relaxed["wall_positions"]}
+    max_x = float(sim.fluid.x[:, 0].max())
+    result.derived[f"{label}_max_x_m"] = max_x
+    result.add_diagnostic(label, "max_x_t_end_m", max_x)
+    _particle_figures(params, result, label, snapshots, relaxed["wall_positions"])
 
 
-def _sph_metrics(params, geometry, runs, result):
-    for label in [k for k in runs if k.startswith("sph-")]:
+# ----------------------------------------------------------------------------- score
+def score(params: LaigleParameters, result: CaseResult) -> CaseResult:
+    from analytic import arrest_depth
+
+    geometry = reservoir_geometry(params)
+    law = params.rheology.law()
+    result.derived.update(
+        theta_rad=geometry.theta, gate_normal_depth_m=geometry.normal_depth,
+        reservoir_length_along_bed_m=geometry.length, reservoir_area_m2=geometry.area,
+        arrest_depth_m=arrest_depth(slope=geometry.theta, rho=params.rho, rheology=law, g=GRAVITY),
+    )
+    if result.labels("sw1d"):
+        _sw1d_metrics(params, geometry, result)
+    if result.labels("sph"):
+        _sph_metrics(params, geometry, result)
+    _figures(params, result)
+    return result
+
+
+def _wedge_volume_front(geometry, fraction):
+    """Exact volume front of the wedge at rest: h grows linearly from 0 at x = -L to h_g at
+    the gate, so the volume beyond x is 1 - ((x + L) / L)^2 of the total and
+    x_q = L (sqrt(1 - q) - 1) [m] (-0.0172 m for q = 5 %)."""
+    return geometry.length * (math.sqrt(1.0 - fraction) - 1.0)
+
+
+def _add_initial_volume_front_metric(params, geometry, result, model, spacing, what):
+    t, x_q = _volume_front_series(result, model)
+    if t.size == 0 or abs(t[0]) > 1e-6:
+        result.skip(model, f"{model}_initial_volume_front", "no volume_front.csv row at t = 0")
+        return
+    exact = _wedge_volume_front(geometry, params.front_volume_fraction)
+    result.add_metric(Metric(
+        f"{model}_initial_volume_front", abs(float(x_q[0]) - exact), spacing, "m",
+        "|x_q(t = 0) - L (sqrt(1 - q) - 1)|: the volume front of the wedge at rest vs exact",
+        f"checks the volume front's definition on this model's discretisation at t = 0: {what}"),
+        model=model)
+
+
+def _volume_front_series(result, model):
+    return result.series("volume_front", model, "t", "x_front")
+
+
+def _gauge_series(result, model, gauge):
+    return result.series("gauges", model, "t", "h", gauge=gauge)
+
+
+def _front_at(result, model, t):
+    times, fronts = result.series("front", model, "t", "x_front")
+    return float(np.interp(t, times, fronts))
+
+
+def _sw1d_metrics(params, geometry, result):
+    labels = result.labels("sw1d")
+    has_exact = "sw1d-exact" in labels
+    mass0 = result.diagnostic("sw1d-exact", "volume_t0_m2") if has_exact else None
+    if mass0 is not None:
+        result.derived["sw1d_initial_volume_m2"] = mass0
+    for label in labels:
+        volume0 = result.diagnostic(label, "volume_t0_m2")
+        volume1 = result.diagnostic(label, "volume_t_end_m2")
+        outflow = result.diagnostic(label, "outflow_m2")
+        if None in (volume0, volume1, outflow):
+            result.skip(label, f"{label}_volume_balance", "no diagnostics.csv quantities volume_t0_m2, "
+                        "volume_t_end_m2, outflow_m2")
+            continue
+        reference = mass0 if mass0 is not None else volume0
+        balance = abs(volume1 + outflow - reference) / reference
+        result.add_metric(Metric(
+            f"{label}_volume_balance", balance, 1e-10, "-",
+            "|volume(t_end) + outflow - volume(0)| / volume(0)",
+            "finite volumes with a wall upstream conserve volume to round-off"), model=label)
+        result.add_metric(Metric(
+            f"{label}_outflow", outflow / reference, 1e-9, "-",
+            "volume that left the flume's downstream end / initial volume",
+            "the flume must be long enough that nothing leaves before t_end (issue 5)"), model=label)
+    others = [k for k in labels if k != "sw1d-exact"] if has_exact else []
+    for label in others:
+        if label == "sw1d-coussot":
+            justification = ("the Coussot (1994) fit is within ~2 % of the exact uniform-flow bed stress "
+                             "for h <= 2 cm of material A and 4-12 % low at 5-14 cm (NOTES.md section 2); "
+                             "the gauges see h <= 3 cm, so the models should agree within 5 %")
+        else:
+            justification = ("an independent solver of the same shallow-water equations should agree "
+                             "with sw1d-exact within the 5 % the Coussot (1994) fit is allowed")
+        name = label.replace("-", "_")
+        peak_deviation, arrival_deviation = 0.0, 0.0
+        for gauge in range(len(params.gauges)):
+            t_e, h_e = _gauge_series(result, "sw1d-exact", gauge)
+            t_c, h_c = _gauge_series(result, label, gauge)
+            if h_e.max() <= params.front_threshold or h_c.size == 0:
+                continue
+            peak_deviation = max(peak_deviation, relative_error(h_c.max(), h_e.max()))
+            arrival_e = arrival_time(t_e, h_e, params.front_threshold)
+            arrival_c = arrival_time(t_c, h_c, params.front_threshold)
+            arrival_deviation = max(arrival_deviation, abs(arrival_c - arrival_e) / arrival_e)
+        if result.has("gauges", label):
+            result.add_metric(Metric(f"{name}_vs_exact_peak_thickness", peak_deviation, 0.05, "-",
+                                     "max over gauges of |peak h (Coussot) - peak h (exact)| / peak h (exact)",
+                                     justification), model=label)
+            result.add_metric(Metric(f"{name}_vs_exact_arrival", arrival_deviation, 0.05, "-",
+                                     "max over gauges of the relative difference in arrival time",
+                                     justification), model=label)
+        else:
+            result.skip(label, f"{name}_vs_exact_peak_thickness", "no gauges.csv rows")
+        if not result.has("front", label):
+            result.skip(label, f"{name}_vs_exact_front", "no front.csv rows")
+            continue
+        front_e = _front_at(result, "sw1d-exact", params.t_end)
+        front_c = _front_at(result, label, params.t_end)
+        result.derived.update({"sw1d_exact_front_t_end_m": front_e, f"{name}_front_t_end_m": front_c})
+        result.add_metric(Metric(f"{name}_vs_exact_front", relative_error(front_c, front_e), 0.05,
+                                 "-", "relative difference of the fronts at t_end", justification),
+                          model=label)
+    for label in labels:
+        if label == "sw1d-coussot":
+            continue   # the same initial state as sw1d-exact
+        _add_initial_volume_front_metric(params, geometry, result, label, params.dp / params.sw1d_refinement,
+                                         "sw1d.sloping_reservoir's cell depths follow the wedge to O(dx) "
+                                         "(measured 0.8 mm at dx = 2 mm); tolerance one cell dx")
+
+
+def _sph_metrics(params, geometry, result):
+    labels = result.labels("sph")
+    for label in labels:
         _add_initial_volume_front_metric(params, geometry, result, label, 0.5 * params.dp,
                                          "the relaxed lattice of spacing dp fills the wedge "
                                          "as a staircase, each particle standing for its dp x dp cell "
                                          "(measured 1.5-2.0 mm at dp = 8 mm); tolerance dp/2")
         implicit = params.viscous.integration == "implicit"
-        result.add_metric(Metric(
-            f"{label}_relaxed_hydrostatic_pressure", result.derived[f"{label}_relaxed_pressure_error"],
-            0.05 if implicit else 0.1, "-", "mean |p - rho g (depth below the free surface)| / max "
-            "hydrostatic p, after the damped start",
-            "implicit viscosity: the damped steps run at the acoustic dt, so relax_steps = 3000 (1000 in "
-            "CI) is a pseudo-time of ~0.5 s, several long-wave crossings of the reservoir (measured 2.2 % "
-            "at dp = 3 mm, 4.4 % at 8 mm): within 5 % (the issue's bound). Explicit: informational, "
-            "with B tau_c = 190 Pa s at rest the damped steps run at the viscous dt and do not reach "
-            "hydrostatic equilibrium in relax_steps steps (see the note)", asserted=implicit))
-        if not implicit:
-            result.notes.append(
-                f"{label}: after {params.relax_steps} damped steps (B = "
-                f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
-                f"differs from the hydrostatic rho g (depth) on average by "
-                f"{100 * result.derived[f'{label}_relaxed_pressure_error']:.0f} % of its maximum (an "
-                "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
-                "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
-                "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
-                "up to 4524 (benchmarks/laigle_relaxation.py); with viscous.integration = implicit "
-                "(the default) 2.2 % at dp = 3 mm.")
-        result.add_metric(Metric(
-            f"{label}_stays_in_flume", result.derived[f"{label}_max_x_m"], params.flume_length, "m",
-            "downstream-most fluid particle at t_end",
-            "the flume must be long enough that nothing leaves before t_end (issue 5)"))
-        if "sw1d-exact" not in runs:
+        pressure_error = result.diagnostic(label, "relaxed_pressure_error")
+        if pressure_error is None:
+            result.skip(label, f"{label}_relaxed_hydrostatic_pressure",
+                        "no diagnostics.csv quantity relaxed_pressure_error")
+        else:
+            result.add_metric(Metric(
+                f"{label}_relaxed_hydrostatic_pressure", pressure_error,
+                0.05 if implicit else 0.1, "-", "mean |p - rho g (depth below the free surface)| / max "
+                "hydrostatic p, after the damped start",
+                "implicit viscosity: the damped steps run at the acoustic dt, so relax_steps = 3000 (1000 in "
+                "CI) is a pseudo-time of ~0.5 s, several long-wave crossings of the reservoir (measured 2.2 % "
+                "at dp = 3 mm, 4.4 % at 8 mm): within 5 % (the issue's bound). Explicit: informational, "
+                "with B tau_c = 190 Pa s at rest the damped steps run at the viscous dt and do not reach "
+                "hydrostatic equilibrium in relax_steps steps (see the note)", asserted=implicit), model=label)
+            if not implicit:
+                result.notes.append(
+                    f"{label}: after {params.relax_steps} damped steps (B = "
+                    f"{params.relax_B if params.relax_B > 0 else params.rheology.B:g} s) the SPH pressure "
+                    f"differs from the hydrostatic rho g (depth) on average by "
+                    f"{100 * pressure_error:.0f} % of its maximum (an "
+                    "over-pressure). Measured at dp = 8 mm, eq12: with B = 10 s 22.6 / 14.8 / 5.9 / 4.7 % after "
+                    "1000 / 2804 / 14472 / 29131 steps (the damped steps run at the viscous dt limit of "
+                    "eta_0 = B tau_c = 190 Pa s); with relax_B = 1 s 4.4 % after 375 steps and 4.3-4.5 % "
+                    "up to 4524 (benchmarks/laigle_relaxation.py); with viscous.integration = implicit "
+                    "(the default) 2.2 % at dp = 3 mm.")
+        max_x = result.diagnostic(label, "max_x_t_end_m")
+        if max_x is None:
+            result.skip(label, f"{label}_stays_in_flume", "no diagnostics.csv quantity max_x_t_end_m")
+        else:
+            result.add_metric(Metric(
+                f"{label}_stays_in_flume", max_x, params.flume_length, "m",
+                "downstream-most fluid particle at t_end",
+                "the flume must be long enough that nothing leaves before t_end (issue 5)"), model=label)
+        if "sw1d-exact" not in result.roles:
             continue
-        percent = f"{100 * params.front_volume_fraction:g} %"
-        t_v, x_v = _volume_front_series(result, label)
+        _sph_vs_sw1d(params, result, label)
+    if {"sph-eq12", "sph-eq14"} <= set(labels):
+        a, b = (_volume_front_series(result, f)[1][-1] for f in ("sph-eq12", "sph-eq14"))
+        result.add_metric(Metric(
+            "sph_eq12_vs_eq14_front", relative_error(b, a), 0.05, "-",
+            "relative difference of the SPH volume fronts x_q of the two momentum forms at t_end",
+            "eq. (12) and eq. (14) discretise the same stress divergence; they differ by the "
+            "(2/3) eta div v term and the discretisation error, O(few %) at these resolutions"),
+            model="sph-eq14")
+
+
+def _sph_vs_sw1d(params, result, label):
+    percent = f"{100 * params.front_volume_fraction:g} %"
+    t_v, x_v = _volume_front_series(result, label)
+    if t_v.size == 0:
+        result.skip(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv rows")
+    else:
         x_v_sw = np.interp(t_v, *_volume_front_series(result, "sw1d-exact"))
         late = t_v >= 0.5 * params.t_end - 1e-9
         deviation = np.abs(x_v[late] - x_v_sw[late]) / x_v_sw[late]
@@ -444,7 +487,8 @@ def _sph_metrics(params, geometry, runs, result):
             "the front. 15 % is the agreement the paper reports between its SPH and the "
             "measurements/1D model (Fig. 5 shows ~10-20 %). The volume front does not depend on "
             "a thickness threshold that a one-particle sheet passes or not (issue 5)",
-            asserted=True))
+            asserted=True), model=label)
+    if result.has("front", label):
         front_sph = _front_at(result, label, params.t_end)
         front_sw = _front_at(result, "sw1d-exact", params.t_end)
         result.derived[f"{label}_front_t_end_m"] = front_sph
@@ -456,52 +500,44 @@ def _sph_metrics(params, geometry, runs, result):
             "the thickness-threshold front: at dp = 8 mm it tracks a one-particle sheet that "
             "passes the threshold or not, and its t_end value moves by about +-10 % with the output "
             "times or relax_steps (issue 5); the asserted front is the volume front",
-            asserted=False))
-        rows_s, rows_w = result.table("front").select(model=label), result.table("front").select(model="sw1d-exact")
-        t_s = np.array([r[1] for r in rows_s])
+            asserted=False), model=label)
+        t_s, x_s_all = result.series("front", label, "t", "x_front")
+        t_w_all, x_w_all = result.series("front", "sw1d-exact", "t", "x_front")
         window = t_s >= min(0.3, 0.5 * params.t_end)
-        x_w = np.interp(t_s[window], [r[1] for r in rows_w], [r[2] for r in rows_w])
-        x_s = np.array([r[2] for r in rows_s])[window]
+        x_w = np.interp(t_s[window], t_w_all, x_w_all)
+        x_s = x_s_all[window]
         result.add_metric(Metric(
             f"{label}_vs_sw1d_front_max_over_time", float(np.max(np.abs(x_s - x_w) / x_w)), 0.15, "-",
             f"max over t in [{t_s[window][0]:.2g}, {params.t_end:g}] s of |x_front(SPH) - x_front(sw1d)| / "
             "x_front(sw1d) (informational)",
             "the 15 % of the t_end comparison; the early front (gate removal, not shallow) is where "
-            "the models differ most", asserted=False))
-        for gauge, station in enumerate(params.gauges):
-            t_s, h_s = _gauge_series(result, label, gauge)
-            t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
-            if h_w.max() <= params.front_threshold or h_s.max() <= 0.0:
-                continue
-            result.add_metric(Metric(
-                f"{label}_vs_sw1d_peak_gauge{gauge + 1}", relative_error(h_s.max(), h_w.max()),
-                max(0.25, 1.5 * params.dp / h_w.max()), "-",
-                f"relative difference of the peak thickness at x = {station:g} m",
-                "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
-                "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)", asserted=False))
-            arrival_s = arrival_time(t_s, h_s, 0.5 * params.dp)
-            arrival_w = arrival_time(t_w, h_w, params.front_threshold)
-            result.add_metric(Metric(
-                f"{label}_vs_sw1d_arrival_gauge{gauge + 1}",
-                abs(arrival_s - arrival_w) / arrival_w, 0.2, "-",
-                f"relative difference of the arrival time at x = {station:g} m",
-                "front speeds of the two models agree to ~15 %, arrival within 20 %",
-                asserted=False))
-    forms = [k for k in runs if k.startswith("sph-")]
-    if len(forms) == 2:
-        a, b = (_volume_front_series(result, f)[1][-1] for f in forms)
+            "the models differ most", asserted=False), model=label)
+    for gauge, station in enumerate(params.gauges):
+        t_s, h_s = _gauge_series(result, label, gauge)
+        t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
+        if h_s.size == 0 or h_w.max() <= params.front_threshold or h_s.max() <= 0.0:
+            continue
         result.add_metric(Metric(
-            "sph_eq12_vs_eq14_front", relative_error(b, a), 0.05, "-",
-            "relative difference of the SPH volume fronts x_q of the two momentum forms at t_end",
-            "eq. (12) and eq. (14) discretise the same stress divergence; they differ by the "
-            "(2/3) eta div v term and the discretisation error, O(few %) at these resolutions"))
+            f"{label}_vs_sw1d_peak_gauge{gauge + 1}", relative_error(h_s.max(), h_w.max()),
+            max(0.25, 1.5 * params.dp / h_w.max()), "-",
+            f"relative difference of the peak thickness at x = {station:g} m",
+            "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
+            "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)", asserted=False), model=label)
+        arrival_s = arrival_time(t_s, h_s, 0.5 * params.dp)
+        arrival_w = arrival_time(t_w, h_w, params.front_threshold)
+        result.add_metric(Metric(
+            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}",
+            abs(arrival_s - arrival_w) / arrival_w, 0.2, "-",
+            f"relative difference of the arrival time at x = {station:g} m",
+            "front speeds of the two models agree to ~15 %, arrival within 20 %",
+            asserted=False), model=label)
 
 
 # ----------------------------------------------------------------------------- figures
-def _figures(params, models, result, runs):
+def _figures(params, result):
     from .. import plots
 
-    text = caption("laigle-a", params, models)
+    text = caption("laigle-a", params, result.models)
 
     def draw_gauge(gauge):
         return lambda path: plots.plot_gauge(path, result.table("gauges"), gauge, text)
@@ -517,23 +553,93 @@ def _figures(params, models, result, runs):
     result.figures["profiles"] = lambda path: plots.plot_profiles(
         path, result.table("profiles"), text, x_label="x along the bed from the gate [m]",
         h_label="bed-normal thickness h [m]")
-    for label in [k for k in runs if k.startswith("sph-")]:
-        snapshots, walls = runs[label]["snapshots"], runs[label]["walls"]
-        text_sph = caption("laigle-a", params, [label])
 
-        def draw_pressure(path, snap=snapshots["relaxed"], walls=walls, text_sph=text_sph):
-            plots.plot_particles(path, snap["positions"], snap["pressure"], text_sph, "pressure p [Pa]",
-                                 "before the gate opens: pressure after the damped start (paper Fig. 2)",
-                                 walls=walls)
 
-        result.figures[f"{label}_pressure_before_opening"] = draw_pressure
-        for time_ in [t for t in snapshots if t != "relaxed"]:
-            def draw_speed(path, snap=snapshots[time_], time_=time_, text_sph=text_sph):
-                speed = np.hypot(snap["velocities"][:, 0], snap["velocities"][:, 1])
-                plots.plot_particles(path, snap["positions"], speed, text_sph, "|v| [m/s]",
-                                     f"{time_:g} s after the gate opens (paper Figs. 3-4)",
-                                     walls=snap["wall_positions"])
-            result.figures[f"{label}_speed_t{time_:g}s"] = draw_speed
+def _particle_figures(params, result, label, snapshots, walls):
+    """The paper's Figs. 2-4 from the SPH particles (the run's in-memory state, not a table)."""
+    from .. import plots
+
+    text_sph = caption("laigle-a", params, [label])
+
+    def draw_pressure(path, snap=snapshots["relaxed"], walls=walls, text_sph=text_sph):
+        plots.plot_particles(path, snap["positions"], snap["pressure"], text_sph, "pressure p [Pa]",
+                             "before the gate opens: pressure after the damped start (paper Fig. 2)",
+                             walls=walls)
+
+    result.figures[f"{label}_pressure_before_opening"] = draw_pressure
+    for time_ in [t for t in snapshots if t != "relaxed"]:
+        def draw_speed(path, snap=snapshots[time_], time_=time_, text_sph=text_sph):
+            speed = np.hypot(snap["velocities"][:, 0], snap["velocities"][:, 1])
+            plots.plot_particles(path, snap["positions"], speed, text_sph, "|v| [m/s]",
+                                 f"{time_:g} s after the gate opens (paper Figs. 3-4)",
+                                 walls=snap["wall_positions"])
+        result.figures[f"{label}_speed_t{time_:g}s"] = draw_speed
+
+
+# ----------------------------------------------------------------------------- spec
+def spec(params: LaigleParameters) -> str:
+    g = reservoir_geometry(params)
+    law = params.rheology
+    stations = ", ".join(f"{x:g}" for x in params.gauges)
+    q = params.front_volume_fraction
+    return f"""\
+## What to simulate
+
+* Geometry: a flume at slope {params.slope_percent:g} % (theta = {g.theta:.6g} rad); bed-aligned frame x
+  along the bed (downstream positive, gate at x = 0), y normal to it; gravity (g sin(theta),
+  -g cos(theta)), g = {GRAVITY:g} m/s^2. No-slip bed; a wall closes the reservoir upstream; the
+  gate is normal to the bed; the flume runs {params.flume_length:g} m downstream of the gate.
+* Reservoir: the wedge behind the gate under a horizontal free surface {params.gate_depth:g} m above
+  the gate's bed point: vertices (-L, 0), (0, 0), (0, h_g), L = {g.length:.6g} m along the bed,
+  h_g = {g.normal_depth:.6g} m bed-normal at the gate, area {g.area:.6g} m^2 per unit width, at rest
+  (hydrostatic); the gate disappears at t = 0.
+* Material A (Laigle & Coussot 1997): rho = {params.rho:g} kg/m^3, Herschel-Bulkley tau_c = {law.tau_c:g} Pa,
+  K = {law.K:g} Pa s^n, n = {law.n:.6g} (our SPH regularises it, B = {law.B:g} s; our sw1d uses the exact
+  uniform-flow bed stress).
+* Run to t_end = {params.t_end:g} s.
+
+## What to write
+
+* `volume_front.csv`: x_q(t) every {params.sample_interval:g} s from t = 0 to t_end, the x beyond which
+  q = {q:g} of the volume lies (ours: each particle's volume spread over its dp-wide cell, or each
+  cell's h dx over the cell; `sph2d.gauges.downstream_volume_front`).
+* `front.csv`: the thickness front at the same times (sph-like: the edge of the layer one particle
+  thick; sw1d-like: the downstream face of the last cell deeper than {1e3 * params.front_threshold:g} mm).
+* `gauges.csv`: the bed-normal thickness h(t) at the stations x = {stations} m (gauge = 0, 1, ...),
+  the same times.
+* `profiles.csv` (drawn only): h(x) at t = {", ".join(f"{t:g}" for t in _profile_times(params))} s.
+* `diagnostics.csv`: sph-like `relaxed_pressure_error` (mean |p - rho g (depth below the free surface)|
+  / max of it, at t = 0) and `max_x_t_end_m` (the downstream-most fluid at t_end); sw1d-like
+  `volume_t0_m2`, `volume_t_end_m2`, `outflow_m2` (volumes per unit width, the outflow cumulative).
+  Each is optional: a metric whose quantity is missing is listed as not scored.
+
+## How it is scored (MODEL = your model name)
+
+There are no published measurements of this flume: the reference is our sw1d with the exact
+HB bed stress (`sw1d-exact`, dx = dp / sw1d_refinement), run by `score` at the same parameters
+or read with `--reference DIR`.
+
+`--as sph` (particle spacing dp = {1e3 * params.dp:g} mm):
+* `MODEL_initial_volume_front` = |x_q(0) - L (sqrt(1 - q) - 1)| [m]; must be <= dp / 2.
+* `MODEL_relaxed_hydrostatic_pressure`: <= 0.05 ({"asserted" if params.viscous.integration == "implicit" else "informational"}).
+* `MODEL_stays_in_flume` = max_x_t_end_m; must be <= flume_length.
+* `MODEL_vs_sw1d_volume_front` = max over your outputs t in [t_end/2, t_end] of |x_q - x_q(sw1d-exact)| /
+  x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= 0.15.
+* informational: `MODEL_vs_sw1d_front` (at t_end), `MODEL_vs_sw1d_front_max_over_time`, and per gauge
+  `MODEL_vs_sw1d_peak_gaugeN`, `MODEL_vs_sw1d_arrival_gaugeN` (arrival: h first above dp/2).
+
+`--as sw1d`:
+* `MODEL_volume_balance` = |V(t_end) + outflow - V(0)| / V(0) <= 1e-10; `MODEL_outflow` = outflow / V(0) <= 1e-9.
+* `MODEL_vs_exact_peak_thickness`, `MODEL_vs_exact_arrival` (max over the gauges, arrival: h first above
+  front_threshold), `MODEL_vs_exact_front` (at t_end): relative differences from sw1d-exact, each <= 0.05.
+* `MODEL_initial_volume_front` <= dx.
+"""
+
+
+def scales(params: LaigleParameters) -> dict:
+    g = reservoir_geometry(params)
+    return dict(length=g.length + params.flume_length, depth=g.normal_depth,
+                speed=2.0 * math.sqrt(GRAVITY * math.cos(g.theta) * g.normal_depth), t_max=params.t_end)
 
 
 CASE = Case(
@@ -541,9 +647,20 @@ CASE = Case(
     title="the paper's mudflow dam break, material A on 21 % (SPH, sw1d exact + Coussot)",
     parameters=LaigleParameters(),
     models=("sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     # t_end = 1 s: the asserted window [t_end/2, t_end] then starts after the gate-removal
     # transient (eq. 14 at dp = 8 mm: 14.7 % behind sw1d at 0.3 s, 9.2 % at 0.5 s, 7.3 % at 1 s)
     ci_overrides=("dp=0.008", "t_end=1.0", "relax_steps=1000"),
     full_overrides=("dp=0.003", "t_end=3.0", "flume_length=6.0"),
+    tables=("volume_front", "front", "gauges", "volume_gauges", "profiles", "diagnostics"),
+    roles=("sph", "sw1d"),
+    references={"sph": ("sw1d",), "sw1d": ("sw1d",)},
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: LaigleParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -45,6 +45,10 @@ slow), and eq. (12)'s Cleary viscous term under-estimates a shear Laplacian by a
 rows over-shear and the plug overshoots by 14 % at 20 layers. That failure is a strict
 xfail in ``verification/test_cases.py``; eq. (14) on the single line is worse (25 / 21 /
 25 % at 10 layers: the single line's wall term, see laigle-a).
+
+Tables: ``velocity_profile`` (``model,t,y,u``, y = z the height above the bed) and
+``discharge`` (``model,t,x,q``: sw1d's q at mid-channel at sw1d_t_end). An outside code is
+scored like ``sph`` (a code resolving the layer) or like ``sw1d`` (a depth-averaged one).
 """
 import math
 from dataclasses import dataclass
@@ -58,7 +62,7 @@ from .base import Case, CaseResult
 from .common import GRAVITY, timed
 from .poiseuille_hb import _row_profile
 
-__all__ = ["OpenChannelParameters", "CASE", "run"]
+__all__ = ["OpenChannelParameters", "CASE", "run", "simulate", "score"]
 
 
 @dataclass(frozen=True)
@@ -108,24 +112,25 @@ class OpenChannelParameters(ParameterSet):
                              f"reach the middle before sw1d_t_end = {self.sw1d_t_end:g} s")
 
 
-def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
-    from analytic import (open_channel_discharge, open_channel_velocity,
-                          regularised_open_channel_velocity, startup_open_channel)
-
-    result = CaseResult()
+def _geometry(params):
     law, B, h = params.rheology.law(), params.rheology.B, params.depth
     theta = math.atan(params.slope_percent / 100.0)
-    q_exact = float(open_channel_discharge(h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
+    return law, B, h, theta
+
+
+def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResult:
+    from analytic import open_channel_velocity, regularised_open_channel_velocity, startup_open_channel
+
+    result = CaseResult()
+    law, B, h, theta = _geometry(params)
     z_ref = np.linspace(0.0, h, 101)
-    exact = open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY)
-    regularised = regularised_open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho,
-                                                    rheology=law, B=B, g=GRAVITY)
-    result.derived.update(theta_rad=theta, exact_discharge_m2_s=q_exact,
-                          regularised_discharge_m2_s=float(np.trapezoid(regularised, z_ref)),
-                          plug_thickness_m=law.tau_c / (params.rho * GRAVITY * math.sin(theta)))
     times = sorted({t for t in params.sample_times if t < params.t_end})
     table = result.table("velocity_profile")
     if "analytic" in models:
+        result.add_model("analytic")
+        exact = open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY)
+        regularised = regularised_open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho,
+                                                        rheology=law, B=B, g=GRAVITY)
         table.extend("analytic", np.full(z_ref.size, params.t_end), z_ref, exact)
         table.extend("analytic-regularised", np.full(z_ref.size, params.t_end), z_ref, regularised)
         if times:
@@ -135,46 +140,79 @@ def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
             for k, t in enumerate(times):
                 table.extend("fipy", np.full(z_ref.size, t), z_ref, startup[k])
     if "sw1d" in models:
+        result.add_model("sw1d", "sw1d", "sw1d")
         with timed(result, "sw1d"):
-            q_mid = _run_sw1d(params, theta, law, progress)
-        result.derived["sw1d_mid_discharge_m2_s"] = q_mid
-        result.add_metric(Metric(
-            "sw1d_uniform_discharge", relative_error(q_mid, q_exact), 1e-6, "-",
-            "|q(mid-channel, sw1d_t_end) - open_channel_discharge(depth)| / exact",
-            "a uniform state has no spatial discretisation error and the bed-stress inversion "
-            "converges to ~1e-12 relative; the terminal velocity is approached exponentially, "
-            "measured 2.8 % / 0.11 % short at 4 / 8 s (rate ~0.8 1/s), so ~1e-7 at 20 s: 1e-6"))
+            t_mid, x_mid, q_mid = _run_sw1d(params, theta, law, progress)
+        result.table("discharge").add("sw1d", t_mid, x_mid, q_mid)
     if "sph" in models:
+        result.add_model("sph", "sph", "sph")
         with timed(result, "sph"):
             profiles = _run_sph(params, theta, law, B, times, progress)
         for t, (z, u) in profiles.items():
             table.extend("sph", np.full(z.size, t), z, u)
-        z_end, u_end = profiles[params.t_end]
+    return result
+
+
+def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
+    from analytic import open_channel_discharge, regularised_open_channel_velocity
+
+    law, B, h, theta = _geometry(params)
+    q_exact = float(open_channel_discharge(h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
+    z_ref = np.linspace(0.0, h, 101)
+    regularised = regularised_open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho,
+                                                    rheology=law, B=B, g=GRAVITY)
+    result.derived.update(theta_rad=theta, exact_discharge_m2_s=q_exact,
+                          regularised_discharge_m2_s=float(np.trapezoid(regularised, z_ref)),
+                          plug_thickness_m=law.tau_c / (params.rho * GRAVITY * math.sin(theta)))
+    times = sorted({t for t in params.sample_times if t < params.t_end})
+    for label in result.labels("sw1d"):
+        rows = result.rows("discharge", model=label)
+        if not rows:
+            result.skip(label, f"{label}_uniform_discharge", "no discharge.csv row")
+            continue
+        # the row nearest to mid-channel at the latest time
+        t_last = max(r[1] for r in rows)
+        row = min((r for r in rows if r[1] == t_last), key=lambda r: abs(r[2] - 0.5 * params.sw1d_length))
+        q_mid = float(row[3])
+        result.derived[f"{label}_mid_discharge_m2_s"] = q_mid
+        result.add_metric(Metric(
+            f"{label}_uniform_discharge", relative_error(q_mid, q_exact), 1e-6, "-",
+            "|q(mid-channel, sw1d_t_end) - open_channel_discharge(depth)| / exact",
+            "a uniform state has no spatial discretisation error and the bed-stress inversion "
+            "converges to ~1e-12 relative; the terminal velocity is approached exponentially, "
+            "measured 2.8 % / 0.11 % short at 4 / 8 s (rate ~0.8 1/s), so ~1e-7 at 20 s: 1e-6"),
+            model=label)
+    for label in result.labels("sph"):
+        z_end, u_end = result.curve_at("velocity_profile", label, params.t_end, "velocity profile")
         reg_rows = regularised_open_channel_velocity(z_end, depth=h, slope=theta, rho=params.rho,
                                                      rheology=law, B=B, g=GRAVITY)
         n_layers = int(round(h / params.dp))
         result.add_metric(Metric(
-            "sph_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
+            f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
             "the same discretisation as poiseuille-hb (eq. 14, 3 Morris wall rows) plus a free "
             "surface, where the kernel is truncated; poiseuille-hb measured ~10 % at 10 rows per "
-            "half-width: 12 % (measured here 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers)"))
+            "half-width: 12 % (measured here 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
-        result.derived["sph_discharge_m2_s"] = q_sph
+        result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
-            "sph_discharge_vs_exact", relative_error(q_sph, q_exact), 0.15, "-",
+            f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), 0.15, "-",
             "|sum(u_row dp) - open_channel_discharge| / exact",
             "velocity error (<= 12 %) plus the regularisation's own discharge change "
-            f"({100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %): 15 %"))
-        if "analytic" in models and times:
-            worst = max(relative_l2_error(profiles[t][1], np.interp(profiles[t][0], z_ref, startup[k]))
-                        for k, t in enumerate(times))
+            f"({100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %): 15 %"),
+            model=label)
+        if "analytic" in result.models and times:
+            errors = []
+            for t in times:
+                z, u = result.curve_at("velocity_profile", label, t, "velocity profile")
+                z_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
+                errors.append(relative_l2_error(u, np.interp(z, z_fipy, u_fipy)))
             result.add_metric(Metric(
-                "sph_startup_vs_fipy_l2", worst, 0.15, "-",
+                f"{label}_startup_vs_fipy_l2", max(errors), 0.15, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model, early profiles are thin bed boundary layers: 15 % "
-                "(measured 21.0 / 12.6 / 9.3 % at 10 / 20 / 40 layers)"))
-    text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(models)}"
+                "(measured 21.0 / 12.6 / 9.3 % at 10 / 20 / 40 layers)"), model=label)
+    text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
     def draw(path):
         from ..plots import plot_velocity_profiles
@@ -193,7 +231,8 @@ def _run_sw1d(params, theta, law, progress):
                                    friction=Friction(law, method="exact"), scheme="muscl",
                                    boundary_left="outflow", boundary_right="outflow")
     run_ = run_sw1d(model, grid, params.depth, t_end=params.sw1d_t_end, progress=progress)
-    return float(run_.q[-1][params.sw1d_cells // 2])
+    middle = params.sw1d_cells // 2
+    return float(run_.times[-1]), float(grid.centres[middle]), float(run_.q[-1][middle])
 
 
 def _run_sph(params, theta, law, B, times, progress):
@@ -230,11 +269,68 @@ def _run_sph(params, theta, law, B, times, progress):
     return {t: profiles[min(profiles, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
 
 
+def spec(params: OpenChannelParameters) -> str:
+    law, B, h, theta = _geometry(params)
+    times = ", ".join(f"{t:g}" for t in sorted({t for t in params.sample_times if t < params.t_end}))
+    return f"""\
+## What to simulate
+
+* Geometry: a uniform layer of depth H = {h:g} m (bed-normal) on a wide incline of slope
+  {params.slope_percent:g} % (theta = {theta:.6g} rad); no-slip bed at z = 0, free surface at z = H,
+  periodic (or infinitely long) along the slope. Gravity (g sin(theta), -g cos(theta)) in
+  the bed frame, g = {GRAVITY:g} m/s^2.
+* Material: rho = {params.rho:g} kg/m^3, Herschel-Bulkley tau_c = {law.tau_c:g} Pa, K = {law.K:g} Pa s^n,
+  n = {law.n:g} (our SPH and FiPy regularise it with B = {B:g} s).
+* The flow starts from rest at t = 0. A 2D code runs to t_end = {params.t_end:g} s; a
+  depth-averaged code runs a channel {params.sw1d_length:g} m long at uniform depth H with
+  transmissive ends to sw1d_t_end = {params.sw1d_t_end:g} s.
+
+## What to write
+
+* `velocity_profile.csv` (sph-like): u(z) at t = {times} s and at t_end (column y = z,
+  the height above the bed).
+* `discharge.csv` (sw1d-like): q [m^2/s] at mid-channel (x = {0.5 * params.sw1d_length:g} m) at
+  sw1d_t_end.
+
+## How it is scored (MODEL = your model name)
+
+`--as sph` (particle spacing dp = {params.dp:g} m: `--set dp=...`):
+* `MODEL_steady_vs_regularised_l2`: relative L2 of u at t_end against the regularised steady
+  profile (`analytic.regularised_open_channel_velocity`) at your z; must be <= 0.12.
+* `MODEL_discharge_vs_exact` = |sum(u) dp - q_exact| / q_exact, q_exact = `analytic.open_channel_discharge`
+  (your profile on rows dp apart); must be <= 0.15.
+* `MODEL_startup_vs_fipy_l2`: max over the sample times of the relative L2 against FiPy's start-up;
+  must be <= 0.15.
+
+`--as sw1d`:
+* `MODEL_uniform_discharge` = |q - q_exact| / q_exact; must be <= 1e-6.
+"""
+
+
+def scales(params: OpenChannelParameters) -> dict:
+    from analytic import open_channel_velocity
+
+    law, B, h, theta = _geometry(params)
+    u = float(open_channel_velocity(h, depth=h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
+    return dict(length=params.sw1d_length, height=h, depth=h, speed=u,
+                t_max=max(params.t_end, params.sw1d_t_end))
+
+
 CASE = Case(
     name="open-channel-hb",
     title="uniform HB layer down an incline: sw1d discharge and SPH periodic layer vs exact",
     parameters=OpenChannelParameters(),
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     full_overrides=("dp=0.025",),
+    tables=("velocity_profile", "discharge"),
+    roles=("sph", "sw1d"),
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: OpenChannelParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -18,6 +18,11 @@ References (``analytic``):
 particles per wall, Morris no-slip), started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
 with both steady profiles (relative L2 over the rows).
+
+Table: ``velocity_profile`` (``model,t,y,u``): the exact and regularised steady profiles
+(``analytic``, ``analytic-regularised``) at t_end, FiPy (``fipy``) at the sample times, and
+each model's row profile at the sample times and t_end. An outside code (any 2D or 1D
+channel solver) is scored like ``sph``.
 """
 from dataclasses import dataclass
 
@@ -29,7 +34,7 @@ from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import timed
 
-__all__ = ["PoiseuilleParameters", "CASE", "run"]
+__all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score"]
 
 
 @dataclass(frozen=True)
@@ -78,18 +83,23 @@ def _row_profile(y, u, dp):
     return y_rows, u_rows
 
 
-def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
+def _times(params):
+    return sorted({t for t in params.sample_times if t < params.t_end})
+
+
+def simulate(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
     from analytic import poiseuille_velocity, regularised_poiseuille_velocity, startup_poiseuille
 
     result = CaseResult()
     law, B, b = params.rheology.law(), params.rheology.B, params.half_width
     G = params.rho * params.body_force
-    times = sorted({t for t in params.sample_times if t < params.t_end})
+    times = _times(params)
     y_ref = np.linspace(-b, b, 201)
     table = result.table("velocity_profile")
-    exact = poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law)
-    regularised = regularised_poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law, B=B)
     if "analytic" in models:
+        result.add_model("analytic")
+        exact = poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law)
+        regularised = regularised_poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law, B=B)
         table.extend("analytic", np.full(y_ref.size, params.t_end), y_ref, exact)
         table.extend("analytic-regularised", np.full(y_ref.size, params.t_end), y_ref, regularised)
         with timed(result, "fipy"):
@@ -97,45 +107,60 @@ def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
                                          B=B, n_cells=params.fipy_cells)
         for k, t in enumerate(times):
             table.extend("fipy", np.full(y_ref.size, t), y_ref, startup[k])
-    result.derived.update(regularised_vs_exact_l2=relative_l2_error(regularised, exact),
-                          G_Pa_per_m=G, plug_half_width_m=law.tau_c / G)
     if "sph" in models:
+        result.add_model("sph", "sph", "sph")
         with timed(result, "sph"):
             snapshots = _run_sph(params, law, B, times, progress)
         for t, (y, u) in snapshots.items():
             table.extend("sph", np.full(y.size, t), y, u)
-        y_end, u_end = snapshots[params.t_end]
+    return result
+
+
+def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
+    from analytic import poiseuille_velocity, regularised_poiseuille_velocity
+
+    law, B, b = params.rheology.law(), params.rheology.B, params.half_width
+    G = params.rho * params.body_force
+    times = _times(params)
+    y_ref = np.linspace(-b, b, 201)
+    exact = poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law)
+    regularised = regularised_poiseuille_velocity(y_ref, G=G, half_width=b, rheology=law, B=B)
+    result.derived.update(regularised_vs_exact_l2=relative_l2_error(regularised, exact),
+                          G_Pa_per_m=G, plug_half_width_m=law.tau_c / G)
+    for label in result.labels("sph"):
+        y_end, u_end = result.curve_at("velocity_profile", label, params.t_end, "velocity profile")
         reg_rows = regularised_poiseuille_velocity(y_end, G=G, half_width=b, rheology=law, B=B)
         hb_rows = poiseuille_velocity(y_end, G=G, half_width=b, rheology=law)
         n_across = int(round(2 * b / params.dp))
         error_reg = relative_l2_error(u_end, reg_rows)
         result.add_metric(Metric(
-            "sph_steady_vs_regularised_l2", error_reg, 0.05, "-",
+            f"{label}_steady_vs_regularised_l2", error_reg, 0.05, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
             "issue 3's target: a few % (here 5 %) at the resolutions run (20 across in CI). An "
             "earlier sph2d measured 10.0 / 6.9 / 6.4 % at 20 / 30 / 40 across; the current one "
-            "gives 3.8 % at 20 across (this case, CI)"))
+            "gives 3.8 % at 20 across (this case, CI)"), model=label)
         result.add_metric(Metric(
-            "sph_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
+            f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             0.05 + result.derived["regularised_vs_exact_l2"], "-",
             "relative L2 of the SPH steady profile vs exact (unregularised) HB",
             f"the SPH tolerance above plus the regularisation's own departure, "
-            f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"))
-        if "analytic" in models and times:
+            f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"), model=label)
+        if "analytic" in result.models and times:
             worst = 0.0
-            for k, t in enumerate(times):
-                y, u = snapshots[t]
-                fipy = np.interp(y, y_ref, startup[k])
+            for t in times:
+                y, u = result.curve_at("velocity_profile", label, t, "velocity profile")
+                y_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
+                fipy = np.interp(y, y_fipy, u_fipy)
                 worst = max(worst, relative_l2_error(u, fipy))
             result.add_metric(Metric(
-                "sph_startup_vs_fipy_l2", worst, 0.05, "-",
+                f"{label}_startup_vs_fipy_l2", worst, 0.05, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most; as the "
-                "steady tolerance: 5 %"))
+                "steady tolerance: 5 %"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
-        + ", ".join(models)
+        + ", ".join(result.models)
 
     def draw(path):
         from ..plots import plot_velocity_profiles
@@ -173,11 +198,62 @@ def _run_sph(params, law, B, times, progress):
     return {t: snapshots[min(snapshots, key=lambda k: abs(k - t))] for t in times + [params.t_end]}
 
 
+def spec(params: PoiseuilleParameters) -> str:
+    b, law = params.half_width, params.rheology
+    G = params.rho * params.body_force
+    times = ", ".join(f"{t:g}" for t in _times(params))
+    return f"""\
+## What to simulate
+
+* Geometry: a plane channel |y| < b = {b:g} m between two no-slip walls, periodic (or
+  infinitely long) along x.
+* Material: rho = {params.rho:g} kg/m^3, Herschel-Bulkley tau_c = {law.tau_c:g} Pa,
+  K = {law.K:g} Pa s^n, n = {law.n:g}; our SPH and FiPy regularise it (Papanastasiou,
+  B = {law.B:g} s).
+* Driving: a body force {params.body_force:g} m/s^2 along x (pressure-gradient equivalent
+  G = {G:g} Pa/m); the flow starts from rest at t = 0 and is steady by t_end = {params.t_end:g} s.
+
+## What to write
+
+* `velocity_profile.csv`: u(y) across the channel at t = {times} s (the start-up) and at
+  t_end = {params.t_end:g} s (ours: the mean u of the particles of each lattice row).
+
+## How it is scored (MODEL = your model name; `--as sph`)
+
+* `MODEL_steady_vs_regularised_l2` = sqrt(sum (u - u_reg)^2 / sum u_reg^2) at t_end over
+  your points y, u_reg the steady profile of the regularised law
+  (`analytic.regularised_poiseuille_velocity`); must be <= 0.05.
+* `MODEL_steady_vs_exact_hb_l2`: the same against the exact HB profile
+  (`analytic.poiseuille_velocity`); must be <= 0.05 + the regularisation's own departure.
+* `MODEL_startup_vs_fipy_l2`: the max over the sample times of the same norm against FiPy's
+  regularised start-up (`analytic.startup_poiseuille`, {params.fipy_cells} cells), interpolated
+  onto your y; must be <= 0.05.
+"""
+
+
+def scales(params: PoiseuilleParameters) -> dict:
+    from analytic import poiseuille_velocity
+
+    u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=params.half_width,
+                                      rheology=params.rheology.law()))
+    return dict(height=params.half_width, speed=u_max, t_max=params.t_end)
+
+
 CASE = Case(
     name="poiseuille-hb",
     title="HB plane Poiseuille start-up: SPH vs exact steady profile and FiPy transient",
     parameters=PoiseuilleParameters(),
     models=("analytic", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     full_overrides=("dp=0.05",),
+    tables=("velocity_profile",),
+    roles=("sph",),
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: PoiseuilleParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -22,6 +22,11 @@ Models and what is compared
   relative L1 error of the column thickness against Ritter over the body of the wave
   (x <= ``sph_compare_front_fraction`` * exact front), since the SPH layer cannot be
   thinner than one particle and its tip is resolved only to a few dp.
+
+Tables: ``profiles`` (at ``output_times``), ``front``, ``gauges`` (sw1d), and
+``coarse_profiles``: sw1d's profile at t_end at twice the cell size, which the observed
+order reads. An outside code is scored like ``sph`` (``--as sph``, a 2D code) or like
+``sw1d`` (``--as sw1d``, a depth-averaged one; its order needs ``coarse_profiles``).
 """
 import math
 from dataclasses import dataclass
@@ -30,11 +35,11 @@ import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
 from ..parameters import ParameterSet, ViscousParameters, parameter
-from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_in_tank, run_release, run_sw1d_flume
 
-__all__ = ["RitterParameters", "CASE", "run"]
+__all__ = ["RitterParameters", "CASE", "run", "simulate", "score"]
 
 
 @dataclass(frozen=True)
@@ -83,75 +88,172 @@ class RitterParameters(ParameterSet):
                              f"(0 <= x < flume_length = {self.flume_length:g} m)")
 
 
-def _run_sw1d(params, n_cells, progress):
-    from sw1d import Grid, ShallowWaterParameters, rectangular_lock, run as run_sw1d
-
-    grid = Grid(-params.reservoir_length, params.flume_length, n_cells)
-    model = ShallowWaterParameters(g=GRAVITY, slope=0.0, rho=params.rho, friction=None,
-                                   scheme=params.sw1d_scheme, boundary_left="wall",
-                                   boundary_right="outflow")
-    h0 = rectangular_lock(grid, x_gate=0.0, depth=params.gate_depth)
-    return run_sw1d(model, grid, h0, t_end=params.t_end, output_times=_output_times(params),
-                    gauges=list(params.gauges), front_threshold=params.front_threshold,
-                    progress=progress)
+def _output_times(params):
+    """The requested output times up to t_end (later ones are dropped), and t_end."""
+    return sorted({t for t in params.output_times if t <= params.t_end} | {params.t_end})
 
 
-def run(params: RitterParameters, models, progress=False) -> CaseResult:
+def _sw1d_cells(params):
+    total = params.reservoir_length + params.flume_length
+    return total, int(round(total * params.sw1d_refinement / params.dp))
+
+
+# ----------------------------------------------------------------------------- simulate
+def simulate(params: RitterParameters, models, progress=False) -> CaseResult:
     from analytic import ritter_depth
 
     result = CaseResult()
     h0, g = params.gate_depth, GRAVITY
-    exact_front = 2.0 * math.sqrt(g * h0) * params.t_end
-    result.derived.update(exact_front_at_t_end_m=exact_front,
-                          back_wall_reflection_time_s=params.reservoir_length / math.sqrt(g * h0))
-    x_exact = np.linspace(-params.reservoir_length, params.flume_length, 1201)
-
     if "analytic" in models:
+        result.add_model("analytic")
+        x_exact = _x_exact(params)
         for t in _output_times(params):
             result.table("profiles").extend("analytic", np.full(x_exact.size, t), x_exact,
                                             ritter_depth(x_exact, t, h0=h0, g=g))
         t_front = np.linspace(0.0, params.t_end, 41)
         result.table("front").extend("analytic", t_front, 2.0 * math.sqrt(g * h0) * t_front)
-
     if "sw1d" in models:
-        total = params.reservoir_length + params.flume_length
-        n_cells = int(round(total * params.sw1d_refinement / params.dp))
+        result.add_model("sw1d", "sw1d", "sw1d")
+        _, n_cells = _sw1d_cells(params)
         with timed(result, "sw1d"):
             fine = _run_sw1d(params, n_cells, progress)
             coarse = _run_sw1d(params, n_cells // 2, False)
         add_sw1d_run(result, "sw1d", fine)
-        errors = []
-        for run_ in (fine, coarse):
-            h_end = run_.h[-1]
-            errors.append(relative_l1_error(run_.x, h_end, x_exact,
-                                            ritter_depth(x_exact, params.t_end, h0=h0, g=g)))
-        dx = total / n_cells
-        result.derived.update(sw1d_dx_m=dx, sw1d_l1_errors=errors)
+        result.table("coarse_profiles").extend("sw1d", np.full(coarse.x.size, float(coarse.times[-1])),
+                                               coarse.x, coarse.h[-1])
+    if "sph" in models:
+        result.add_model("sph", "sph", "sph")
+        _run_sph(params, result, progress)
+    return result
+
+
+def _x_exact(params):
+    return np.linspace(-params.reservoir_length, params.flume_length, 1201)
+
+
+def _run_sw1d(params, n_cells, progress):
+    from sw1d import Grid
+
+    lock = RectangularLock(params.reservoir_length, params.gate_depth)
+    return run_sw1d_flume(lock, grid=Grid(-params.reservoir_length, params.flume_length, n_cells),
+                          rho=params.rho, friction_law=None, scheme=params.sw1d_scheme,
+                          t_end=params.t_end, output_times=_output_times(params), gauges=params.gauges,
+                          front_threshold=params.front_threshold, progress=progress)
+
+
+def _run_sph(params, result, progress):
+    """Water lock in a tank (bed + back wall, gate removed after the damped start)."""
+    from analytic import newtonian
+    from sph2d import SPHParameters
+
+    dp, h0, length = params.dp, params.gate_depth, params.reservoir_length
+    fluid, walls = lock_in_tank(dp, length, h0, params.flume_length, wall_offset=dp / 2, back_name="back")
+    wave_speed = math.sqrt(GRAVITY * h0)
+    margin = 10 * dp
+    sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
+                        u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
+                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(),
+                        domain=(-length - margin, params.flume_length + margin, -margin,
+                                2 * h0 + margin))
+    times = _output_times(params)
+    with timed(result, "sph"):
+        sim, _, _ = damped_start(sph, fluid, walls, 1000)
+        samples = run_release("sph", sim, params.t_end, sorted(set(times) | set(np.linspace(0, params.t_end, 21))),
+                              Sampling(dp, front=True, profile_times=tuple(times)), progress=progress)
+    add_sph_samples(result, "sph", samples)
+    result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count))
+
+
+# ----------------------------------------------------------------------------- score
+def score(params: RitterParameters, result: CaseResult) -> CaseResult:
+    """The metrics of every sw1d-like and sph-like model of ``result``'s tables."""
+    from analytic import ritter_depth
+
+    h0, g = params.gate_depth, GRAVITY
+    exact_front = 2.0 * math.sqrt(g * h0) * params.t_end
+    result.derived.update(exact_front_at_t_end_m=exact_front,
+                          back_wall_reflection_time_s=params.reservoir_length / math.sqrt(g * h0))
+    x_exact = _x_exact(params)
+    exact_t_end = ritter_depth(x_exact, params.t_end, h0=h0, g=g)
+    total, n_cells = _sw1d_cells(params)
+    dx = total / n_cells
+    for label in result.labels("sw1d"):
+        x, h = result.curve_at("profiles", label, params.t_end)
+        errors = [relative_l1_error(x, h, x_exact, exact_t_end)]
+        if result.has("coarse_profiles", label):
+            errors.append(relative_l1_error(*result.curve_at("coarse_profiles", label, params.t_end,
+                                                             "coarse profile"), x_exact, exact_t_end))
+        result.derived.update({f"{label}_dx_m": dx, f"{label}_l1_errors": errors})
         result.add_metric(Metric(
-            "sw1d_l1_h_t_end", errors[0], 0.005 * (dx / 0.0025), "-",
+            f"{label}_l1_h_t_end", errors[0], 0.005 * (dx / 0.0025), "-",
             f"relative L1 error of h at t_end = {params.t_end:g} s, dx = {1e3 * dx:.3g} mm",
             "L1 error ~ C dx / L at first order (kinks, dry front); MUSCL/HLL measured "
             "C = 0.9 (0.23 % at dx = 2.5 mm, L = 1 m, h0 = 0.1 m); the tolerance is 2x that, "
-            "scaled linearly with dx (the order metric below guards the rate)"))
-        order = observed_order([dx, 2 * dx], errors)
-        result.add_metric(Metric(
-            "sw1d_l1_order", order, 0.7, "-",
-            f"observed L1 order between dx = {1e3 * dx:.3g} and {2e3 * dx:.3g} mm",
-            "expected about 1 (kinks and the dry front limit both schemes to first order); "
-            "0.7 allows for the pre-asymptotic range at these resolutions",
-            comparison=">="))
-        x_front = front_position(fine.x, fine.h[-1], params.front_threshold)
+            "scaled linearly with dx (the order metric below guards the rate)"), model=label)
+        if len(errors) == 2:
+            order = observed_order([dx, 2 * dx], errors)
+            result.add_metric(Metric(
+                f"{label}_l1_order", order, 0.7, "-",
+                f"observed L1 order between dx = {1e3 * dx:.3g} and {2e3 * dx:.3g} mm",
+                "expected about 1 (kinks and the dry front limit both schemes to first order); "
+                "0.7 allows for the pre-asymptotic range at these resolutions",
+                comparison=">="), model=label)
+        else:
+            result.skip(label, f"{label}_l1_order", "no coarse_profiles.csv rows (the run at 2 dx)")
+        x_front = front_position(x, h, params.front_threshold)
         exact_at_threshold = _ritter_threshold_position(params.t_end, h0, params.front_threshold)
         front_error = abs(x_front - exact_at_threshold) / exact_front
         result.add_metric(Metric(
-            "sw1d_front_t_end", front_error, 0.02 * max(1.0, dx / 0.0025), "-",
+            f"{label}_front_t_end", front_error, 0.02 * max(1.0, dx / 0.0025), "-",
             f"|x_front - exact| / exact front at t_end, threshold {1e3 * params.front_threshold:g} mm",
             "compared with the exact position where h = threshold; numerical diffusion of the "
             "tip shifts it by a few cells: measured 0.9 % (3 cells) at dx = 2.5 mm; 2 % "
-            "(6 cells, scaled with dx when coarser)"))
+            "(6 cells, scaled with dx when coarser)"), model=label)
+    for label in result.labels("sph"):
+        _score_sph(params, result, label, x_exact)
+    _figures(params, result)
+    return result
 
-    if "sph" in models:
-        _run_sph(params, result, x_exact, progress)
+
+def _ritter_threshold_position(t, h0, threshold):
+    """Where the exact Ritter depth equals ``threshold`` (just behind the front)."""
+    wave_speed = math.sqrt(GRAVITY * h0)
+    return t * (2.0 * wave_speed - 3.0 * math.sqrt(GRAVITY * threshold))
+
+
+def _score_sph(params, result, label, x_exact):
+    from analytic import ritter_depth
+
+    dp, h0 = params.dp, params.gate_depth
+    wave_speed = math.sqrt(GRAVITY * h0)
+    x_sph, h_sph = result.curve_at("profiles", label, params.t_end)
+    body = x_exact <= params.sph_compare_front_fraction * 2.0 * wave_speed * params.t_end
+    error = relative_l1_error(x_sph, h_sph, x_exact[body],
+                              ritter_depth(x_exact[body], params.t_end, h0=h0, g=GRAVITY))
+    result.add_metric(Metric(
+        f"{label}_l1_h_body", error, 0.1, "-",
+        f"relative L1 of the SPH column thickness vs Ritter at t_end over x <= "
+        f"{params.sph_compare_front_fraction:g} x_front, {int(round(h0 / dp))} particles deep",
+        "2D SPH vs the shallow-water exact solution: thickness quantised at dp (<= dp/2 per column, "
+        "~5 % of the mean depth at h0/dp = 20), non-hydrostatic flow at the gate at early times, "
+        "no artificial viscosity: 10 %"), model=label)
+    t_match = result.matching_time("front", label, params.t_end)
+    if t_match is None:
+        result.skip(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
+        return
+    front = result.rows("front", model=label, t=t_match)[0][2]
+    exact_at_dp = _ritter_threshold_position(params.t_end, h0, dp)
+    result.derived.update({f"{label}_front_m": front, "ritter_position_of_depth_dp_m": exact_at_dp})
+    result.add_metric(Metric(
+        f"{label}_front", abs(front - exact_at_dp) / exact_at_dp, 0.15, "-",
+        "|x_front(SPH) - x(Ritter h = dp)| / x at t_end",
+        "SPH front = edge of the continuous layer one particle thick; the exact tip is infinitely "
+        "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp; 15 %"), model=label)
+
+
+def _figures(params, result):
+    models = result.models
+    h0 = params.gate_depth
 
     def draw_profiles(path):
         from ..plots import plot_profiles
@@ -163,88 +265,75 @@ def run(params: RitterParameters, models, progress=False) -> CaseResult:
         plot_front(path, result.table("front"), caption("ritter", params, models))
 
     result.figures.update(profiles=draw_profiles, front=draw_front)
-    if "sw1d" in models:
+    converging = [label for label in result.labels("sw1d") if len(result.derived[f"{label}_l1_errors"]) == 2]
+    if converging:
         def draw_convergence(path):
             from ..plots import plot_convergence
-            dx = result.derived["sw1d_dx_m"]
-            plot_convergence(path, [2 * dx, dx], result.derived["sw1d_l1_errors"][::-1],
-                             caption("ritter", params, ["sw1d"]), "sw1d relative L1 error of h at t_end",
+            label = converging[0]
+            dx = result.derived[f"{label}_dx_m"]
+            plot_convergence(path, [2 * dx, dx], result.derived[f"{label}_l1_errors"][::-1],
+                             caption("ritter", params, [label]), f"{label} relative L1 error of h at t_end",
                              x_label="sw1d cell size dx [m]")
         result.figures["convergence"] = draw_convergence
-    return result
 
 
-def _output_times(params):
-    """The requested output times up to t_end (later ones are dropped), and t_end."""
-    return sorted({t for t in params.output_times if t <= params.t_end} | {params.t_end})
+# ----------------------------------------------------------------------------- spec
+def spec(params: RitterParameters) -> str:
+    h0, L = params.gate_depth, params.reservoir_length
+    c = math.sqrt(GRAVITY * h0)
+    times = ", ".join(f"{t:g}" for t in _output_times(params))
+    total, n_cells = _sw1d_cells(params)
+    return f"""\
+## What to simulate
+
+* Geometry: a horizontal, frictionless bed; a reservoir x in [-{L:g}, 0] m behind a gate at
+  x = 0 (a wall at x = -{L:g} m), a dry bed x in [0, {params.flume_length:g}] m downstream,
+  open (outflow) at its end. A 2D code: bed at y = 0, gravity (0, -{GRAVITY:g}) m/s^2.
+* Material: water-like, rho = {params.rho:g} kg/m^3 (our SPH: Newtonian, {params.sph_viscosity:g} Pa s,
+  the inviscid limit).
+* Initial state: depth h0 = {h0:g} m at rest behind the gate, dry downstream; the gate
+  disappears at t = 0 (our SPH: a damped start with the gate closed first, so the
+  reservoir is hydrostatic at t = 0).
+* Run to t_end = {params.t_end:g} s (before the back-wall reflection, L/sqrt(g h0) =
+  {L / c:.3g} s).
+
+## What to write
+
+* `profiles.csv`: h(x) at t = {times} s (at least at t_end), x covering the wet region.
+  A 2D code: the thickness of its fluid layer per column (ours: `sph2d.gauges.thickness_profile`,
+  bins dp wide).
+* `front.csv`: the front x_front(t) at least at t_end. Sph-like: the downstream edge of
+  the continuous layer one particle thick; sw1d-like: not read (the front is taken from
+  the profile, the last x where h > front_threshold = {params.front_threshold:g} m).
+* `coarse_profiles.csv` (sw1d-like, optional): the profile at t_end of a second run at
+  twice the cell size, for the observed order.
+* `gauges.csv` (optional, drawn only): h(t) at x = {", ".join(f"{x:g}" for x in params.gauges)} m.
+
+## How it is scored (MODEL = your model name)
+
+Exact solution (Ritter 1892): h = (2 sqrt(g h0) - x/t)^2 / (9 g) for -sqrt(g h0) t <= x <=
+2 sqrt(g h0) t, front 2 sqrt(g h0) t = {2 * c * params.t_end:.4g} m at t_end.
+
+`--as sph` (a 2D code of particle spacing dp = {params.dp:g} m; `--set dp=...` for yours):
+* `MODEL_l1_h_body` = int |h - h_exact| dx / int h_exact dx at t_end over x <=
+  {params.sph_compare_front_fraction:g} x 2 sqrt(g h0) t_end (the model linearly interpolated
+  onto 1201 points from -L to the flume end, 0 outside its range); must be <= 0.1.
+* `MODEL_front` = |x_front(t_end) - x_R| / x_R with x_R = t (2 sqrt(g h0) - 3 sqrt(g dp)),
+  where Ritter's depth is dp; must be <= 0.15.
+
+`--as sw1d` (a depth-averaged code of cell size dx = (L + flume_length) / round((L +
+flume_length) sw1d_refinement / dp) = {1e3 * total / n_cells:.4g} mm; set dp and
+sw1d_refinement to yours):
+* `MODEL_l1_h_t_end`: the same L1 error over the whole range; must be <= 0.005 dx / 2.5 mm.
+* `MODEL_l1_order`: log(e(2 dx) / e(dx)) / log 2 from `coarse_profiles.csv`; must be >= 0.7.
+* `MODEL_front_t_end` = |x_f - x_thr| / (2 sqrt(g h0) t_end), x_f the last profile x where
+  h > front_threshold and x_thr where Ritter's depth equals it; must be <= 0.02 max(1, dx / 2.5 mm).
+"""
 
 
-def _ritter_threshold_position(t, h0, threshold):
-    """Where the exact Ritter depth equals ``threshold`` (just behind the front)."""
-    wave_speed = math.sqrt(GRAVITY * h0)
-    return t * (2.0 * wave_speed - 3.0 * math.sqrt(GRAVITY * threshold))
-
-
-def _run_sph(params, result, x_exact, progress):
-    """Water lock in a tank (bed + back wall, gate removed after the damped start)."""
-    from analytic import newtonian, ritter_depth
-    from sph2d import SPHParameters, Simulation, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
-    from sph2d.gauges import front_position, thickness_profile
-
-    dp, h0, length = params.dp, params.gate_depth, params.reservoir_length
-    spacing = dp / 3.0
-    fluid = lattice_in_box(-length, 0.0, 0.0, h0, dp)
-    walls = [
-        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * h0), spacing)),
-        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * h0), spacing)),
-    ]
-    wave_speed = math.sqrt(GRAVITY * h0)
-    margin = 10 * dp
-    sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
-                        u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
-                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(),
-                        domain=(-length - margin, params.flume_length + margin, -margin,
-                                2 * h0 + margin))
-    with timed(result, "sph"):
-        sim = Simulation(sph, fluid, walls=walls)
-        sim.relax(n_steps=1000)
-        sim.remove_wall("gate")
-        sim.time = 0.0
-        times = _output_times(params)
-
-        def on_output(s):
-            x = s.fluid.x
-            if any(abs(s.time - t) < 1e-9 for t in times):
-                centres, thickness = thickness_profile(x[:, 0], x[:, 1], dp)
-                result.table("profiles").extend("sph", np.full(centres.size, s.time), centres, thickness)
-            result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], dp))
-
-        run_sph("sph", sim, params.t_end, sorted(set(times) | set(np.linspace(0, params.t_end, 21))),
-                on_output, {"profiles": result.table("profiles").rows,
-                            "front": result.table("front").rows}, progress=progress)
-    result.derived.update(sph_fluid_particles=int(fluid.shape[0]), sph_steps=int(sim.step_count))
-    rows = [r for r in result.table("profiles").select(model="sph") if abs(r[1] - params.t_end) < 1e-9]
-    x_sph, h_sph = np.array([r[2] for r in rows]), np.array([r[3] for r in rows])
-    body = x_exact <= params.sph_compare_front_fraction * 2.0 * wave_speed * params.t_end
-    error = relative_l1_error(x_sph, h_sph, x_exact[body],
-                              ritter_depth(x_exact[body], params.t_end, h0=h0, g=GRAVITY))
-    result.add_metric(Metric(
-        "sph_l1_h_body", error, 0.1, "-",
-        f"relative L1 of the SPH column thickness vs Ritter at t_end over x <= "
-        f"{params.sph_compare_front_fraction:g} x_front, {int(round(h0 / dp))} particles deep",
-        "2D SPH vs the shallow-water exact solution: thickness quantised at dp (<= dp/2 per column, "
-        "~5 % of the mean depth at h0/dp = 20), non-hydrostatic flow at the gate at early times, "
-        "no artificial viscosity: 10 %"))
-    front = [r for r in result.table("front").select(model="sph") if abs(r[1] - params.t_end) < 1e-9][0][2]
-    exact_at_dp = _ritter_threshold_position(params.t_end, h0, dp)
-    result.derived.update(sph_front_m=front, ritter_position_of_depth_dp_m=exact_at_dp)
-    result.add_metric(Metric(
-        "sph_front", abs(front - exact_at_dp) / exact_at_dp, 0.15, "-",
-        "|x_front(SPH) - x(Ritter h = dp)| / x at t_end",
-        "SPH front = edge of the continuous layer one particle thick; the exact tip is infinitely "
-        "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp; 15 %"))
+def scales(params: RitterParameters) -> dict:
+    return dict(length=params.reservoir_length + params.flume_length, depth=params.gate_depth,
+                speed=2.0 * math.sqrt(GRAVITY * params.gate_depth), t_max=params.t_end)
 
 
 CASE = Case(
@@ -252,6 +341,16 @@ CASE = Case(
     title="frictionless dam break on a dry horizontal bed vs Ritter's exact solution",
     parameters=RitterParameters(),
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     ci_overrides=("dp=0.01",),
+    tables=("profiles", "front", "gauges", "coarse_profiles"),
+    roles=("sph", "sw1d"),
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: RitterParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)

@@ -61,6 +61,12 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   at the paper's step (K_b / 4 let a particle through the bed).
   Guard: ``sph_max_speed`` asserts that no particle outruns the frictionless (Ritter)
   front speed 2 sqrt(g H) = 1.82 m/s; the unstable modes reached 2.5-9 m/s.
+
+Tables: ``front`` (the data as model ``data``; sw1d at every step, since its metric
+interpolates onto the data's times; SPH every 0.05 s), ``profiles`` (sw1d at 1, 5, 10 s and
+t_end) and ``diagnostics`` (``max_speed_m_s``: the largest particle speed after the gate
+opens, which ``sph_max_speed`` reads). An outside code is scored like ``sph`` or like
+``sw1d``.
 """
 import math
 from dataclasses import dataclass
@@ -72,11 +78,12 @@ import muddy_data
 
 from ..compare import Metric, max_relative_deviation
 from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
-from ..runtime import run_sph
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .flume import RectangularLock, Sampling, add_sph_samples, lock_in_tank, run_release, run_sw1d_flume
 
-__all__ = ["ViscousLockParameters", "CASE", "run", "load_front_data", "build_sph", "sph_output_times"]
+__all__ = ["ViscousLockParameters", "CASE", "run", "simulate", "score", "load_front_data", "build_sph",
+           "sph_output_times"]
 
 DATASET = "birnbaum2021_dambreak_MVI4776"
 """The data set: a folder of the ``muddy_data`` package (see its SOURCE.md)."""
@@ -151,54 +158,75 @@ class ViscousLockParameters(ParameterSet):
                              f"sph_t_end = {self.sph_t_end:g} s")
 
 
-def run(params: ViscousLockParameters, models, progress=False) -> CaseResult:
+def simulate(params: ViscousLockParameters, models, progress=False) -> CaseResult:
     result = CaseResult()
-    t_data, x_data = load_front_data()
     if "analytic" in models:  # the measurement is the reference of this case
+        result.add_model("analytic")
+        t_data, x_data = load_front_data()
         keep = t_data <= params.t_end
         result.table("front").extend("data", t_data[keep], x_data[keep])
     if "sw1d" in models:
+        result.add_model("sw1d", "sw1d", "sw1d")
         dx = params.dp / params.sw1d_refinement
         with timed(result, "sw1d"):
             sw = _run_sw1d(params, dx, progress)
-        add_sw1d_run(result, "sw1d", sw, n_samples=500)
-        deviation = max_relative_deviation(sw.front_times, sw.front_positions, t_data, x_data,
+        add_sw1d_run(result, "sw1d", sw, n_samples=500, front_every_step=True)
+    if "sph" in models:
+        result.add_model("sph", "sph", "sph")
+        with timed(result, "sph"):
+            _run_sph(params, result, progress)
+    return result
+
+
+def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
+    t_data, x_data = load_front_data()
+    for label in result.labels("sw1d"):
+        dx = params.dp / params.sw1d_refinement
+        front_times, front_positions = result.series("front", label, "t", "x_front")
+        if front_times.size == 0:
+            result.skip(label, f"{label}_front_vs_data", "no front.csv rows")
+            continue
+        deviation = max_relative_deviation(front_times, front_positions, t_data, x_data,
                                            t_min=params.compare_from, t_max=params.t_end)
-        result.derived["sw1d_front_t_end_m"] = float(sw.front_positions[-1])
+        result.derived[f"{label}_front_t_end_m"] = float(front_positions[-1])
         result.add_metric(Metric(
-            "sw1d_front_vs_data", deviation, _sw1d_tolerance(params.sw1d_scheme, dx), "-",
+            f"{label}_front_vs_data", deviation, _sw1d_tolerance(params.sw1d_scheme, dx), "-",
             f"max |x_front - data| / data over t in [{params.compare_from:g}, {params.t_end:g}] s, "
             f"dx = {1e3 * dx:g} mm, {params.sw1d_scheme}, threshold {1e3 * params.front_threshold:g} mm",
             "NOTES.md: first-order HLL with the exact HB bed stress overshoots the data by "
             "5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards it; the rheology "
             "is the authors' fit to this curve with a lubrication model. First order: 15 % at "
-            "dx >= 1.5 mm, 8 % finer; MUSCL (measured 2.2 % at dx = 2 mm): 5 %"))
-    if "sph" in models:
-        with timed(result, "sph"):
-            _run_sph(params, result, progress)
-        rows = result.table("front").select(model="sph")
-        t_sph = np.array([r[1] for r in rows])
-        x_sph = np.array([r[2] for r in rows])
+            "dx >= 1.5 mm, 8 % finer; MUSCL (measured 2.2 % at dx = 2 mm): 5 %"), model=label)
+    for label in result.labels("sph"):
+        t_sph, x_sph = result.series("front", label, "t", "x_front")
+        max_speed = result.diagnostic(label, "max_speed_m_s")
+        if max_speed is None:
+            result.skip(label, f"{label}_max_speed", "no diagnostics.csv quantity max_speed_m_s")
+        else:
+            result.derived[f"{label}_max_speed_m_s"] = max_speed
+            speed = max_speed / (2.0 * math.sqrt(GRAVITY * params.gate_depth))
+            result.add_metric(Metric(
+                f"{label}_max_speed", speed, 1.0, "-",
+                "max particle speed after the gate opens / 2 sqrt(g H) (Ritter's frictionless front "
+                "speed, an upper bound for any physical velocity of this dam break)",
+                "the viscous period-two instability of eq. (12) at the paper's step threw particles "
+                "at 2.5-9 m/s (1.4-5x the bound) before the run stopped; the physical maximum here is "
+                "~0.5 m/s"), model=label)
+        if t_sph.size == 0:
+            result.skip(label, f"{label}_front_vs_data", "no front.csv rows")
+            continue
         deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
                                            t_min=params.sph_compare_from, t_max=params.sph_t_end)
-        speed = result.derived["sph_max_speed_m_s"] / (2.0 * math.sqrt(GRAVITY * params.gate_depth))
         result.add_metric(Metric(
-            "sph_max_speed", speed, 1.0, "-",
-            "max particle speed after the gate opens / 2 sqrt(g H) (Ritter's frictionless front "
-            "speed, an upper bound for any physical velocity of this dam break)",
-            "the viscous period-two instability of eq. (12) at the paper's step threw particles "
-            "at 2.5-9 m/s (1.4-5x the bound) before the run stopped; the physical maximum here is "
-            "~0.5 m/s"))
-        result.add_metric(Metric(
-            "sph_front_vs_data", deviation, 0.2, "-",
+            f"{label}_front_vs_data", deviation, 0.2, "-",
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
             f"{params.sph_t_end:g}] s, dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
             "2D SPH resolves the lock (0.084 m) with ~17 particles at dp = 6 mm; the front is "
             "one particle layer, the fit's effective K includes side-wall drag that a 2D model "
             "sees only through K; early times (inertial slumping) are where lubrication theory "
-            "and the fit are least accurate: 20 %"))
+            "and the fit are least accurate: 20 %"), model=label)
 
-    text = caption("viscous-lock", params, models)
+    text = caption("viscous-lock", params, result.models)
 
     def draw_front(path):
         from ..plots import plot_front
@@ -220,19 +248,16 @@ def _sw1d_tolerance(scheme, dx):
 
 
 def _run_sw1d(params, dx, progress):
-    from sw1d import Friction, Grid, ShallowWaterParameters, rectangular_lock, run as run_sw1d
+    from sw1d import Grid
 
     x_min = -params.reservoir_length
     n_cells = int(round((params.flume_length - x_min) / dx))
-    grid = Grid(x_min, params.flume_length, n_cells)
-    model = ShallowWaterParameters(g=GRAVITY, slope=0.0, rho=params.rho,
-                                   friction=Friction(params.rheology.law(), method="exact"),
-                                   scheme=params.sw1d_scheme, boundary_left="wall",
-                                   boundary_right="outflow")
-    h0 = rectangular_lock(grid, x_gate=0.0, depth=params.gate_depth)
     times = [t for t in (1.0, 5.0, 10.0, params.t_end) if t <= params.t_end]
-    return run_sw1d(model, grid, h0, t_end=params.t_end, output_times=sorted(set(times)),
-                    front_threshold=params.front_threshold, progress=progress)
+    lock = RectangularLock(params.reservoir_length, params.gate_depth)
+    return run_sw1d_flume(lock, grid=Grid(x_min, params.flume_length, n_cells), rho=params.rho,
+                          friction_law=params.rheology.law(), friction_method="exact",
+                          scheme=params.sw1d_scheme, t_end=params.t_end, output_times=sorted(set(times)),
+                          front_threshold=params.front_threshold, progress=progress)
 
 
 def build_sph(params: ViscousLockParameters):
@@ -241,21 +266,14 @@ def build_sph(params: ViscousLockParameters):
     Fluid: cell-centred lattice of spacing dp = params.dp * sph_coarsening filling the
     lock [-L, 0] x [0, H]. Walls: single lines of boundary particles at dp/3 (the paper's):
     the bed (y = 0, from the back wall to the channel end), the back wall and the gate
-    (x = -L - dp/2 and x = dp/2, 1.5 H high). Sound speed c = U_ref / mach with
-    U_ref = 2 sqrt(g H); K_b = g H (eq. 18).
+    (x = -L - dp/2 and x = dp/2, 1.5 H high; :func:`~verification.cases.flume.lock_in_tank`).
+    Sound speed c = U_ref / mach with U_ref = 2 sqrt(g H); K_b = g H (eq. 18).
     """
-    from sph2d import SPHParameters, Wall
-    from sph2d.cases import lattice_in_box, wall_segment
+    from sph2d import SPHParameters
 
     dp = params.dp * params.sph_coarsening
-    spacing = dp / 3.0
     length, depth = params.reservoir_length, params.gate_depth
-    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
-    walls = [
-        Wall("bed", wall_segment((-length - dp / 2, 0.0), (params.flume_length, 0.0), spacing)),
-        Wall("back", wall_segment((-length - dp / 2, spacing), (-length - dp / 2, 1.5 * depth), spacing)),
-        Wall("gate", wall_segment((dp / 2, spacing), (dp / 2, 1.5 * depth), spacing)),
-    ]
+    fluid, walls = lock_in_tank(dp, length, depth, params.flume_length, wall_offset=dp / 2, back_name="back")
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
                         u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=params.mach,
@@ -274,24 +292,62 @@ def sph_output_times(params: ViscousLockParameters):
 
 
 def _run_sph(params, result, progress):
-    from sph2d import Simulation
-    from sph2d.gauges import front_position
+    from .flume import damped_start
 
     sph, fluid, walls = build_sph(params)
-    sim = Simulation(sph, fluid, walls=walls)
-    sim.relax(n_steps=params.relax_steps)
-    sim.remove_wall("gate")
-    sim.time = 0.0
-
-    def on_output(s):
-        x = s.fluid.x
-        result.table("front").add("sph", s.time, front_position(x[:, 0], x[:, 1], sph.dp))
-
-    run_sph("sph", sim, params.sph_t_end, sph_output_times(params), on_output,
-            {"front": result.table("front").rows}, progress=progress)
+    sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps)
+    samples = run_release("sph", sim, params.sph_t_end, sph_output_times(params),
+                          Sampling(sph.dp, front=True), progress=progress)
+    add_sph_samples(result, "sph", samples)
+    max_speed = float(sim.diagnostics["max_speed"].max())
+    result.add_diagnostic("sph", "max_speed_m_s", max_speed)
     result.derived.update(sph_dp_m=sph.dp, sph_fluid_particles=int(fluid.shape[0]),
-                          sph_steps=int(sim.step_count),
-                          sph_max_speed_m_s=float(sim.diagnostics["max_speed"].max()))
+                          sph_steps=int(sim.step_count), sph_max_speed_m_s=max_speed)
+
+
+def spec(params: ViscousLockParameters) -> str:
+    law = params.rheology
+    return f"""\
+## What to simulate
+
+* Geometry: a horizontal bed; a rectangular lock x in [-{params.reservoir_length:g}, 0] m, y in
+  [0, {params.gate_depth:g}] m behind a gate at x = 0 (a wall at x = -{params.reservoir_length:g} m), a dry
+  channel {params.flume_length:g} m long downstream (open end); gravity (0, -{GRAVITY:g}) m/s^2.
+* Material: rho = {params.rho:g} kg/m^3, Herschel-Bulkley tau_c = {law.tau_c:g} Pa, K = {law.K:g} Pa s^n,
+  n = {law.n:g} (Birnbaum et al.'s EnKF fit; our SPH regularises it with B = {law.B:g} s).
+* Initial state: the lock at rest; the gate disappears at t = 0.
+* Run to t_end = {params.t_end:g} s (a depth-averaged code) or sph_t_end = {params.sph_t_end:g} s
+  (a 2D code; the data go to 25 s).
+
+## What to write
+
+* `front.csv`: x_front(t), the distance of the front downstream of the gate, densely enough
+  to be linearly interpolated onto the data's times (ours: sw1d every step, SPH every 0.05 s).
+  Sph-like: the edge of the layer one particle thick; sw1d-like: the downstream face of
+  the last cell deeper than front_threshold = {1e3 * params.front_threshold:g} mm.
+* `diagnostics.csv` (sph-like, optional): `max_speed_m_s`, the largest particle (or
+  cell) speed at any time after the gate opens.
+* `profiles.csv` (optional, drawn only).
+
+## How it is scored (MODEL = your model name)
+
+The data: the measured front of MVI_4776 (`muddy_data/birnbaum2021_dambreak_MVI4776`),
+749 samples over 25 s.
+
+`--as sph` (particle spacing dp = dp x sph_coarsening = {1e3 * params.dp * params.sph_coarsening:g} mm):
+* `MODEL_max_speed` = max_speed_m_s / (2 sqrt(g H)); must be <= 1.
+* `MODEL_front_vs_data` = max over the data times in [{params.sph_compare_from:g}, {params.sph_t_end:g}] s of
+  |x_front(t) - data| / data (your front linearly interpolated); must be <= 0.2.
+
+`--as sw1d` (cell size dx = dp / sw1d_refinement = {1e3 * params.dp / params.sw1d_refinement:g} mm):
+* `MODEL_front_vs_data`: the same over [{params.compare_from:g}, {params.t_end:g}] s; must be <= 0.05
+  (sw1d_scheme = muscl; first order: 0.15 at dx > 1.5 mm, else 0.08).
+"""
+
+
+def scales(params: ViscousLockParameters) -> dict:
+    return dict(length=params.reservoir_length + params.flume_length, depth=params.gate_depth,
+                speed=2.0 * math.sqrt(GRAVITY * params.gate_depth), t_max=max(params.t_end, params.sph_t_end))
 
 
 CASE = Case(
@@ -299,7 +355,17 @@ CASE = Case(
     title="laboratory lock release of particle-laden syrup (Birnbaum MVI_4776) vs sw1d and SPH",
     parameters=ViscousLockParameters(),
     models=("analytic", "sw1d", "sph"),
-    run=run,
+    simulate=simulate,
+    score=score,
     ci_overrides=("sph_t_end=0.6",),
     full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
+    tables=("front", "profiles", "diagnostics"),
+    roles=("sph", "sw1d"),
+    spec=spec,
+    scales=scales,
 )
+
+
+def run(params: ViscousLockParameters, models, progress=False) -> CaseResult:
+    """``CASE.run``: simulate the models, then score their tables."""
+    return CASE.run(params, models, progress=progress)
