@@ -8,10 +8,17 @@ tolerances live with the metrics in the case modules, each with its justificatio
 Known disagreements are kept visible as strict xfails: if a model improves and the
 comparison starts to pass, the xfail fails and the marker must be removed.
 
+Each CI run is also written to a run folder and scored from its CSVs alone
+(``python -m verification score``'s code path): the metrics must come back exactly, bit
+for bit (one definition of every metric for our runs and for any code's), and
+``spec CASE`` must describe each of them.
+
 Wall time (2 shared cores): ``pytest verification/ tests/verification/`` took 2 min 57 s
 warm (2026-12-15, with deposit-slump's SPH, ~55 s, and open-channel-hb at 20 layers), before the
 Newtonian open-channel test (~19 s) was added.
 """
+import re
+
 import pytest
 
 from verification.cases import CASES
@@ -34,22 +41,47 @@ def assert_passed(result):
     assert not failures, "\n".join(m.line() + "\n    why: " + m.justification for m in failures)
 
 
+def assert_scoring_the_csvs_reproduces_the_run(name, result, folder):
+    """The run's files (as ``run`` writes them), scored as ``score CASE DIR`` does: the same
+    metrics, every field equal; and each metric is described by ``spec CASE``."""
+    from verification.output import write_results
+    from verification.score import score_results
+    from verification.spec import spec_text
+
+    case = CASES[name]
+    params = apply_overrides(case.parameters, case.ci_overrides)
+    write_results(folder, case, params, case.models_by_default, result, draw_figures=False)
+    outcome = score_results(case, params, folder, log=lambda *a, **k: None)
+    assert [m.as_dict() for m in outcome.metrics] == [m.as_dict() for m in result.metrics]
+    spec = spec_text(case, params)
+    for metric in result.metrics:
+        label = result.metric_models.get(metric.name)
+        prefix = next((p for p in (label, (label or "").replace("-", "_")) if p and metric.name.startswith(p)), None)
+        if prefix is None:
+            continue                    # a comparison of two of our models (sph_eq12_vs_eq14_front)
+        pattern = "MODEL" + re.sub(r"gauge\d+$", "gaugeN", re.sub(r"_t[\d.]+T$", "_tNT", metric.name[len(prefix):]))
+        assert pattern in spec, f"spec {name} does not describe {metric.name} ({pattern})"
+
+
 @pytest.mark.parametrize("name", ["ritter", "ideal-dambreak-slope", "viscous-lock", "deposit-slope",
                                   "deposit-slump", "laigle-a", "poiseuille-hb"])
-def test_case_agrees_at_ci_resolution(name):
+def test_case_agrees_at_ci_resolution(name, tmp_path):
     result = run_ci(name)
     assert result.metrics, f"{name} produced no metric"
+    assert_scoring_the_csvs_reproduces_the_run(name, result, tmp_path)
     assert_passed(result)
 
 
-def test_open_channel_sw1d_uniform_discharge():
+def test_open_channel_sw1d_uniform_discharge(tmp_path):
     result = run_ci("open-channel-hb", models=("analytic", "sw1d"))
+    assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
 
 
-def test_open_channel_sph_layer():
+def test_open_channel_sph_layer(tmp_path):
     """eq. (14) with 3 Morris wall rows (poiseuille-hb's discretisation), 20 layers."""
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
+    assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
 
 

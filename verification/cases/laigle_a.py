@@ -488,7 +488,9 @@ def _sph_vs_sw1d(params, result, label):
             "measurements/1D model (Fig. 5 shows ~10-20 %). The volume front does not depend on "
             "a thickness threshold that a one-particle sheet passes or not (issue 5)",
             asserted=True), model=label)
-    if result.has("front", label):
+    if not result.has("front", label):
+        result.skip(label, f"{label}_vs_sw1d_front", "no front.csv rows")
+    else:
         front_sph = _front_at(result, label, params.t_end)
         front_sw = _front_at(result, "sw1d-exact", params.t_end)
         result.derived[f"{label}_front_t_end_m"] = front_sph
@@ -512,6 +514,8 @@ def _sph_vs_sw1d(params, result, label):
             "x_front(sw1d) (informational)",
             "the 15 % of the t_end comparison; the early front (gate removal, not shallow) is where "
             "the models differ most", asserted=False), model=label)
+    if not result.has("gauges", label):
+        result.skip(label, f"{label}_vs_sw1d_peak_gaugeN", "no gauges.csv rows")
     for gauge, station in enumerate(params.gauges):
         t_s, h_s = _gauge_series(result, label, gauge)
         t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
