@@ -28,8 +28,18 @@ MODEL_STYLE = {
 }
 
 
+OUTSIDE_COLOURS = ("tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:gray")
+"""Colours of the models that are not ours (``score``: an outside code drawn beside ours)."""
+_OUTSIDE = {}
+
+
 def _style(model: str) -> dict:
-    return dict(MODEL_STYLE.get(model, dict(linestyle="-")))
+    """Our models' fixed styles; any other model a fixed colour of its own (thick, solid)."""
+    if model in MODEL_STYLE:
+        return dict(MODEL_STYLE[model])
+    if model not in _OUTSIDE:
+        _OUTSIDE[model] = OUTSIDE_COLOURS[len(_OUTSIDE) % len(OUTSIDE_COLOURS)]
+    return dict(color=_OUTSIDE[model], linestyle="-", linewidth=1.8)
 
 
 def caption_text(case: str, resolution: str, models) -> str:

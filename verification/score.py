@@ -264,7 +264,8 @@ def score_results(case, params, results_dir, models=None, role=None, reference_d
             _merge(result, ref_tables, set(extra))
             for label in extra:
                 result.roles[label] = OUR_LABELS[label]
-            sources.setdefault("ours", f"{', '.join(extra)} read from {reference_dir}")
+                result.add_model(OUR_LABELS[label])
+            sources.setdefault("ours", f"our {', '.join(extra)} read from {reference_dir} (the ours column)")
     for label in scored:
         if OUR_LABELS.get(label) is None:
             result.models.append(label)
@@ -311,7 +312,8 @@ def score_report(case, params, outcome) -> str:
              f"Results: `{outcome.results_dir}`; models scored: "
              + ", ".join(f"{label} (as {role})" for label, role in outcome.scored.items()) + ".", ""]
     if outcome.references:
-        lines += ["References: " + "; ".join(f"our {key} {where}" for key, where in outcome.references.items())
+        lines += ["References: " + "; ".join(where if key == "ours" else f"our {key} {where}"
+                                            for key, where in outcome.references.items())
                   + ". Exact solutions and data recomputed from the parameters.", ""]
     changed = [f"{k} = {v!r}" for k, v in _flatten_changed(case, params)]
     lines += [f"Parameters: {'the defaults' if not changed else 'defaults except ' + ', '.join(changed)}.", "",

@@ -205,3 +205,20 @@ def test_spec_states_what_to_write_for_every_case(name, capsys):
     for stem in case.tables:
         assert f"`{stem}.csv`" in out
     assert f"score {name} RESULTS_DIR" in out
+
+
+def test_scoring_the_folder_of_a_sw1d_run_reproduces_its_metrics_json_byte_for_byte(tmp_path, capsys):
+    """The command lines end to end on the fast ideal-dambreak-slope sw1d run (its SPH at CI
+    resolution is covered in test_cases): run writes the folder (with case.toml, which score
+    reads the parameters from), score writes metrics.json, and the two files are equal."""
+    run_dir, score_dir = tmp_path / "run", tmp_path / "score"
+    code, _, err = run_cli(["run", "ideal-dambreak-slope", "--models", "analytic,sw1d", "--set", "dp=0.01",
+                            "--out", str(run_dir), "--quiet", "--no-figures"], capsys)
+    assert code == 0, err
+    before = digest(run_dir)
+    code, _, err = run_cli(["score", "ideal-dambreak-slope", str(run_dir), "--out", str(score_dir),
+                            "--quiet", "--no-figures"], capsys)
+    assert code == 0, err
+    assert (score_dir / "metrics.json").read_bytes() == (run_dir / "metrics.json").read_bytes()
+    assert digest(run_dir) == before
+    assert "parameters from" in (score_dir / "score.md").read_text()
