@@ -212,7 +212,7 @@ def test_scoring_the_folder_of_a_sw1d_run_reproduces_its_metrics_json_byte_for_b
     resolution is covered in test_cases): run writes the folder (with case.toml, which score
     reads the parameters from), score writes metrics.json, and the two files are equal."""
     run_dir, score_dir = tmp_path / "run", tmp_path / "score"
-    code, _, err = run_cli(["run", "ideal-dambreak-slope", "--models", "analytic,sw1d", "--set", "dp=0.01",
+    code, _, err = run_cli(["run", "ideal-dambreak-slope", "--models", "analytic,sw1d", "--ci",
                             "--out", str(run_dir), "--quiet", "--no-figures"], capsys)
     assert code == 0, err
     before = digest(run_dir)
