@@ -8,6 +8,7 @@ the wall time per model, and links the figures.
 import time
 from pathlib import Path
 
+from .casefile import case_file_text
 from .cases import CASES
 from .overrides import apply_overrides
 from .output import prepare_output_folder
@@ -34,10 +35,12 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
         overrides = case.full_overrides if full else (case.ci_overrides if ci else ())
         params = apply_overrides(case.parameters, overrides)
         folder = prepare_output_folder(out_dir / name, overwrite=True)
+        models = case.models_in_full if full else case.models_by_default
+        # the resolved case file, as run writes it: `score CASE FOLDER` reads its parameters
+        (folder / "case.toml").write_text(case_file_text(case, params, models=models))
         log(f"== {name}")
         start = time.perf_counter()
         try:
-            models = case.models_in_full if full else case.models_by_default
             result = run_case(case, params, models, folder, progress=progress, log=log)
         except Exception as error:  # a case that crashes is reported, the others still run
             all_passed = False

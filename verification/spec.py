@@ -23,8 +23,9 @@ def _formats(case) -> list:
         lines.append(f"| `{stem}.csv` | `{spec.column_doc()}` | {', '.join(spec.units)} | {spec.what} |")
     lines += ["",
               "* `model`: your code's name (e.g. `pysph`); several models may share a file. Not one of",
-              f"  ours ({', '.join(OUR_LABELS)}): rows of ours are our runs, and the exact solutions and",
-              "  data are recomputed by `score`, never read.",
+              f"  ours ({', '.join(OUR_LABELS)}):",
+              "  rows of ours are our runs, and the exact solutions and data are recomputed by",
+              "  `score`, never read.",
               "* The columns exactly as above, in any order; no other column. No NaN or infinity: leave",
               "  the row out where a quantity is undefined (a dry bed has no front).",
               "* Times within the case's window [0, t_end]; positions in metres in the case's frame (x",
@@ -43,9 +44,9 @@ def spec_text(case, params) -> str:
              "",
              f"    python -m verification score {case.name} RESULTS_DIR [--as {roles}] [--set key=value ...]",
              "",
-             "`--as` says which of our models yours is scored like (default: "
-             f"{case.roles[0]}); `--set` gives your resolution (dp, ...) and any other parameter you",
-             "changed, as for `run`. Every number below is for the parameters listed at the end.", ""]
+             f"`--as` says which of our models yours is scored like (default: {case.roles[0]});",
+             "`--set` gives your resolution (dp, ...) and any other parameter you changed, as for",
+             "`run`. Every number below is for the parameters listed at the end.", ""]
     if case.references:
         refs = sorted({key for keys in case.references.values() for key in keys})
         lines += [f"Metrics that compare with our {', '.join(refs)} run it at the same parameters (or read it",

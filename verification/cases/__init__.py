@@ -2,8 +2,10 @@
 
 ``CASES`` maps the case name used on the command line to its
 :class:`~verification.cases.base.Case`. Case modules import the solvers lazily, inside
-their ``run`` function, so that ``python -m verification list`` is instant and a case
-whose model is missing fails only when it is run.
+their ``simulate`` and ``score`` functions, so that ``python -m verification list`` is
+instant and a case whose model is missing fails only when it is run. A new case: a module
+like ``ritter.py`` (parameters, ``simulate``, ``score``, ``spec``, ``scales``, ``CASE``),
+named in ``CASE_MODULES``.
 """
 import difflib
 import importlib
