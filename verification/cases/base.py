@@ -25,7 +25,6 @@ The command line and ``pytest verification/`` call the same ``CASE.run``, so wha
 tested is exactly what users run. A case's ``ci_overrides`` are the ``--set`` items
 that make it CI-sized; the tests apply them and assert every metric passes.
 """
-import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -348,6 +347,3 @@ class Case:
         if not set(self.roles) <= {"sw1d", "sph"} or not set(self.roles) <= set(self.models):
             raise ValueError(f"case {self.name}: roles must be among sw1d, sph and its models")
 
-
-def finite(value) -> bool:
-    return value is not None and math.isfinite(value)

@@ -85,7 +85,7 @@ from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import (RectangularLock, Sampling, add_sph_samples, damped_start, lock_in_tank, run_release,
-                    run_sw1d_flume)
+                    run_sw1d_flume, sw1d_volume_fronts)
 
 __all__ = ["DepositParameters", "CASE", "run", "simulate", "score", "spec", "scales", "creep_shear_rate",
            "deposit_body", "DEPOSIT_TABLES"]
@@ -164,8 +164,6 @@ def _material(params):
 
 # ----------------------------------------------------------------------------- simulate
 def simulate(params: DepositParameters, models, progress=False) -> CaseResult:
-    from sph2d.gauges import downstream_volume_front
-
     result = CaseResult()
     law, theta, _, _ = _material(params)
     if "analytic" in models:
@@ -176,8 +174,7 @@ def simulate(params: DepositParameters, models, progress=False) -> CaseResult:
         with timed(result, "sw1d"):
             sw = _run_sw1d(params, theta, law, dx, progress)
         add_sw1d_run(result, "sw1d", sw)
-        result.table("volume_front").extend("sw1d", np.asarray(sw.times, float), [
-            downstream_volume_front(sw.faces[:-1], sw.faces[1:], h * sw.dx) for h in sw.h])
+        result.table("volume_front").extend("sw1d", *sw1d_volume_fronts(sw))
         result.add_diagnostic("sw1d", "max_speed_t_end_m_s", float(np.max(np.abs(sw.u[-1]))))
     if "sph" in models:
         result.add_model("sph", "sph", "sph")
@@ -393,7 +390,7 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
     t_sph, x_sph = result.series("volume_front", label, "t", "x_front")
     match = result.matching_time("volume_front", label, params.sph_t_end)
     if t_sw.size == 0 or match is None:
-        result.skip(label, f"{label}_vs_sw1d_volume_front", f"no volume_front.csv row at sph_t_end")
+        result.skip(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv row at sph_t_end")
         return
     k = int(np.argmin(np.abs(t_sw - params.sph_t_end)))
     sw_front = float(x_sw[k])

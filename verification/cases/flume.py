@@ -22,7 +22,8 @@ Reservoirs:
 Models:
 
 * sw1d: :func:`run_sw1d_flume` (wall upstream, outflow downstream) on the grid the case
-  chooses (:func:`padded_grid`: from 4 cells behind the reservoir);
+  chooses (:func:`padded_grid`: from 4 cells behind the reservoir), and the volume front of
+  its profiles (:func:`sw1d_volume_fronts`);
 * SPH: :func:`build_sph_flume` (the wedge), :func:`lock_in_tank` (a lock between a back
   wall and the gate), :func:`damped_start`, and :func:`run_release`, which removes the gate
   and samples what the case asks for (:class:`Sampling`: fronts, volume fronts, gauges,
@@ -38,6 +39,7 @@ import numpy as np
 from .common import GRAVITY
 
 __all__ = ["WedgeReservoir", "wedge_reservoir", "RectangularLock", "padded_grid", "run_sw1d_flume",
+           "sw1d_volume_fronts",
            "build_sph_flume", "bed_rows", "lock_in_tank", "damped_start", "Sampling", "run_release",
            "add_sph_samples"]
 
@@ -90,6 +92,16 @@ def wedge_reservoir(slope_percent: float, vertical_depth: float) -> WedgeReservo
     length = vertical_depth / math.sin(theta)
     normal_depth = vertical_depth / math.cos(theta)
     return WedgeReservoir(theta, vertical_depth, normal_depth, length, 0.5 * length * normal_depth)
+
+
+def sw1d_volume_fronts(run, fraction=0.05):
+    """(t, x_q) of a sw1d run: the volume front of :func:`sph2d.gauges.downstream_volume_front`
+    on the cells' volumes h dx at every output time (the SPH front's definition, cell for
+    particle)."""
+    from sph2d.gauges import downstream_volume_front
+
+    fronts = [downstream_volume_front(run.faces[:-1], run.faces[1:], h * run.dx, fraction) for h in run.h]
+    return np.asarray(run.times, float), np.asarray(fronts)
 
 
 def padded_grid(reservoir, dx, flume_length):

@@ -95,17 +95,12 @@ import numpy as np
 from ..compare import Metric, arrival_time, relative_error
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
 from ..runtime import LOGGER
-from .base import Case, CaseResult, Table, front_table
+from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
+from .flume import (Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume,
+                    sw1d_volume_fronts, wedge_reservoir)
 
-__all__ = ["LaigleParameters", "CASE", "run", "simulate", "score", "reservoir_geometry", "volume_front_table"]
-
-
-def volume_front_table() -> Table:
-    """``volume_front.csv``: model, t [s], x_q [m] (the volume front, both models): the
-    columns of ``front.csv``."""
-    return front_table()
+__all__ = ["LaigleParameters", "CASE", "run", "simulate", "score", "reservoir_geometry"]
 
 
 @dataclass(frozen=True)
@@ -199,8 +194,7 @@ def simulate(params: LaigleParameters, models, progress=False) -> CaseResult:
             result.add_model("sw1d", label, "sw1d")
             with timed(result, label):
                 run_ = _run_sw1d(params, geometry, method, progress)
-            result.tables.setdefault("volume_front", volume_front_table()).extend(
-                label, *_sw1d_volume_fronts(params, run_))
+            result.table("volume_front").extend(label, *sw1d_volume_fronts(run_, params.front_volume_fraction))
             add_sw1d_run(result, label, _at_snapshot_times(params, run_))
             result.add_diagnostic(label, "volume_t0_m2", float(run_.mass_history[0]))
             result.add_diagnostic(label, "volume_t_end_m2", float(run_.mass_history[-1]))
@@ -224,16 +218,6 @@ def _run_sw1d(params, geometry, method, progress):
                           friction_law=params.rheology.law(), friction_method=method,
                           t_end=params.t_end, output_times=output_times, gauges=params.gauges,
                           front_threshold=params.front_threshold, progress=progress)
-
-
-def _sw1d_volume_fronts(params, run_):
-    """(t, x_q): the volume front of :func:`sph2d.gauges.downstream_volume_front` on the
-    cells' volumes h dx at every output time (the SPH front's definition, cell for particle)."""
-    from sph2d.gauges import downstream_volume_front
-
-    fronts = [downstream_volume_front(run_.faces[:-1], run_.faces[1:], h * run_.dx,
-                                      params.front_volume_fraction) for h in run_.h]
-    return np.asarray(run_.times, float), np.asarray(fronts)
 
 
 def _at_snapshot_times(params, run_):
