@@ -370,8 +370,9 @@ def _sw1d_metrics(params, geometry, result):
             arrival_c = arrival_time(t_c, h_c, params.front_threshold)
             arrival_deviation = max(arrival_deviation, abs(arrival_c - arrival_e) / arrival_e)
         if result.has("gauges", label):
+            who = "Coussot" if label == "sw1d-coussot" else label
             result.add_metric(Metric(f"{name}_vs_exact_peak_thickness", peak_deviation, 0.05, "-",
-                                     "max over gauges of |peak h (Coussot) - peak h (exact)| / peak h (exact)",
+                                     f"max over gauges of |peak h ({who}) - peak h (exact)| / peak h (exact)",
                                      justification), model=label)
             result.add_metric(Metric(f"{name}_vs_exact_arrival", arrival_deviation, 0.05, "-",
                                      "max over gauges of the relative difference in arrival time",
