@@ -25,7 +25,9 @@ Layout (one concept per module):
   own ``score``); :mod:`verification.spec` ``spec`` (what an outside code must write);
 * :mod:`verification.compare`     agreement figures (:class:`~verification.compare.Metric`);
 * :mod:`verification.output`      the run folder: case.json, metrics.json, CSVs, PNGs;
-* :mod:`verification.plots`       the figures; :mod:`verification.report` the report.
+* :mod:`verification.plots`       the figures; :mod:`verification.report` the report;
+* :mod:`verification.sweep`       parametric sweeps and uncertainty bands on Dask
+  (``python -m verification sweep``; figures in :mod:`verification.sweep_plots`).
 
 In Python::
 

@@ -80,11 +80,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l1_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import (RectangularLock, Sampling, add_sph_samples, damped_start, lock_in_tank, run_release,
+from .flume import (RectangularLock, Sampling, add_sph_samples, damped_start, lock_walls, run_release,
                     run_sw1d_flume, sw1d_volume_fronts)
 
 __all__ = ["DepositParameters", "CASE", "run", "simulate", "score", "spec", "scales", "creep_shear_rate",
@@ -140,6 +140,7 @@ class DepositParameters(ParameterSet):
     viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit; explicit: the "
                                                "paper's, ~150x the steps here)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         for name in ("lock_thickness", "reservoir_length"):
@@ -213,21 +214,23 @@ def build_sph(params: DepositParameters, theta: float):
     spacing ``sph_dp`` filling [-L, 0] x [0, lock_thickness]; single lines of boundary
     particles at dp/3 (the paper's): the bed (y = 0, from x = -L to the flume end), the
     upstream wall (x = -L) and the gate (x = 0), both 1.5 lock thicknesses high
-    (:func:`~verification.cases.flume.lock_in_tank`). Sound speed c = U_ref / mach with
+    (:func:`~verification.cases.flume.lock_walls`). Sound speed c = U_ref / mach with
     U_ref = 2 sqrt(g cos(theta) h_0) (the frictionless front speed of the lock, an upper
     bound for any velocity of the release); K_b = g h_0.
     """
     from sph2d import SPHParameters
+    from sph2d.cases import lattice_in_box
 
     dp, length, depth = params.sph_dp, params.reservoir_length, params.lock_thickness
-    fluid, walls = lock_in_tank(dp, length, depth, params.flume_length)
+    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
+    walls = lock_walls(dp, length, depth, params.flume_length, params.sph)
     margin = 10 * dp
     sph = SPHParameters(
         dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
         u_ref=2.0 * math.sqrt(GRAVITY * math.cos(theta) * depth), mach=params.mach,
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=params.momentum, cfl=params.cfl, beta=3.0, viscous_dt_factor=params.viscous_dt_factor,
-        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
+        boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(), **params.sph.sph_options(),
         domain=(-length - margin, params.flume_length + margin, -margin, 3.0 * depth + margin))
     return sph, fluid, walls
 
@@ -375,6 +378,14 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
         "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
         "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"),
         model=label)
+    result.add_metric(Metric(
+        f"{label}_body_thickness_over_arrest_depth_from_below", body / h_c, 1.0 - h / h_c, "-",
+        "the same median thickness / h_c, bounded from below",
+        "not a law (any layer thinner than h_c is static, and an inertial release can thin "
+        "below it: sw1d's slump median is 0.78 h_c), but every SPH deposit measured sits at h_c + "
+        "O(h) (deposit-slump 1.04-1.24 h_c at dp = 3-6 mm, deposit-slope 1.40-1.62 h_c): a body "
+        "more than one smoothing length below h_c would be a change of model, not of resolution",
+        comparison=">="), model=label)
     x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
     error = relative_l1_error(s, h_model, s, h_exact)
     result.derived.update({f"{label}_tip_m": x_tip, f"{label}_front_shape_l1": error})
@@ -472,7 +483,8 @@ upslope (200 points).
 * `MODEL_at_rest` = max_speed_t_end_m_s / (gamma* max h), gamma* the regularised law's creep
   shear rate at the yield stress; must be <= 1.
 * `MODEL_body_thickness_over_arrest_depth`: the median h between the 90 % and the 10 % volume
-  fronts of your profile (bins 3 sph_dp wide) / h_c; must be <= 1 + 1.3 sph_dp / h_c.
+  fronts of your profile (bins 3 sph_dp wide) / h_c; must be <= 1 + 1.3 sph_dp / h_c, and
+  `MODEL_body_thickness_over_arrest_depth_from_below` the same, >= 1 - 1.3 sph_dp / h_c.
 * `MODEL_front_shape` (informational) and `MODEL_vs_sw1d_volume_front` (informational:
   |x_5 % - x_5 %(sw1d)| / |x_5 %(sw1d)| at sph_t_end, our sw1d run on demand).
 """

@@ -24,8 +24,9 @@ Models:
 * sw1d: :func:`run_sw1d_flume` (wall upstream, outflow downstream) on the grid the case
   chooses (:func:`padded_grid`: from 4 cells behind the reservoir), and the volume front of
   its profiles (:func:`sw1d_volume_fronts`);
-* SPH: :func:`build_sph_flume` (the wedge), :func:`lock_in_tank` (a lock between a back
-  wall and the gate), :func:`damped_start`, and :func:`run_release`, which removes the gate
+* SPH: :func:`build_sph_flume` (the wedge), :func:`lock_walls` (the walls of a lock between
+  a back wall and the gate: the paper's lines or dummy rows), :func:`damped_start`, and
+  :func:`run_release`, which removes the gate
   and samples what the case asks for (:class:`Sampling`: fronts, volume fronts, gauges,
   volume gauges, thickness profiles, particle snapshots) into the long-format tables
   (:func:`add_sph_samples`).
@@ -39,9 +40,8 @@ import numpy as np
 from .common import GRAVITY
 
 __all__ = ["WedgeReservoir", "wedge_reservoir", "RectangularLock", "padded_grid", "run_sw1d_flume",
-           "sw1d_volume_fronts",
-           "build_sph_flume", "bed_rows", "lock_in_tank", "damped_start", "Sampling", "run_release",
-           "add_sph_samples"]
+           "sw1d_volume_fronts", "build_sph_flume", "bed_rows", "dummy_walls", "lock_walls", "DUMMY_ROWS",
+           "damped_start", "Sampling", "run_release", "add_sph_samples"]
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,7 @@ def run_sw1d_flume(reservoir, *, dx=None, flume_length=None, grid=None, rho, fri
 
 def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, momentum,
                     boundary_stiffness, artificial_viscosity=0.0, u_ref=None, bed_layers=1,
-                    bed_layer_spacing=None, wall_stress_form=False, viscous=None):
+                    bed_layer_spacing=None, wall_stress_form=False, viscous=None, numerics=None):
     """SPHParameters, fluid lattice and walls (bed, upstream end, gate) of the flume.
 
     Fluid: square lattice of spacing dp inside the wedge (``sph2d.cases.lattice_in_polygon``),
@@ -154,6 +154,12 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
 
     ``viscous``: a :class:`~verification.parameters.ViscousParameters` (``None``: the
     explicit viscous terms of the paper; ``integration = "implicit"``: :mod:`sph2d.implicit`).
+
+    ``numerics``: a :class:`~verification.parameters.SPHNumerics` (``None``: the paper's). With
+    ``wall_model = "dummy"`` (a departure: Adami et al. 2012, ``sph2d.SPHParameters.wall_model``)
+    every wall is :data:`DUMMY_ROWS` rows of particles at spacing dp behind its surface
+    (:func:`dummy_walls`), the fluid's first row dp/2 from it; ``bed_layers`` and eq. (18)'s
+    K_b are then not used.
     """
     from sph2d import SPHParameters, Wall
     from sph2d.cases import lattice_in_polygon, wall_segment
@@ -164,11 +170,14 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
     fluid = lattice_in_polygon(wedge, dp)
     x_back = -reservoir.length - dp
     wall_height = 1.25 * reservoir.normal_depth
-    walls = [
-        bed_rows(x_back, flume_length, dp, bed_layers, bed_layer_spacing),
-        Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
-        Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
-    ]
+    if numerics is not None and numerics.wall_model == "dummy":
+        walls = dummy_walls(x_back, flume_length, dp, 0.5 * wall_height, wall_height)
+    else:
+        walls = [
+            bed_rows(x_back, flume_length, dp, bed_layers, bed_layer_spacing),
+            Wall("upstream", wall_segment((x_back, spacing), (x_back, 0.5 * wall_height), spacing)),
+            Wall("gate", wall_segment((0.0, spacing), (0.0, wall_height), spacing)),
+        ]
     if u_ref is None:
         u_ref = 2.0 * math.sqrt(GRAVITY * math.cos(theta) * reservoir.normal_depth)
     margin = 10 * dp
@@ -177,11 +186,57 @@ def build_sph_flume(reservoir, *, dp, flume_length, rho, law, B, mach, cfl, mome
         gravity=(GRAVITY * math.sin(theta), -GRAVITY * math.cos(theta)),
         momentum=momentum, cfl=cfl, beta=3.0, boundary_stiffness=boundary_stiffness,
         artificial_viscosity=artificial_viscosity, wall_stress_form=wall_stress_form,
-        **({} if viscous is None else viscous.sph_options()),
+        **({} if viscous is None else viscous.sph_options()), **({} if numerics is None else numerics.sph_options()),
         domain=(x_back - margin, flume_length + margin, -margin,
                 reservoir.normal_depth + 0.5 + margin),
     )
     return sph, fluid, walls
+
+
+DUMMY_ROWS = 3
+"""Rows of dummy wall particles: 3 dp >= the kernel support 2 h = 2.6 dp of the fluid's first row."""
+
+
+def dummy_walls(x_back, x_end, dp, upstream_height, gate_height, gate_x=0.0):
+    """The flume's walls as dummy particles (Adami et al. 2012): the bed surface y = 0 with
+    rows at y = -dp/2, -3 dp/2, ... from x_back - DUMMY_ROWS dp to ``x_end``; the upstream wall
+    surface x = x_back + dp (the reservoir's end, x_back being one dp behind it as for the
+    paper's walls) and the gate surface ``gate_x`` with columns behind them (upstream of the
+    first, downstream of the second) up to their heights. Each particle stands for dp^2.
+    The fluid lattice's first row and column lie dp/2 inside these surfaces."""
+    from sph2d import Wall
+
+    offsets = (np.arange(DUMMY_ROWS) + 0.5) * dp
+    bed_x = np.arange(x_back - DUMMY_ROWS * dp + 0.5 * dp, x_end, dp)
+    bed = np.concatenate([np.column_stack([bed_x, np.full_like(bed_x, -d)]) for d in offsets])
+
+    def column(x_surface, height, direction):
+        ys = np.arange(0.5 * dp, height, dp)
+        return np.concatenate([np.column_stack([np.full_like(ys, x_surface + direction * d), ys]) for d in offsets])
+
+    upstream_surface = x_back + dp
+    return [Wall("bed", bed, particle_volume=dp * dp),
+            Wall("upstream", column(upstream_surface, upstream_height, -1.0), particle_volume=dp * dp),
+            Wall("gate", column(gate_x, gate_height, 1.0), particle_volume=dp * dp)]
+
+
+def lock_walls(dp, length, depth, flume_length, numerics=None, back_x=None, gate_x=None, height=1.5):
+    """The walls of a rectangular lock [-length, 0] x [0, depth] on a flat bed: the paper's
+    single lines at dp/3 (bed from ``back_x``, back wall at ``back_x`` and gate at ``gate_x``,
+    both ``height`` lock depths high; defaults -length and 0), or with ``numerics.wall_model
+    = "dummy"`` :func:`dummy_walls` with their surfaces at x = -length, x = 0 and y = 0 (dp/2
+    from the lattice of ``sph2d.cases.lattice_in_box(-length, 0, 0, depth, dp)``)."""
+    from sph2d import Wall
+    from sph2d.cases import wall_segment
+
+    back_x = -length if back_x is None else back_x
+    gate_x = 0.0 if gate_x is None else gate_x
+    if numerics is not None and numerics.wall_model == "dummy":
+        return dummy_walls(-length - dp, flume_length, dp, height * depth, height * depth, gate_x=0.0)
+    spacing = dp / 3.0
+    return [Wall("bed", wall_segment((back_x, 0.0), (flume_length, 0.0), spacing)),
+            Wall("back", wall_segment((back_x, spacing), (back_x, height * depth), spacing)),
+            Wall("gate", wall_segment((gate_x, spacing), (gate_x, height * depth), spacing))]
 
 
 def bed_rows(x_start, x_end, dp, layers=1, layer_spacing=None, beta=3.0):
@@ -247,28 +302,6 @@ def damped_start(sph, fluid, walls, relax_steps: int, relax_B: float = 0.0):
         sim = Simulation(sph, relaxed["positions"], walls=walls, fluid_densities=relaxed["density"],
                          fluid_masses=relaxed["mass"])
     return sim, relaxed, dt_limits
-
-
-def lock_in_tank(dp, length, depth, flume_length, wall_offset=0.0, back_name="upstream"):
-    """(fluid, walls) of a rectangular lock between a back wall and the gate, for sph2d.
-
-    Fluid: cell-centred lattice of spacing dp filling [-length, 0] x [0, depth] at rho0.
-    Walls: single lines of boundary particles at dp/3 (the paper's): the bed (y = 0, from
-    the back wall to ``flume_length``), the back wall (``back_name``) at x = -length -
-    ``wall_offset`` and the gate ("gate") at x = ``wall_offset``, both 1.5 depth high.
-    """
-    from sph2d import Wall
-    from sph2d.cases import lattice_in_box, wall_segment
-
-    spacing = dp / 3.0
-    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
-    x_back = -length - wall_offset
-    walls = [
-        Wall("bed", wall_segment((x_back, 0.0), (flume_length, 0.0), spacing)),
-        Wall(back_name, wall_segment((x_back, spacing), (x_back, 1.5 * depth), spacing)),
-        Wall("gate", wall_segment((wall_offset, spacing), (wall_offset, 1.5 * depth), spacing)),
-    ]
-    return fluid, walls
 
 
 @dataclass(frozen=True)

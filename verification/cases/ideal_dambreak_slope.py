@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, relative_l1_error
-from ..parameters import ParameterSet, ViscousParameters, parameter
+from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
@@ -63,6 +63,7 @@ class IdealDamBreakParameters(ParameterSet):
                                  doc="SPH damped steps with the gate closed")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         from analytic import ancey_front_position, ancey_scales
@@ -227,7 +228,8 @@ def _run_sph(params, reservoir, scales, times, result, progress):
         reservoir, dp=params.dp, flume_length=params.flume_length, rho=params.rho,
         law=newtonian(params.sph_viscosity), B=10.0, mach=params.mach, cfl=0.5, momentum="eq12",
         boundary_stiffness=GRAVITY * params.gate_depth,
-        u_ref=scales.velocity * (2.0 + params.t_end / scales.time), viscous=params.viscous)
+        u_ref=scales.velocity * (2.0 + params.t_end / scales.time), viscous=params.viscous,
+        numerics=params.sph)
     result.derived["sph_fluid_particles"] = int(fluid.shape[0])
     sim, _, _ = damped_start(sph, fluid, walls, params.relax_steps)
     profile_times = [t * scales.time for t in times]

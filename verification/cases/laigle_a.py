@@ -93,7 +93,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, arrival_time, relative_error
-from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -152,6 +152,7 @@ class LaigleParameters(ParameterSet):
     bed_layer_spacing: float = parameter(1.0 / 3.0, unit="dp", minimum=0.0, maximum=2.0,
                                          exclusive_minimum=True,
                                          doc="SPH bed: spacing of the rows below the bed line")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
     viscous: ViscousParameters = parameter(ViscousParameters(integration="implicit"), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit; explicit: the "
                                                "paper's)")
@@ -233,7 +234,7 @@ def _build_sph(params, geometry, momentum):
                            boundary_stiffness=GRAVITY * params.gate_depth,
                            bed_layers=params.bed_layers, wall_stress_form=params.wall_stress_form,
                            bed_layer_spacing=params.bed_layer_spacing * params.dp,
-                           viscous=params.viscous)
+                           viscous=params.viscous, numerics=params.sph)
 
 
 def _run_sph(params, geometry, momentum, result, progress):
@@ -501,25 +502,32 @@ def _sph_vs_sw1d(params, result, label):
             "the models differ most", asserted=False), model=label)
     if not result.has("gauges", label):
         result.skip(label, f"{label}_vs_sw1d_peak_gaugeN", "no gauges.csv rows")
+        return
     for gauge, station in enumerate(params.gauges):
         t_s, h_s = _gauge_series(result, label, gauge)
         t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
-        if h_s.size == 0 or h_w.max() <= params.front_threshold or h_s.max() <= 0.0:
+        if h_w.max() <= params.front_threshold:
+            result.notes.append(f"{label}: gauge {gauge + 1} at x = {station:g} m is dry in sw1d up to "
+                                f"t_end = {params.t_end:g} s; not compared")
             continue
+        if h_s.size == 0:
+            result.skip(label, f"{label}_vs_sw1d_peak_gauge{gauge + 1}", f"no gauges.csv rows of gauge {gauge}")
+            continue
+        # a gauge that sw1d wets and SPH leaves dry fails: no reading, both differences inf
+        peak = relative_error(h_s.max(), h_w.max()) if h_s.max() > 0.0 else math.inf
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_peak_gauge{gauge + 1}", relative_error(h_s.max(), h_w.max()),
+            f"{label}_vs_sw1d_peak_gauge{gauge + 1}", peak,
             max(0.25, 1.5 * params.dp / h_w.max()), "-",
-            f"relative difference of the peak thickness at x = {station:g} m",
+            f"relative difference of the peak thickness at x = {station:g} m (inf if SPH stays dry)",
             "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
-            "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)", asserted=False), model=label)
+            "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)"), model=label)
         arrival_s = arrival_time(t_s, h_s, 0.5 * params.dp)
         arrival_w = arrival_time(t_w, h_w, params.front_threshold)
+        arrival = abs(arrival_s - arrival_w) / arrival_w if math.isfinite(arrival_s) else math.inf
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}",
-            abs(arrival_s - arrival_w) / arrival_w, 0.2, "-",
-            f"relative difference of the arrival time at x = {station:g} m",
-            "front speeds of the two models agree to ~15 %, arrival within 20 %",
-            asserted=False), model=label)
+            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, 0.2, "-",
+            f"relative difference of the arrival time at x = {station:g} m (inf if SPH stays dry)",
+            "front speeds of the two models agree to ~15 %, arrival within 20 %"), model=label)
 
 
 # ----------------------------------------------------------------------------- figures
@@ -614,8 +622,10 @@ or read with `--reference DIR`.
 * `MODEL_stays_in_flume` = max_x_t_end_m; must be <= flume_length.
 * `MODEL_vs_sw1d_volume_front` = max over your outputs t in [t_end/2, t_end] of |x_q - x_q(sw1d-exact)| /
   x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= 0.15.
-* informational: `MODEL_vs_sw1d_front` (at t_end), `MODEL_vs_sw1d_front_max_over_time`, and per gauge
-  `MODEL_vs_sw1d_peak_gaugeN`, `MODEL_vs_sw1d_arrival_gaugeN` (arrival: h first above dp/2).
+* per gauge N that sw1d-exact wets: `MODEL_vs_sw1d_peak_gaugeN` (relative difference of the peak h;
+  must be <= max(0.25, 1.5 dp / peak)) and `MODEL_vs_sw1d_arrival_gaugeN` (of the time h first exceeds
+  dp/2, sw1d's front_threshold; must be <= 0.2); inf, a failure, if your gauge stays dry.
+* informational: `MODEL_vs_sw1d_front` (at t_end) and `MODEL_vs_sw1d_front_max_over_time`.
 
 `--as sw1d`:
 * `MODEL_volume_balance` = |V(t_end) + outflow - V(0)| / V(0) <= 1e-10; `MODEL_outflow` = outflow / V(0) <= 1e-9.

@@ -34,10 +34,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
-from ..parameters import ParameterSet, ViscousParameters, parameter
+from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_in_tank, run_release, run_sw1d_flume
+from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_walls, run_release, run_sw1d_flume
 
 __all__ = ["RitterParameters", "CASE", "run", "simulate", "score"]
 
@@ -72,6 +72,7 @@ class RitterParameters(ParameterSet):
                                                       "of the exact front")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         wave_speed = math.sqrt(GRAVITY * self.gate_depth)
@@ -145,14 +146,16 @@ def _run_sph(params, result, progress):
     """Water lock in a tank (bed + back wall, gate removed after the damped start)."""
     from analytic import newtonian
     from sph2d import SPHParameters
+    from sph2d.cases import lattice_in_box
 
     dp, h0, length = params.dp, params.gate_depth, params.reservoir_length
-    fluid, walls = lock_in_tank(dp, length, h0, params.flume_length, wall_offset=dp / 2, back_name="back")
+    fluid = lattice_in_box(-length, 0.0, 0.0, h0, dp)
+    walls = lock_walls(dp, length, h0, params.flume_length, params.sph, back_x=-length - dp / 2, gate_x=dp / 2)
     wave_speed = math.sqrt(GRAVITY * h0)
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=newtonian(params.sph_viscosity), B=10.0,
                         u_ref=2.0 * wave_speed, mach=0.1, gravity=(0.0, -GRAVITY), cfl=0.5,
-                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(),
+                        boundary_stiffness=GRAVITY * h0, **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * h0 + margin))
     times = _output_times(params)

@@ -77,10 +77,10 @@ import numpy as np
 import muddy_data
 
 from ..compare import Metric, max_relative_deviation
-from ..parameters import ParameterSet, RheologyParameters, ViscousParameters, parameter
+from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .flume import RectangularLock, Sampling, add_sph_samples, lock_in_tank, run_release, run_sw1d_flume
+from .flume import RectangularLock, Sampling, add_sph_samples, lock_walls, run_release, run_sw1d_flume
 
 __all__ = ["ViscousLockParameters", "CASE", "run", "simulate", "score", "load_front_data", "build_sph",
            "sph_output_times"]
@@ -149,6 +149,7 @@ class ViscousLockParameters(ParameterSet):
                                          doc="eq. (19)'s viscous limit factor (paper 0.1; see module doc)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
+    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -266,20 +267,23 @@ def build_sph(params: ViscousLockParameters):
     Fluid: cell-centred lattice of spacing dp = params.dp * sph_coarsening filling the
     lock [-L, 0] x [0, H]. Walls: single lines of boundary particles at dp/3 (the paper's):
     the bed (y = 0, from the back wall to the channel end), the back wall and the gate
-    (x = -L - dp/2 and x = dp/2, 1.5 H high; :func:`~verification.cases.flume.lock_in_tank`).
+    (x = -L - dp/2 and x = dp/2, 1.5 H high; :func:`~verification.cases.flume.lock_walls`).
     Sound speed c = U_ref / mach with U_ref = 2 sqrt(g H); K_b = g H (eq. 18).
     """
     from sph2d import SPHParameters
+    from sph2d.cases import lattice_in_box
 
     dp = params.dp * params.sph_coarsening
     length, depth = params.reservoir_length, params.gate_depth
-    fluid, walls = lock_in_tank(dp, length, depth, params.flume_length, wall_offset=dp / 2, back_name="back")
+    fluid = lattice_in_box(-length, 0.0, 0.0, depth, dp)
+    walls = lock_walls(dp, length, depth, params.flume_length, params.sph, back_x=-length - dp / 2, gate_x=dp / 2)
     margin = 10 * dp
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=params.rheology.law(), B=params.rheology.B,
                         u_ref=2.0 * math.sqrt(GRAVITY * depth), mach=params.mach,
                         gravity=(0.0, -GRAVITY), momentum=params.momentum, cfl=params.cfl,
                         viscous_dt_factor=params.viscous_dt_factor,
                         boundary_stiffness=GRAVITY * depth, **params.viscous.sph_options(),
+                        **params.sph.sph_options(),
                         domain=(-length - margin, params.flume_length + margin, -margin,
                                 2 * depth + margin))
     return sph, fluid, walls
