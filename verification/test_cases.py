@@ -181,10 +181,8 @@ def test_deposit_slope_sph_deposit_at_2mm():
 def test_laigle_a_dry_sph_gauge_fails():
     """A gauge that sw1d wets and SPH leaves dry must fail its peak and arrival metrics
     (before, such a gauge was skipped, so a run whose SPH never reached a gauge passed).
-    A coarse run (dp = 2 cm, 0.6 s), then the SPH series of gauge 1 set to zero and the SPH
-    metrics recomputed."""
-    from verification.cases import laigle_a
-
+    A coarse run (dp = 2 cm, 0.6 s), then the SPH series of gauge 1 set to zero and the tables
+    scored again (``score`` reads only the tables)."""
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, ["dp=0.02", "t_end=0.6", "relax_steps=300", "gauges=0.5"])
     result = case.run(params, ("sw1d", "sph"), progress=False)
@@ -192,7 +190,7 @@ def test_laigle_a_dry_sph_gauge_fails():
     assert result.table("gauges").select(model="sw1d-exact", gauge=0)[-1][4] > params.front_threshold
     gauges = result.table("gauges")
     gauges.rows = [row if row[0] != label else (*row[:4], 0.0) for row in gauges.rows]
-    result.metrics = [m for m in result.metrics if not m.name.startswith(label)]
-    laigle_a._sph_metrics(params, laigle_a.reservoir_geometry(params), {label: None, "sw1d-exact": None}, result)
+    result.metrics, result.metric_models = [], {}
+    case.score(params, result)
     failed = {m.name for m in result.failures()}
     assert {f"{label}_vs_sw1d_peak_gauge1", f"{label}_vs_sw1d_arrival_gauge1"} <= failed
