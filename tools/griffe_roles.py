@@ -1,0 +1,58 @@
+"""Griffe extension for the documentation site: the docstrings' Sphinx roles as API links.
+
+The docstrings of this project are plain text with Sphinx-style roles
+(:func:`name`, :mod:`sph2d.equations`, :class:`~sph2d.state.SPHParameters`, ...).
+mkdocstrings renders docstrings as Markdown, where a role would show as literal text.
+This extension rewrites each role into an *optional* mkdocs-autorefs reference: a link
+to the API anchor when the target is on the site, plain code otherwise (no warning, so
+``mkdocs build --strict`` stays quiet about names the site does not render, such as
+private helpers).
+
+A dotted target that starts with one of the project's packages is taken as absolute;
+any other name is looked up beside the documented object (its module, then its class).
+"""
+from __future__ import annotations
+
+import re
+
+import griffe
+
+PACKAGES = ("analytic", "muddy_data", "sph2d", "sw1d", "verification")
+ROLE = re.compile(r":(?:func|mod|class|meth|attr|data|obj|exc):`(~?)([\w.]+)(?:\(\))?`")
+
+
+def _identifier(obj, target: str) -> str:
+    if target.split(".")[0] in PACKAGES:
+        return target
+    module = obj if obj.is_module else obj.module
+    if obj.is_class and "." not in target:
+        return f"{obj.path}.{target}"
+    if obj.parent is not None and obj.parent.is_class and "." not in target \
+            and target in obj.parent.members:
+        return f"{obj.parent.path}.{target}"
+    return f"{module.path}.{target}"
+
+
+def rewrite_roles(obj, text: str) -> str:
+    """``text`` with every Sphinx role replaced by an optional autorefs reference."""
+
+    def replace(match):
+        short, target = match.group(1), match.group(2)
+        title = target.rsplit(".", 1)[-1] if short else target
+        return (f'<autoref identifier="{_identifier(obj, target)}" optional>'
+                f"<code>{title}</code></autoref>")
+
+    return ROLE.sub(replace, text)
+
+
+class SphinxRoles(griffe.Extension):
+    """Rewrite the Sphinx roles of every docstring (see the module docstring)."""
+
+    def on_package(self, *, pkg, **kwargs) -> None:
+        """Once a package is loaded (its whole tree known), rewrite every docstring in it."""
+        stack = [pkg]
+        while stack:
+            obj = stack.pop()
+            if obj.docstring is not None:
+                obj.docstring.value = rewrite_roles(obj, obj.docstring.value)
+            stack.extend(member for member in obj.members.values() if not member.is_alias)
