@@ -32,6 +32,7 @@ nav:
       - api/sw1d.md
       - api/sph2d.md
       - api/verification.md
+      - api/muddy_data.md
 
 hooks:
   - tools/mkdocs_hooks.py
@@ -61,7 +62,7 @@ plugins:
           paths: ["."]
           options:
             docstring_style: null
-            show_submodules: true
+            show_submodules: false
             show_if_no_docstring: true
             show_source: true
             members_order: source
@@ -72,7 +73,5 @@ plugins:
             show_object_full_path: false
             show_symbol_type_heading: true
             show_signature_annotations: false
-            separate_signature: true
-            line_length: 88
             extensions:
               - tools/griffe_roles.py:SphinxRoles

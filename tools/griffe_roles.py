@@ -1,7 +1,8 @@
 """Griffe extension for the documentation site: the docstrings' Sphinx roles as API links.
 
 The docstrings of this project are plain text with Sphinx-style roles
-(:func:`name`, :mod:`sph2d.equations`, :class:`~sph2d.state.SPHParameters`, ...).
+(:func:`name`, :mod:`sph2d.equations`, :class:`~sph2d.state.SPHParameters`, ...) and
+reST literals (``sph2d.gauges.front_position``, ``text::`` before a code block).
 mkdocstrings renders docstrings as Markdown, where a role would show as literal text.
 This extension rewrites each role into an *optional* mkdocs-autorefs reference: a link
 to the API anchor when the target is on the site, plain code otherwise (no warning, so
@@ -10,6 +11,8 @@ private helpers).
 
 A dotted target that starts with one of the project's packages is taken as absolute;
 any other name is looked up beside the documented object (its module, then its class).
+A reST literal that is a dotted project name becomes such a link too, and a prose line
+ending in ``::`` ends in one colon (the Markdown code block follows by its indentation).
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ import griffe
 
 PACKAGES = ("analytic", "muddy_data", "sph2d", "sw1d", "verification")
 ROLE = re.compile(r":(?:func|mod|class|meth|attr|data|obj|exc):`(~?)([\w.]+)(?:\(\))?`")
+LITERAL = re.compile(r"``((?:%s)(?:\.[A-Za-z]\w*)+)``" % "|".join(PACKAGES))
 
 
 def _identifier(obj, target: str) -> str:
@@ -42,7 +46,20 @@ def rewrite_roles(obj, text: str) -> str:
         return (f'<autoref identifier="{_identifier(obj, target)}" optional>'
                 f"<code>{title}</code></autoref>")
 
-    return ROLE.sub(replace, text)
+    text = ROLE.sub(replace, text)
+    lines = []
+    for line in text.split("\n"):
+        if not line.startswith(" "):                   # prose, not an indented code block
+            # ``sph2d.gauges.front_position``: a project name in a reST literal, linked too
+            line = LITERAL.sub(lambda m: f'<autoref identifier="{m.group(1)}" optional>'
+                                         f"<code>{m.group(1)}</code></autoref>", line)
+            # "[-b, b] [m^2/s]" would be read as a Markdown reference link
+            line = line.replace("] [", "]&#32;[")
+            # reST "text::" introduces the indented block below: plain ":" in Markdown
+            if line.endswith("::") and not line.endswith(":::"):
+                line = line[:-1]
+        lines.append(line)
+    return "\n".join(lines)
 
 
 class SphinxRoles(griffe.Extension):
