@@ -18,8 +18,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SCANNED_FOLDERS = ("analytic", "muddy_data", "sph2d", "sw1d", "verification", "tests", "docs",
-                   "benchmarks", ".ci")
-SCANNED_TOP_FILES = ("README.md", "pyproject.toml", "conftest.py")
+                   "benchmarks", ".ci", "examples", "tools")
+SCANNED_TOP_FILES = ("README.md", "pyproject.toml", "conftest.py", "mkdocs.yml")
 SCANNED_SUFFIXES = {".py", ".md", ".toml", ".cfg", ".txt", ".sh", ""}
 PATTERNS = {
     "the sibling shared folder": re.compile(r"\.\./shared|\bshared/(?:data|reference)\b"),
