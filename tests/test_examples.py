@@ -11,7 +11,10 @@ python examples/NN_name.py``).
 
 The scripts are Jupyter notebooks in jupytext's percent format; the notebook test reads
 each one with jupytext, as Jupyter would, and checks the teaching frame: a markdown cell
-first, saying what the student learns and what to look at.
+first, saying what the student learns and what to look at. The first example is also
+converted to an ``.ipynb`` and its code cells run one after the other in one namespace
+without ``__file__``, as a Jupyter kernel runs them (figures then go to ``figures/`` in
+the working folder).
 
 Measured on 2 shared cores with a warm numba cache (sph2d compiled by the tests before
 these): 01 5 s, 02 6 s, 03 10 s, 04 22 s, 05 22 s, 06 28 s, about 95 s in all; a cold
@@ -66,3 +69,26 @@ def test_example_runs_and_checks_itself(script, tmp_path):
         f"MUDDY_EXAMPLES_OUT=docs/examples/figures python examples/{script.name}")
     for name in written:
         assert (figures / name).stat().st_size > 5000, f"{name} looks empty"
+
+
+NOTEBOOK_RUNNER = """
+import sys, nbformat
+notebook = nbformat.read(sys.argv[1], as_version=4)
+namespace = {"__name__": "__main__"}              # a kernel has no __file__
+for cell in notebook.cells:
+    if cell.cell_type == "code":
+        exec(compile(cell.source, "<cell>", "exec"), namespace)
+"""
+
+
+def test_first_example_runs_as_a_notebook(tmp_path):
+    script = EXAMPLES[0]
+    jupytext.write(jupytext.read(script, fmt="py:percent"), tmp_path / f"{script.stem}.ipynb")
+    env = {k: v for k, v in os.environ.items() if k != "MUDDY_EXAMPLES_OUT"}
+    env["MPLBACKEND"] = "Agg"
+    done = subprocess.run([sys.executable, "-c", NOTEBOOK_RUNNER, f"{script.stem}.ipynb"], cwd=tmp_path,
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, (done.stdout + done.stderr)[-4000:]
+    assert sorted(p.name for p in (tmp_path / "figures").glob("*.png")) == \
+        sorted(p.name for p in FIGURES.glob("01_*.png"))
+
