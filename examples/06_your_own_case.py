@@ -51,7 +51,7 @@ from verification.casefile import CaseFileError, load_case_file
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
 OUT = Path(os.environ.get("MUDDY_EXAMPLES_OUT", HERE / "figures"))
 OUT.mkdir(parents=True, exist_ok=True)
-RUNS = OUT.parent / "runs"                    # case files and run folders (examples/runs/)
+RUNS = Path("runs")                           # case files and run folders: runs/ of the current folder
 RUNS.mkdir(parents=True, exist_ok=True)
 
 
