@@ -11,8 +11,10 @@ private helpers).
 
 A dotted target that starts with one of the project's packages is taken as absolute;
 any other name is looked up beside the documented object (its module, then its class).
-A reST literal that is a dotted project name becomes such a link too, and a prose line
-ending in ``::`` ends in one colon (the Markdown code block follows by its indentation).
+A reST literal that is a dotted project name becomes such a link too, a prose line
+ending in ``::`` ends in one colon (the Markdown code block follows by its indentation),
+and brackets that Markdown would take for a link ("[-b, b] [m^2/s]", "[q[0], q[2]](t)")
+get a zero-width space after the closing one.
 """
 from __future__ import annotations
 
@@ -37,6 +39,18 @@ def _identifier(obj, target: str) -> str:
     return f"{module.path}.{target}"
 
 
+def _outside_code(line: str, change) -> str:
+    """``change`` applied to the parts of ``line`` outside `code spans`."""
+    parts = line.split("`")
+    return "`".join(change(part) if k % 2 == 0 else part for k, part in enumerate(parts))
+
+
+def _unlink(prose: str) -> str:
+    """Brackets of plain text that Markdown would read as links: "[-b, b] [m^2/s]" (a
+    reference link) and "[q[0], q[2]](t)" (an inline link)."""
+    return re.sub(r"\](?!\(https?:)(?=\s?[\[(])", "]&#8203;", prose)
+
+
 def rewrite_roles(obj, text: str) -> str:
     """``text`` with every Sphinx role replaced by an optional autorefs reference."""
 
@@ -53,8 +67,7 @@ def rewrite_roles(obj, text: str) -> str:
             # ``sph2d.gauges.front_position``: a project name in a reST literal, linked too
             line = LITERAL.sub(lambda m: f'<autoref identifier="{m.group(1)}" optional>'
                                          f"<code>{m.group(1)}</code></autoref>", line)
-            # "[-b, b] [m^2/s]" would be read as a Markdown reference link
-            line = line.replace("] [", "]&#32;[")
+            line = _outside_code(line, _unlink)
             # reST "text::" introduces the indented block below: plain ":" in Markdown
             if line.endswith("::") and not line.endswith(":::"):
                 line = line[:-1]

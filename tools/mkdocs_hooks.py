@@ -3,8 +3,10 @@
 What the site needs that plain mkdocs does not do, kept here so that the Markdown files
 stay readable on their own (on GitHub, in an editor):
 
-* **Home page**: ``README.md`` becomes ``index.md``, its links into ``docs/`` rewritten to
-  the site's pages and the repository images it shows copied along.
+* **Home page**: ``README.md`` becomes ``index.md``.
+* **Links out of docs/** (README's ``docs/user_guide.md``, the user guide's sweep figure in
+  ``verification/figures/``): a link into ``docs/`` points at the page, a repository image
+  is copied to ``repo/PATH`` on the site, any other repository file is shown as its path.
 * **Examples**: every ``examples/NN_name.py`` (a jupytext percent script) becomes a page
   ``examples/NN_name.md``: its markdown cells as text, its code cells as Python blocks, and
   after each code cell the figures it saves (``save(fig, "NAME")``) from the committed
@@ -23,12 +25,14 @@ stay readable on their own (on GitHub, in an editor):
 """
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
 from mkdocs.structure.files import File
 
 ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
 EXAMPLES = ROOT / "examples"
 EXAMPLE_FIGURES = ROOT / "docs" / "examples" / "figures"
 
@@ -45,25 +49,52 @@ def example_scripts() -> list[Path]:
     return sorted(EXAMPLES.glob("[0-9][0-9]_*.py"))
 
 
-# ---------------------------------------------------------------------------- README
-def readme_page() -> tuple[str, list[str]]:
-    """README.md as the site's home page, and the repository files its images need."""
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    assets = []
+# ---------------------------------------------------------------------------- repository links
+def _is_external(target: str) -> bool:
+    return bool(re.match(r"[a-z]+:", target)) or target.startswith("#")
 
-    def relink(match):
+
+def repository_images(source: Path) -> list[Path]:
+    """Images of the repository outside docs/ that the Markdown file ``source`` shows."""
+    found = []
+    for bang, _, target in _LINK.findall(source.read_text(encoding="utf-8")):
+        if bang and not _is_external(target):
+            path = (source.parent / target.partition("#")[0]).resolve()
+            if path.is_file() and DOCS not in path.parents and ROOT in path.parents:
+                found.append(path)
+    return found
+
+
+def site_uri(path: Path) -> str:
+    """Where a repository file outside docs/ lies on the site: under repo/."""
+    return "repo/" + path.relative_to(ROOT).as_posix()
+
+
+def relink(markdown: str, source: Path, page_uri: str) -> str:
+    """The links of ``markdown`` (from the file ``source``, the page ``page_uri``) that leave
+    docs/: into docs/ -> the page; a repository image -> its copy under repo/ (see
+    :func:`site_uri`); any other repository file -> its path as code (the site does not
+    serve the sources; the API pages show them)."""
+    page_dir = Path(page_uri).parent
+
+    def replace(match):
         bang, title, target = match.groups()
-        if re.match(r"[a-z]+:", target) or target.startswith("#"):
+        if _is_external(target):
             return match.group(0)
-        path, _, anchor = target.partition("#")
-        if path.startswith("docs/"):
-            return f"{bang}[{title}]({path[len('docs/'):]}{'#' + anchor if anchor else ''})"
-        if bang and (ROOT / path).is_file():
-            assets.append(path)
-            return match.group(0)
-        return f"{title} (`{path}`)" if title != path else f"`{path}`"
+        path_text, _, anchor = target.partition("#")
+        path = (source.parent / path_text).resolve()
+        if DOCS == path or DOCS in path.parents:
+            if source.parent == DOCS or DOCS in source.parents:
+                return match.group(0)                  # a link within docs/: as it is
+            new = Path(os.path.relpath(path, DOCS / page_dir)).as_posix()
+        elif bang and path.is_file() and ROOT in path.parents:
+            new = Path(os.path.relpath(ROOT / "docs" / site_uri(path), DOCS / page_dir)).as_posix()
+        else:
+            shown = path.relative_to(ROOT).as_posix() if ROOT in path.parents else path_text
+            return f"`{shown}`" if title in (path_text, shown, f"`{shown}`") else f"{title} (`{shown}`)"
+        return f"{bang}[{title}]({new}{'#' + anchor if anchor else ''})"
 
-    return _LINK.sub(relink, text), assets
+    return _LINK.sub(replace, markdown)
 
 
 # ---------------------------------------------------------------------------- examples
@@ -160,10 +191,12 @@ def link_code_names(markdown: str) -> str:
 
 # ---------------------------------------------------------------------------- hooks
 def on_files(files, config):
-    home, assets = readme_page()
-    files.append(File.generated(config, "index.md", content=home))
-    for path in assets:
-        files.append(File.generated(config, path, abs_src_path=str(ROOT / path)))
+    readme = ROOT / "README.md"
+    files.append(File.generated(config, "index.md",
+                                content=relink(readme.read_text(encoding="utf-8"), readme, "index.md")))
+    images = {path for source in [readme, *sorted(DOCS.rglob("*.md"))] for path in repository_images(source)}
+    for path in sorted(images):
+        files.append(File.generated(config, site_uri(path), abs_src_path=str(path)))
     for script in example_scripts():
         files.append(File.generated(config, f"examples/{script.stem}.md", content=example_page(script)))
         files.append(File.generated(config, f"examples/{script.name}", abs_src_path=str(script)))
@@ -178,4 +211,6 @@ def on_page_markdown(markdown, page, config, files):
         markdown = _REPORT_FIGURE.sub(
             lambda m: f"*Figure `{m.group(1)}`: drawn by `python -m verification report` into "
                       f"`verification-output/{m.group(2)}`.*\n", markdown)
+    if not page.file.generated_by:
+        markdown = relink(markdown, DOCS / src, src)
     return link_code_names(markdown)
