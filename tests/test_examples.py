@@ -17,8 +17,9 @@ without ``__file__``, as a Jupyter kernel runs them (figures then go to ``figure
 the working folder).
 
 Measured on 2 shared cores with a warm numba cache (sph2d compiled by the tests before
-these): 01 5 s, 02 6 s, 03 10 s, 04 22 s, 05 22 s, 06 28 s, about 95 s in all; a cold
-cache adds about 40 s of sph2d compilation to example 04.
+these, as in CI): 01 4-5 s, 02 5-6 s, 03 4-5 s, 04 17-26 s, 05 21-24 s, 06 24-28 s, the
+notebook run of 01 4 s: 85-105 s in all. A cold cache adds about 40 s of sph2d
+compilation (explicit and implicit paths) to example 04.
 """
 import os
 import re
