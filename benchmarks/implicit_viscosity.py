@@ -124,13 +124,17 @@ def main(argv=None):
                "speed_up": round(reference.wall_time_s[label] / result.wall_time_s[label], 2),
                "volume_front_max_rel_diff": round(float(np.max(np.abs(x - x_ref) / x_ref)), 4)}
         for station in params.gauges:
-            out[f"gauge_{station:g}m_peak_rel_diff"] = round(
-                gauges[station]["peak_m"] / gauges_ref[station]["peak_m"] - 1.0, 4)
-            out[f"gauge_{station:g}m_arrival_rel_diff"] = round(
-                gauges[station]["arrival_s"] / gauges_ref[station]["arrival_s"] - 1.0, 4)
-            out[f"gauge_{station:g}m_volume_peak_rel_diff"] = round(
-                gauges[station]["volume_peak_m"] / gauges_ref[station]["volume_peak_m"] - 1.0, 4)
+            for quantity in ("peak_m", "arrival_s", "volume_peak_m"):
+                name = f"gauge_{station:g}m_{quantity.rsplit('_', 1)[0]}_rel_diff"
+                out[name] = _relative_difference(gauges[station][quantity], gauges_ref[station][quantity])
         print(json.dumps(out), flush=True)
+
+
+def _relative_difference(value, reference):
+    """value / reference - 1, or None where the reference gauge stayed dry (0 or inf)."""
+    if not np.isfinite(reference) or reference == 0.0:
+        return None
+    return round(float(value / reference - 1.0), 4)
 
 
 if __name__ == "__main__":

@@ -191,9 +191,10 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
         result.add_metric(Metric(
             f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
-            "the same discretisation as poiseuille-hb (eq. 14, 3 Morris wall rows) plus a free "
-            "surface, where the kernel is truncated; poiseuille-hb measured ~10 % at 10 rows per "
-            "half-width: 12 % (measured here 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers)"), model=label)
+            "from this case's own convergence (eq. 14, 3 Morris wall rows, a free surface where "
+            "the kernel is truncated): 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers, observed order "
+            "0.95 then 0.5 (the bed layer and the surface rows converge slowly); the default and "
+            "CI run 20 layers: 12 %"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
