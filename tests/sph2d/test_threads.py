@@ -1,7 +1,8 @@
 """Threads never change the bits (sph2d.threads): every state array after a run on 1 and
 on 2 threads is identical, for the explicit and both implicit viscous paths, eq. (12)
 and eq. (14), free surfaces, single-line walls, Morris wall rows, a moving wall and a
-periodic channel, a damped start and a wall removed mid-run (the gate)."""
+periodic channel, a damped start and a wall removed mid-run (the gate), and the
+departures' own kernels: Adami dummy walls and delta-SPH density diffusion."""
 import dataclasses
 import math
 
@@ -11,7 +12,7 @@ import pytest
 
 from analytic import HerschelBulkley
 from sph2d import SPHParameters, Simulation, Wall, threads
-from sph2d.cases import dam_break_tank, poiseuille_channel, wall_segment
+from sph2d.cases import dam_break_tank, lattice_in_box, poiseuille_channel, wall_segment
 
 pytestmark = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="numba has a single thread here")
 
@@ -44,6 +45,23 @@ def sheared_channel(momentum, **options):
     return params, ch.fluid_positions, walls, v
 
 
+def dummy_column(momentum, **options):
+    """A 0.2 m x 0.2 m mud column slumping in a 0.4 m wide box of 3 dummy rows at dp, with
+    delta-SPH (wall_model = "dummy", density_diffusion = 0.1)."""
+    dp, width, height = 0.02, 0.4, 0.2
+    depths = (np.arange(3) + 0.5) * dp
+    xs = (np.arange(-3, int(round(width / dp)) + 3) + 0.5) * dp
+    ys = (np.arange(int(round(1.5 * height / dp))) + 0.5) * dp
+    rows = {"bottom": [np.column_stack([xs, np.full_like(xs, -d)]) for d in depths],
+            "left": [np.column_stack([np.full_like(ys, -d), ys]) for d in depths],
+            "right": [np.column_stack([np.full_like(ys, width + d), ys]) for d in depths]}
+    walls = [Wall(name, np.concatenate(points), particle_volume=dp * dp) for name, points in rows.items()]
+    params = SPHParameters(dp=dp, rho0=1410.0, rheology=MUD, B=10.0, u_ref=2.0 * math.sqrt(9.81 * height),
+                           gravity=(0.0, -9.81), momentum=momentum, wall_model="dummy",
+                           density_diffusion=0.1, **options)
+    return params, lattice_in_box(0.0, 0.5 * width, 0.0, height, dp), walls, None
+
+
 def run(count, builder, momentum, path):
     threads.set_threads(count)
     try:
@@ -61,12 +79,13 @@ def run(count, builder, momentum, path):
 COMBINATIONS = [  # every kernel: both momentum forms, Cleary and stress-form walls, Morris rows, both solvers
     ("mud-column", "eq12", 0), ("mud-column", "eq14", 1), ("mud-column", "eq14", 2),
     ("sheared-channel", "eq14", 0), ("sheared-channel", "eq12", 1), ("sheared-channel", "eq12", 2),
+    ("dummy-column", "eq14", 0), ("dummy-column", "eq14", 1), ("dummy-column", "eq12", 2),
 ]
 
 
 @pytest.mark.parametrize("case, momentum, path", COMBINATIONS)
 def test_one_and_two_threads_give_the_same_bits(case, momentum, path):
-    builder = {"mud-column": mud_column, "sheared-channel": sheared_channel}[case]
+    builder = {"mud-column": mud_column, "sheared-channel": sheared_channel, "dummy-column": dummy_column}[case]
     serial = run(1, builder, momentum, PATHS[path])
     threaded = run(2, builder, momentum, PATHS[path])
     assert serial.keys() == threaded.keys()
