@@ -8,8 +8,8 @@ meaningful for error metrics that tend to 0).
 
 Discretisations (``CONFIGS``):
 
-* ``paper``: the case's own defaults (the paper's walls, eq. 18; no density diffusion);
-* ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``);
+* ``paper``: the paper's walls (eq. 18) and no density diffusion, whatever the case's defaults;
+* ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``), no diffusion;
 * ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1);
 * ``delta``: the paper's walls with delta-SPH.
 
@@ -26,10 +26,10 @@ import time
 import numpy as np
 
 CONFIGS = {
-    "paper": [],
-    "dummy": ["sph.wall_model=dummy"],
+    "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0"],
+    "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0"],
     "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1"],
-    "delta": ["sph.density_diffusion=0.1"],
+    "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1"],
 }
 
 RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}
