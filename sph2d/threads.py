@@ -10,9 +10,12 @@ How the bits stay the same:
   particle sums the terms of its own pairs (``PairList.rows``, in increasing pair index)
   with the same operations, so every particle receives the same terms in the same order
   as in the serial pass (:class:`PairKernel`). The gather computes each pair's term twice
-  (once per particle): it pays off from ~3 threads, and leaves the serial path as fast as
-  it was (a colour-class scheme, cells coloured so that threads never share a particle,
-  was tried first: it made the serial step 40 % slower). Loops that write wall particles
+  (once per particle), so 2 threads do as much work each as one serial pass: it pays where
+  more cores are free (on the 2-core development machine, with the other core busy, 2
+  threads measured 3.86 ms per step against 3.68 serially, ``benchmarks/sph_throughput.py
+  --threads 1,2``), and it leaves the serial path as fast as it was (a colour-class scheme,
+  cells coloured so that threads never share a particle, was tried first: it made the
+  serial step 40 % slower). Loops that write wall particles
   (:func:`sph2d.boundaries.wall_stress`, the dummy walls) gather over each wall particle's
   pairs the same way;
 * sums over particles (kinetic energy, conjugate-gradient dot products) are summed in
