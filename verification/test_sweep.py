@@ -169,8 +169,11 @@ def test_a_killed_sweep_restarts_without_rerunning_finished_members(tmp_path):
 
 def test_ctrl_c_on_a_local_cluster_leaves_no_orphans_and_nothing_half_written(tmp_path):
     psutil = pytest.importorskip("psutil")
-    spec_path = _spec_file(tmp_path, SLOW_SPEC.replace('"rheology.K" = [2.0, 2.5, 3.0, 3.5]',
-                                                       '"rheology.K" = [2.0, 2.25, 2.5, 2.75, 3.0, 3.5]'))
+    # members at dp = 20 mm finish in about a second, those at 2.5 mm run for ~8 s: the
+    # sweep is certainly still running when the first member is in (CI once saw all twelve
+    # members of a sweep of fast ones finish within 3 s of the first, on a loaded machine)
+    spec_path = _spec_file(tmp_path, SLOW_SPEC.replace("dp = 0.02\n", "").replace(
+        '"rheology.K" = [2.0, 2.5, 3.0, 3.5]', '"rheology.K" = [2.0, 2.5, 3.0]\ndp = [0.02, 0.0025]'))
     out = tmp_path / "out"
     process = _start([str(spec_path), "--workers", "2", "--out", str(out)], tmp_path)
     parent = psutil.Process(process.pid)
