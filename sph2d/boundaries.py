@@ -385,8 +385,9 @@ def dummy_wall_fields(pairs, n_walls, h, kernel_code, v, rho, rho0, sound_speed,
     p_w and rho_w enter the pressure term and continuity, v_w the viscous terms and the
     strain rate (the mirrored velocity puts the no-slip point on the wall surface, half-way
     between the first fluid and first wall rows). A wall particle with no fluid neighbour
-    gets p = 0, rho = rho0, v = v_wall. The sums over each wall particle's fluid neighbours run as :func:`wall_stress`'s. ``wall_v`` is the
-    prescribed wall velocity; the outputs are (n_walls,) / (n_walls, 2) arrays."""
+    gets p = 0, rho = rho0, v = v_wall. The sums over each wall particle's fluid neighbours
+    run as :func:`wall_stress`'s. ``wall_v`` is the prescribed wall velocity; the outputs
+    are (n_walls,) / (n_walls, 2) arrays."""
     sums = np.empty((n_walls, 4))        # Shepard weight, pressure, velocity sums
     c2 = sound_speed * sound_speed
     _dummy_sums(pairs, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, sums)

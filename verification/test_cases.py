@@ -79,14 +79,34 @@ def test_open_channel_sw1d_uniform_discharge(tmp_path):
 
 
 def test_open_channel_sph_layer(tmp_path):
-    """eq. (14) with 3 Morris wall rows (poiseuille-hb's discretisation), 20 layers."""
+    """eq. (14) on 3 rows of dummy wall particles (the case default), 20 layers; then the same
+    layer at 10 layers: the steady-profile error must fall between them with an observed
+    order >= 0.4 (measured 8.5 -> 5.5 %, order 0.62; 0.54 from 20 to 40 layers, 3.8 %): a
+    discretisation that stopped converging (the paper's eq. 12 with its single line does:
+    10.1 -> 13.7 %) fails, though its 20-layer error alone might pass."""
+    import math
+
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
     assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
+    case = CASES["open-channel-hb"]
+    coarse = case.run(apply_overrides(case.parameters, ["dp=0.1"]), ("sph",), progress=False)
+    metric = "sph_steady_vs_regularised_l2"
+    fine_error, coarse_error = ([m.value for m in r.metrics if m.name == metric][0] for r in (result, coarse))
+    order = math.log(coarse_error / fine_error) / math.log(2.0)
+    assert order >= 0.4, (coarse_error, fine_error, order)
+
+
+def test_open_channel_sph_layer_on_morris_rows():
+    """The same layer on poiseuille-hb's Morris rows (``sph.wall_model=repulsive``), with
+    their own tolerances (measured 8.3 / 5.0 / 12.6 % at 20 layers)."""
+    case = CASES["open-channel-hb"]
+    params = apply_overrides(case.parameters, ["sph.wall_model=repulsive"])
+    assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 
 def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
-    """The same SPH layer with a Newtonian fluid (tau_c = 0, eta = 3 Pa s, rho = 1: viscous time
+    """The SPH layer on its Morris rows with a Newtonian fluid (tau_c = 0, eta = 3 Pa s, rho = 1: viscous time
     rho H^2 / eta = 0.33 s, steady long before t_end = 8 s), 20 layers, against the exact
     u(z) = rho g sin(theta) (H z - z^2 / 2) / eta. The bed row (z_1 ~ dp/2) must move at the exact
     velocity of its own height within 25 % (25 % of z_1 is a slip length of ~dp/8; measured
@@ -99,7 +119,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
 
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["rheology.tau_c=0", "rheology.K=3", "rheology.n=1",
-                                               "sample_times=[1.0]"])
+                                               "sample_times=[1.0]", "sph.wall_model=repulsive"])
     result = case.run(params, ("sph",), progress=False)
     rows = sorted((y, u) for model, t, y, u in result.table("velocity_profile").rows
                   if model == "sph" and t == params.t_end)
@@ -118,7 +138,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     "h = 1.3 dp, fixed in dp) err in opposite directions; see verification/cases/open_channel_hb.py"))
 def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
     case = CASES["open-channel-hb"]
-    params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0"])
+    params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 

@@ -23,10 +23,17 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the exact discharge.
 
-The SPH discretisation is poiseuille-hb's: eq. (14) with 3 Morris wall rows at dp (their
-no-slip surface at the bed, z = 0), 20 layers by default. Measured (relative L2 steady /
-discharge / start-up): 16.0 / 12.1 / 21.0 % at 10 layers, 8.3 / 5.0 / 12.6 % at 20, 5.9 /
-2.6 / 9.3 % at 40: it converges, slowly (orders ~0.5-1). SPH is slow everywhere (40
+The SPH discretisation: eq. (14), 20 layers, on 3 wall rows at dp below the bed, z = 0.
+By default the rows are Adami et al.'s (2012) dummy particles (``sph.wall_model = "dummy"``,
+a departure from the paper: pressure and velocity extrapolated from the fluid, no-slip
+through the mirrored velocity). Measured (relative L2 steady / discharge / start-up,
+``python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --configs
+dummy,paper``): 8.5 / 3.8 / 16.8 % at 10 layers, 5.5 / 1.6 / 12.4 % at 20, 3.8 / 0.04 /
+9.3 % at 40 (steady-profile order 0.62 then 0.54; the discharge error changes sign near 40
+layers). With poiseuille-hb's Morris rows (``sph.wall_model = "repulsive"``: the rows carry
+the Morris no-slip factor, the fluid is held by eq. 18): 16.0 / 12.1 / 21.0 % at 10 layers,
+8.3 / 5.0 / 12.6 % at 20, 5.9 / 2.6 / 9.3 % at 40: it converges too, slower (orders ~0.5-1).
+The rest of this paragraph is about the Morris rows. SPH is slow everywhere (40
 layers, steady: the bed row at 0.46 of the regularised velocity, the layer above at
 0.88-0.95; start-up at t = 1-2 s 0.90-0.93 of FiPy). The same layer with a Newtonian
 fluid (eta = 3 Pa s) is within 2.95 % of the exact profile at 20 layers, its bed row +12 %
@@ -94,7 +101,11 @@ class OpenChannelParameters(ParameterSet):
                                    doc="sw1d channel length")
     sw1d_t_end: float = parameter(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                   doc="sw1d end time (waves from the ends must not reach the middle)")
-    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
+    sph: SPHNumerics = parameter(SPHNumerics(wall_model="dummy"), unit="-",
+                                 doc="SPH walls and density diffusion. Dummy walls (Adami et al. 2012) by "
+                                     "default: they converge faster than the Morris rows here (steady "
+                                     "profile 8.5 / 5.5 / 3.8 % at 10 / 20 / 40 layers against 16.0 / 8.3 / "
+                                     "5.9 %); sph.wall_model=repulsive gives the Morris rows")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -154,6 +165,13 @@ def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResul
     return result
 
 
+
+def sph_tolerances(params) -> tuple:
+    """(steady profile, discharge) tolerances of the SPH layer: each discretisation's own,
+    from its measured convergence (see the metrics' reasons): dummy rows 7 % / 3 %, the
+    Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 %."""
+    return (0.07, 0.03) if params.sph.wall_model == "dummy" else (0.12, 0.15)
+
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
     from analytic import open_channel_discharge, regularised_open_channel_velocity
 
@@ -183,25 +201,30 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "converges to ~1e-12 relative; the terminal velocity is approached exponentially, "
             "measured 2.8 % / 0.11 % short at 4 / 8 s (rate ~0.8 1/s), so ~1e-7 at 20 s: 1e-6"),
             model=label)
+    steady_tolerance, discharge_tolerance = sph_tolerances(params)
     for label in result.labels("sph"):
         z_end, u_end = result.curve_at("velocity_profile", label, params.t_end, "velocity profile")
         reg_rows = regularised_open_channel_velocity(z_end, depth=h, slope=theta, rho=params.rho,
                                                      rheology=law, B=B, g=GRAVITY)
         n_layers = int(round(h / params.dp))
         result.add_metric(Metric(
-            f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), 0.12, "-",
+            f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
-            "from this case's own convergence (eq. 14, 3 Morris wall rows, a free surface where "
-            "the kernel is truncated): 16.0 / 8.3 / 5.9 % at 10 / 20 / 40 layers, observed order "
-            "0.95 then 0.5 (the bed layer and the surface rows converge slowly); the default and "
-            "CI run 20 layers: 12 %"), model=label)
+            "from this case's own convergence (eq. 14, 3 dummy wall rows, a free surface where "
+            "the kernel is truncated): 8.5 / 5.5 / 3.8 % at 10 / 20 / 40 layers, observed order "
+            "0.6 (test_cases asserts >= 0.4 between 10 and 20); the default and CI run 20 "
+            "layers: 7 %, the measured 5.5 % and a quarter of it for run-to-run changes of the "
+            "particle arrangement (the Morris rows: 16.0 / 8.3 / 5.9 %, need "
+            "sph.wall_model=repulsive and 12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
-            f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), 0.15, "-",
+            f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), discharge_tolerance, "-",
             "|sum(u_row dp) - open_channel_discharge| / exact",
-            "velocity error (<= 12 %) plus the regularisation's own discharge change "
-            f"({100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %): 15 %"),
+            "dummy rows: 3.8 / 1.6 / 0.04 % at 10 / 20 / 40 layers (the slow rows' deficit and "
+            "the regularisation's own discharge change, "
+            f"{100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %, "
+            "cancel near 40 layers): 3 %, under the 10-layer value (Morris rows: 12.1 / 5.0 / 2.6 %, 15 %)"),
             model=label)
         if "analytic" in result.models and times:
             errors = []
@@ -213,7 +236,8 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 f"{label}_startup_vs_fipy_l2", max(errors), 0.15, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model, early profiles are thin bed boundary layers: 15 % "
-                "(measured 21.0 / 12.6 / 9.3 % at 10 / 20 / 40 layers)"), model=label)
+                "(measured 16.8 / 12.4 / 9.3 % at 10 / 20 / 40 layers; Morris rows 21.0 / 12.6 / 9.3 %)"),
+                model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
     def draw(path):
@@ -273,6 +297,7 @@ def _run_sph(params, theta, law, B, times, progress):
 
 def spec(params: OpenChannelParameters) -> str:
     law, B, h, theta = _geometry(params)
+    steady, discharge = sph_tolerances(params)
     times = ", ".join(f"{t:g}" for t in sorted({t for t in params.sample_times if t < params.t_end}))
     return f"""\
 ## What to simulate
@@ -298,9 +323,9 @@ def spec(params: OpenChannelParameters) -> str:
 
 `--as sph` (particle spacing dp = {params.dp:g} m: `--set dp=...`):
 * `MODEL_steady_vs_regularised_l2`: relative L2 of u at t_end against the regularised steady
-  profile (`analytic.regularised_open_channel_velocity`) at your z; must be <= 0.12.
+  profile (`analytic.regularised_open_channel_velocity`) at your z; must be <= {steady:g}.
 * `MODEL_discharge_vs_exact` = |sum(u) dp - q_exact| / q_exact, q_exact = `analytic.open_channel_discharge`
-  (your profile on rows dp apart); must be <= 0.15.
+  (your profile on rows dp apart); must be <= {discharge:g}.
 * `MODEL_startup_vs_fipy_l2`: max over the sample times of the relative L2 against FiPy's start-up;
   must be <= 0.15.
 
