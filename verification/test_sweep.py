@@ -117,9 +117,14 @@ def test_a_member_whose_run_raises_fails_alone(tmp_path, monkeypatch):
 
 
 def _start(argv, folder):
+    """The sweep command as a terminal starts it: SIGINT at its default action, even when
+    these tests run under ``nohup`` or in a background job of a script (which ignore
+    SIGINT, and an ignored signal stays ignored across exec: Python then never raises
+    KeyboardInterrupt, and the Ctrl-C test could not pass)."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     return subprocess.Popen([sys.executable, "-m", "verification", "sweep", *argv], cwd=folder,
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _finished(out):
@@ -169,9 +174,8 @@ def test_a_killed_sweep_restarts_without_rerunning_finished_members(tmp_path):
 
 def test_ctrl_c_on_a_local_cluster_leaves_no_orphans_and_nothing_half_written(tmp_path):
     psutil = pytest.importorskip("psutil")
-    # members at dp = 20 mm finish in about a second, those at 2.5 mm run for ~8 s: the
-    # sweep is certainly still running when the first member is in (CI once saw all twelve
-    # members of a sweep of fast ones finish within 3 s of the first, on a loaded machine)
+    # members at dp = 20 mm finish in about a second, those at 2.5 mm run for several: the
+    # sweep is certainly still running when the first member is in
     spec_path = _spec_file(tmp_path, SLOW_SPEC.replace("dp = 0.02\n", "").replace(
         '"rheology.K" = [2.0, 2.5, 3.0, 3.5]', '"rheology.K" = [2.0, 2.5, 3.0]\ndp = [0.02, 0.0025]'))
     out = tmp_path / "out"
