@@ -35,14 +35,14 @@ CONFIGS = {
 RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}
 
 
-def run(case_name, dp, config, extra, progress):
+def run(case_name, dp, config, extra, progress, only_models=None):
     from verification.cases import CASES
     from verification.overrides import apply_overrides
 
     case = CASES[case_name]
     key = RESOLUTION_KEY.get(case_name, "dp")
     params = apply_overrides(case.parameters, [f"{key}={dp}", *CONFIGS[config], *extra])
-    models = tuple(m for m in case.models if m in ("analytic", "sw1d", "sph"))
+    models = tuple(m for m in case.models if m in (only_models or ("analytic", "sw1d", "sph")))
     start = time.perf_counter()
     result = case.run(params, models, progress=progress)
     wall = time.perf_counter() - start
@@ -72,6 +72,9 @@ def main(argv=None):
     parser.add_argument("--set", action="append", default=[], help="extra case key=value for every run")
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--progress", action="store_true")
+    parser.add_argument("--models", default=None,
+                        help="comma-separated models to run (default: analytic,sw1d,sph where the case has them; "
+                             "drop sw1d where no SPH metric reads it)")
     args = parser.parse_args(argv)
     if args.threads:
         from sph2d.threads import set_threads
@@ -80,7 +83,8 @@ def main(argv=None):
         rows = []
         for dp in (float(d) for d in args.dps.split(",")):
             try:
-                row = run(args.case, dp, config, args.set, args.progress)
+                row = run(args.case, dp, config, args.set, args.progress,
+                          tuple(args.models.split(",")) if args.models else None)
             except Exception as error:       # an unstable run is a result too
                 row = {"case": args.case, "config": config, "dp_m": dp, "error": f"{type(error).__name__}: {error}"}
             print(json.dumps(row), flush=True)

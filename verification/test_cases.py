@@ -25,10 +25,19 @@ from verification.cases import CASES
 from verification.overrides import apply_overrides
 
 
-def run_ci(name, models=None):
+_CI_RUNS = {}
+
+
+def run_ci(name, models=None, extra_overrides=()):
+    """The case at its CI resolution (plus ``extra_overrides``); each distinct run is made
+    once per session (the convergence test reuses the agreement test's run)."""
     case = CASES[name]
-    params = apply_overrides(case.parameters, case.ci_overrides)
-    result = case.run(params, models or case.models_by_default, progress=False)
+    models = tuple(models or case.models_by_default)
+    key = (name, models, tuple(extra_overrides))
+    if key not in _CI_RUNS:
+        params = apply_overrides(case.parameters, [*case.ci_overrides, *extra_overrides])
+        _CI_RUNS[key] = case.run(params, models, progress=False)
+    result = _CI_RUNS[key]
     for metric in result.metrics:
         print(metric.line())
     for note in result.notes:
@@ -70,6 +79,29 @@ def test_case_agrees_at_ci_resolution(name, tmp_path):
     assert result.metrics, f"{name} produced no metric"
     assert_scoring_the_csvs_reproduces_the_run(name, result, tmp_path)
     assert_passed(result)
+
+
+@pytest.mark.parametrize("name", sorted(name for name, case in CASES.items() if case.convergence))
+def test_sph_error_falls_with_resolution(name):
+    """The order as the second assertion (issue 15): each check's error metrics at its coarser
+    resolutions and at the CI one must fall with an observed order >= min_order (and, read
+    with Richardson over three resolutions, tend to a limit <= max_limit)."""
+    case = CASES[name]
+    fine = {m.name: m.value for m in run_ci(name).metrics}
+    for check in case.convergence:
+        levels = [{m.name: m.value for m in run_ci(name, extra_overrides=overrides).metrics}
+                  for overrides in check.coarse] + [fine]
+        for metric in check.metrics:
+            assert all(metric in level for level in levels), f"{name}: no metric {metric} at some level"
+            values = [level[metric] for level in levels]
+            order, limit, problem = check.assess(values)
+            summary = (f"{name}: {metric} = {' -> '.join(f'{v:.4g}' for v in values)} over {check.coarse} "
+                       f"and the CI run: observed order {order:.2f} (min {check.min_order:g})"
+                       + ("" if limit is None else f", extrapolated limit {limit:.4g} (max {check.max_limit:g})"))
+            print(summary)
+            assert problem is None, f"{summary}: {problem}; {check.justification}"
+            assert order >= check.min_order, f"{summary}; {check.justification}"
+            assert limit is None or limit <= check.max_limit, f"{summary}; {check.justification}"
 
 
 def test_open_channel_sw1d_uniform_discharge(tmp_path):
@@ -214,3 +246,23 @@ def test_laigle_a_dry_sph_gauge_fails():
     case.score(params, result)
     failed = {m.name for m in result.failures()}
     assert {f"{label}_vs_sw1d_peak_gauge1", f"{label}_vs_sw1d_arrival_gauge1"} <= failed
+
+
+def test_convergence_check_reads_order_and_limit_exactly():
+    """``ConvergenceCheck.assess`` on errors built as e_inf + C dp^p: p and e_inf come back; an
+    error that stalls or grows fails."""
+    from verification.cases import ConvergenceCheck
+
+    two = ConvergenceCheck(coarse=(("dp=0.02",),), refinement=2.0, metrics=("e",), min_order=0.5,
+                           justification="-")
+    order, limit, problem = two.assess([0.08, 0.02])
+    assert problem is None and limit is None and abs(order - 2.0) < 1e-12
+    three = ConvergenceCheck(coarse=(("dp=0.04",), ("dp=0.02",)), refinement=2.0, metrics=("e",),
+                             min_order=0.5, justification="-", max_limit=0.05)
+    e = [0.03 + 0.7 * dp ** 1.5 for dp in (0.04, 0.02, 0.01)]
+    order, limit, problem = three.assess(e)
+    assert problem is None and abs(order - 1.5) < 1e-9 and abs(limit - 0.03) < 1e-12
+    assert three.assess([0.05, 0.04, 0.045])[2] is not None      # not monotone
+    assert two.assess([0.02, 0.0])[2] is not None
+    with pytest.raises(ValueError):
+        ConvergenceCheck(coarse=(), refinement=2.0, metrics=("e",), min_order=0.5, justification="-")

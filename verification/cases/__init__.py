@@ -10,9 +10,9 @@ named in ``CASE_MODULES``.
 import difflib
 import importlib
 
-from .base import Case, CaseResult, MODEL_NAMES, Table
+from .base import Case, CaseResult, ConvergenceCheck, MODEL_NAMES, Table
 
-__all__ = ["CASES", "CASE_MODULES", "get_case", "Case", "CaseResult", "Table", "MODEL_NAMES",
+__all__ = ["CASES", "CASE_MODULES", "get_case", "Case", "CaseResult", "ConvergenceCheck", "Table", "MODEL_NAMES",
            "UnknownCaseError"]
 
 CASE_MODULES = (

@@ -284,6 +284,62 @@ def _no_scales(params) -> dict:
 
 
 @dataclass(frozen=True)
+class ConvergenceCheck:
+    """The second assertion of a case's SPH error: how it falls with resolution.
+
+    CI runs the case at its ``ci_overrides`` and again with each entry of ``coarse`` on top
+    (tuples of ``--set`` items, coarsest first, each a spacing ``refinement`` times coarser
+    than the next; the CI run is the finest). For each named error metric e:
+
+    * one coarse level: the observed order p = log(e_coarse / e_ci) / log(refinement), for
+      an error that tends to 0 (a reference of the same physics);
+    * two coarse levels: Richardson's reading of e(dp) = e_inf + C dp^p, for an error that
+      tends to a model difference e_inf (a reference of other physics: shallow water against
+      a 2D flow). With e_0, e_1, e_2 coarsest to finest, p = log((e_0 - e_1) / (e_1 - e_2)) /
+      log(refinement) and e_inf = e_2 - (e_1 - e_2) / (refinement^p - 1); both differences
+      must be positive (the error falls monotonically).
+
+    p must be >= ``min_order``, and e_inf <= ``max_limit``. A tolerance at one resolution
+    alone passes a discretisation that has stopped converging; this does not.
+    ``justification``: the measured table it is set from (``benchmarks/sph_convergence.py``).
+    """
+
+    coarse: tuple
+    refinement: float
+    metrics: tuple
+    min_order: float
+    justification: str
+    max_limit: float = float("inf")
+
+    def __post_init__(self):
+        if not self.refinement > 1.0:
+            raise ValueError(f"refinement = {self.refinement} must be > 1 (the coarse runs are coarser)")
+        if not self.metrics:
+            raise ValueError("a convergence check needs at least one metric")
+        if len(self.coarse) not in (1, 2) or not all(isinstance(level, tuple) for level in self.coarse):
+            raise ValueError("coarse must hold one or two tuples of overrides, coarsest first")
+
+    def assess(self, values):
+        """(order, extrapolated limit or None, problem or None) of one metric's values, coarsest
+        first and the CI run last."""
+        import math
+
+        if len(values) != len(self.coarse) + 1 or not all(math.isfinite(v) for v in values):
+            return math.nan, None, f"values {values} are not one finite value per level"
+        log_r = math.log(self.refinement)
+        if len(values) == 2:
+            if not (values[0] > 0 and values[1] > 0):
+                return math.nan, None, f"values {values} must be positive"
+            return math.log(values[0] / values[1]) / log_r, None, None
+        step_coarse, step_fine = values[0] - values[1], values[1] - values[2]
+        if not (step_coarse > 0 and step_fine > 0):
+            return math.nan, None, f"values {values} do not fall monotonically"
+        order = math.log(step_coarse / step_fine) / log_r
+        limit = values[2] - step_fine / (self.refinement ** order - 1.0) if order > 0 else -math.inf
+        return order, limit, None
+
+
+@dataclass(frozen=True)
 class Case:
     """A registered verification case.
 
@@ -315,6 +371,8 @@ class Case:
     references: dict = field(default_factory=dict)
     spec: Callable = _no_spec
     scales: Callable = _no_scales
+    convergence: tuple = ()
+    """:class:`ConvergenceCheck` entries that CI asserts beside the tolerances."""
 
     def run(self, params, models, progress=False) -> CaseResult:
         """Simulate the models, then score their tables (the figures of the models'

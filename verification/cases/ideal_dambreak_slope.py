@@ -190,6 +190,10 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         if front_times.size == 0:
             result.skip(label, f"{label}_front", "no front.csv rows")
             continue
+        if not np.any(profiles[times[-1]].h >= params.dp / scales.depth):
+            result.skip(label, f"{label}_front", f"the exact layer at t/T = {times[-1]:g} is thinner than "
+                        f"dp = {params.dp:g} m everywhere: no position where h = dp to compare with")
+            continue
         front_sph = float(np.interp(t_last, front_times, front_positions))
         exact = scales.length * _threshold_position(profiles[times[-1]], params.dp / scales.depth)
         result.derived.update({f"{label}_front_m": front_sph, "exact_front_at_dp_depth_m": exact})

@@ -31,7 +31,7 @@ import numpy as np
 from ..compare import Metric, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
-from .base import Case, CaseResult
+from .base import Case, CaseResult, ConvergenceCheck
 from .common import timed
 
 __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score"]
@@ -138,9 +138,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"{label}_steady_vs_regularised_l2", error_reg, 0.05, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
-            "issue 3's target: a few % (here 5 %) at the resolutions run (20 across in CI). An "
-            "earlier sph2d measured 10.0 / 6.9 / 6.4 % at 20 / 30 / 40 across; the current one "
-            "gives 3.8 % at 20 across (this case, CI)"), model=label)
+            "measured (benchmarks/sph_convergence.py poiseuille-hb --dps 0.2,0.1,0.05): 10.5 / 3.8 / "
+            "0.51 % at 10 / 20 / 40 across on the Morris rows (order 1.5 then 2.9; dummy walls 12.8 / "
+            "5.6 / 2.0 %, not adopted); 5 % at 20 across (CI), the order asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             0.05 + result.derived["regularised_vs_exact_l2"], "-",
@@ -158,8 +158,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 f"{label}_startup_vs_fipy_l2", worst, 0.05, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
-                "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most; as the "
-                "steady tolerance: 5 %"), model=label)
+                "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured "
+                "6.7 / 2.3 / 0.49 % at 10 / 20 / 40 across (order 1.6 then 2.2); as the steady "
+                "tolerance: 5 %"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 
@@ -248,6 +249,12 @@ CASE = Case(
     simulate=simulate,
     score=score,
     full_overrides=("dp=0.05",),
+    convergence=(ConvergenceCheck(
+        coarse=(("dp=0.2",),), refinement=2.0,
+        metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
+        justification="measured 10.5 -> 3.8 % (steady) and 6.7 -> 2.3 % (start-up) from 10 to 20 across: "
+                      "orders 1.5 and 1.6 (2.9 and 2.2 from 20 to 40 across); at least first order "
+                      "(the wall rows' O(dp) no-slip surface)"),),
     tables=("velocity_profile",),
     roles=("sph",),
     spec=spec,

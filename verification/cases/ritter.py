@@ -35,7 +35,7 @@ import numpy as np
 
 from ..compare import Metric, front_position, observed_order, relative_l1_error
 from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
-from .base import Case, CaseResult
+from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_walls, run_release, run_sw1d_flume
 
@@ -72,7 +72,11 @@ class RitterParameters(ParameterSet):
                                                       "of the exact front")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
-    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
+    sph: SPHNumerics = parameter(SPHNumerics(density_diffusion=0.1), unit="-",
+                                 doc="SPH walls and density diffusion. delta = 0.1 by default (measured, "
+                                     "benchmarks/sph_convergence.py: front 0.24 % vs 12.3 % with the paper's "
+                                     "eq. 11 alone at dp = 5 mm, body 4.59 vs 4.74 %; "
+                                     "sph.density_diffusion=0 gives the paper's)")
 
     def check_consistency(self):
         wave_speed = math.sqrt(GRAVITY * self.gate_depth)
@@ -233,13 +237,16 @@ def _score_sph(params, result, label, x_exact):
     body = x_exact <= params.sph_compare_front_fraction * 2.0 * wave_speed * params.t_end
     error = relative_l1_error(x_sph, h_sph, x_exact[body],
                               ritter_depth(x_exact[body], params.t_end, h0=h0, g=GRAVITY))
+    body_tolerance, front_tolerance = sph_tolerances(params)
     result.add_metric(Metric(
-        f"{label}_l1_h_body", error, 0.1, "-",
+        f"{label}_l1_h_body", error, body_tolerance, "-",
         f"relative L1 of the SPH column thickness vs Ritter at t_end over x <= "
         f"{params.sph_compare_front_fraction:g} x_front, {int(round(h0 / dp))} particles deep",
-        "2D SPH vs the shallow-water exact solution: thickness quantised at dp (<= dp/2 per column, "
-        "~5 % of the mean depth at h0/dp = 20), non-hydrostatic flow at the gate at early times, "
-        "no artificial viscosity: 10 %"), model=label)
+        "2D SPH vs the shallow-water exact solution. Measured (delta = 0.1) 7.48 / 5.55 / 4.59 / "
+        "3.99 % at h0/dp = 5 / 10 / 20 / 40, the paper's eq. 11 4.74 % at 20: first order towards a "
+        "limit of 3.0-3.7 % (Richardson over the last / first three), the 2D flow's own departure from "
+        "Ritter's long-wave solution at t sqrt(g / h0) = 4 (non-hydrostatic at the gate) and the dp "
+        "quantisation of the thickness; 5 % at dp <= 5 mm (CI), 10 % coarser"), model=label)
     t_match = result.matching_time("front", label, params.t_end)
     if t_match is None:
         result.skip(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
@@ -248,10 +255,23 @@ def _score_sph(params, result, label, x_exact):
     exact_at_dp = _ritter_threshold_position(params.t_end, h0, dp)
     result.derived.update({f"{label}_front_m": front, "ritter_position_of_depth_dp_m": exact_at_dp})
     result.add_metric(Metric(
-        f"{label}_front", abs(front - exact_at_dp) / exact_at_dp, 0.15, "-",
+        f"{label}_front", abs(front - exact_at_dp) / exact_at_dp, front_tolerance, "-",
         "|x_front(SPH) - x(Ritter h = dp)| / x at t_end",
         "SPH front = edge of the continuous layer one particle thick; the exact tip is infinitely "
-        "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp; 15 %"), model=label)
+        "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp. Measured with "
+        "delta = 0.1: 31 / 14 / 0.24 / 1.1 % at h0/dp = 5 / 10 / 20 / 40 (the one-particle tip forms "
+        "only once the layer is >= 20 particles deep at the gate); the paper's eq. 11: 33 / 12.6 / 12.3 "
+        "%. 5 % with delta at dp <= 5 mm, else 15 %"), model=label)
+
+
+def sph_tolerances(params) -> tuple:
+    """(body L1, front) tolerances of the SPH model: 5 % / 5 % with delta-SPH at dp <= 5 mm
+    (h0 / dp >= 20, the CI resolution), from the measured convergence in the metrics' reasons;
+    10 % / 15 % coarser or with the paper's eq. (11) alone (its front stays 12 % off)."""
+    fine = params.dp <= 0.005 + 1e-12
+    body = 0.05 if fine else 0.10
+    front = 0.05 if fine and params.sph.density_diffusion > 0 else 0.15
+    return body, front
 
 
 def _figures(params, result):
@@ -320,9 +340,9 @@ Exact solution (Ritter 1892): h = (2 sqrt(g h0) - x/t)^2 / (9 g) for -sqrt(g h0)
 `--as sph` (a 2D code of particle spacing dp = {params.dp:g} m; `--set dp=...` for yours):
 * `MODEL_l1_h_body` = int |h - h_exact| dx / int h_exact dx at t_end over x <=
   {params.sph_compare_front_fraction:g} x 2 sqrt(g h0) t_end (the model linearly interpolated
-  onto 1201 points from -L to the flume end, 0 outside its range); must be <= 0.1.
+  onto 1201 points from -L to the flume end, 0 outside its range); must be <= {sph_tolerances(params)[0]:g}.
 * `MODEL_front` = |x_front(t_end) - x_R| / x_R with x_R = t (2 sqrt(g h0) - 3 sqrt(g dp)),
-  where Ritter's depth is dp; must be <= 0.15.
+  where Ritter's depth is dp; must be <= {sph_tolerances(params)[1]:g}.
 
 `--as sw1d` (a depth-averaged code of cell size dx = (L + flume_length) / round((L +
 flume_length) sw1d_refinement / dp) = {1e3 * total / n_cells:.4g} mm; set dp and
@@ -346,7 +366,13 @@ CASE = Case(
     models=("analytic", "sw1d", "sph"),
     simulate=simulate,
     score=score,
-    ci_overrides=("dp=0.01",),
+    ci_overrides=("dp=0.005",),
+    convergence=(ConvergenceCheck(
+        coarse=(("dp=0.02",), ("dp=0.01",)), refinement=2.0, metrics=("sph_l1_h_body",),
+        min_order=0.5, max_limit=0.05,
+        justification="measured (delta = 0.1) 7.48 / 5.55 / 4.59 % at dp = 20 / 10 / 5 mm: order 1.01 "
+                      "towards 3.65 % (the 2D flow's departure from Ritter; 3.99 % at 2.5 mm, 2.97 % "
+                      "extrapolated from 10 / 5 / 2.5 mm)"),),
     tables=("profiles", "front", "gauges", "coarse_profiles"),
     roles=("sph", "sw1d"),
     spec=spec,

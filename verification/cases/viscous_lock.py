@@ -21,8 +21,12 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   0.05): 7.5e3 steps per simulated second, 6-8 s of wall time per simulated second on
   2 shared cores (25 s: 150-190 s; at dp = 4 mm 28 s and at dp = 3 mm 78 s of wall per
   simulated second, measured over 0.35 s; ``benchmarks/viscous_lock_sph.py``). Compared
-  with the data over [``sph_compare_from``, ``sph_t_end``] (default 3 s, CI 0.6 s,
-  ``report --full`` 25 s at dp = 6 mm). Measured at 6 mm to 25 s: max deviation 17.5 %
+  with the data over two windows, each with its own metric: the slumping phase
+  [``sph_compare_from``, ``sph_early_until``] = [0.3, 1] s (``sph_front_vs_data_early``) and
+  [``sph_early_until``, ``sph_t_end``] (``sph_front_vs_data``; default 3 s, CI 2 s,
+  ``report --full`` 25 s at dp = 6 mm). Their convergence (dp = 12 / 6 / 4 mm, to 3 s):
+  early 17.2 / 17.5 / 15.6 %, late 6.8 / 2.4 / 3.0 %: the early lag does not shrink with dp
+  (a model difference: the data's clock, see below; shifted by 0.08 s, 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
   at t = 0.34 s (the SPH front lags by up to 17.5 % over [0.3, 1] s, is within 2.4 % over
   [1, 3] s and leads by 1.8-4.4 % over [3, 10] s and 3.5-7.3 % over [10, 25] s). The
   early lag is not explained: the data's first sample is already 25 mm past the gate at
@@ -135,7 +139,9 @@ class ViscousLockParameters(ParameterSet):
     sph_t_end: float = parameter(3.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
                                  doc="end time of the SPH run (~7.5e3 steps per simulated s at 6 mm)")
     sph_compare_from: float = parameter(0.3, unit="s", minimum=0.0,
-                                        doc="start of the SPH compared window")
+                                        doc="start of the SPH compared windows")
+    sph_early_until: float = parameter(1.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                       doc="end of the SPH early (slumping) window, start of the late one")
     relax_steps: int = parameter(1000, unit="-", minimum=0, maximum=10**6,
                                  doc="SPH damped steps with the gate closed")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"),
@@ -157,6 +163,9 @@ class ViscousLockParameters(ParameterSet):
         if self.sph_compare_from >= self.sph_t_end:
             raise ValueError(f"sph_compare_from = {self.sph_compare_from:g} s must be before "
                              f"sph_t_end = {self.sph_t_end:g} s")
+        if self.sph_compare_from >= self.sph_early_until:
+            raise ValueError(f"sph_compare_from = {self.sph_compare_from:g} s must be before "
+                             f"sph_early_until = {self.sph_early_until:g} s")
 
 
 def simulate(params: ViscousLockParameters, models, progress=False) -> CaseResult:
@@ -216,16 +225,22 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
         if t_sph.size == 0:
             result.skip(label, f"{label}_front_vs_data", "no front.csv rows")
             continue
+        early_end = min(params.sph_early_until, params.sph_t_end)
         deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
-                                           t_min=params.sph_compare_from, t_max=params.sph_t_end)
+                                           t_min=params.sph_compare_from, t_max=early_end)
         result.add_metric(Metric(
-            f"{label}_front_vs_data", deviation, 0.2, "-",
+            f"{label}_front_vs_data_early", deviation, SPH_EARLY_TOLERANCE, "-",
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
-            f"{params.sph_t_end:g}] s, dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
-            "2D SPH resolves the lock (0.084 m) with ~17 particles at dp = 6 mm; the front is "
-            "one particle layer, the fit's effective K includes side-wall drag that a 2D model "
-            "sees only through K; early times (inertial slumping) are where lubrication theory "
-            "and the fit are least accurate: 20 %"), model=label)
+            f"{early_end:g}] s (the slumping phase), dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
+            SPH_EARLY_JUSTIFICATION), model=label)
+        if params.sph_t_end > params.sph_early_until:
+            deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
+                                               t_min=params.sph_early_until, t_max=params.sph_t_end)
+            result.add_metric(Metric(
+                f"{label}_front_vs_data", deviation, SPH_LATE_TOLERANCE, "-",
+                f"max |x_front(SPH) - data| / data over t in [{params.sph_early_until:g}, "
+                f"{params.sph_t_end:g}] s, dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
+                SPH_LATE_JUSTIFICATION), model=label)
 
     text = caption("viscous-lock", params, result.models)
 
@@ -240,6 +255,21 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
 
     result.figures.update(front=draw_front, profiles=draw_profiles)
     return result
+
+
+SPH_EARLY_TOLERANCE = 0.20
+SPH_EARLY_JUSTIFICATION = (
+    "a model difference, not a discretisation error: measured 17.2 / 17.5 / 15.6 % at dp = 12 / 6 / 4 mm "
+    "(benchmarks/sph_convergence.py viscous-lock --set sph_coarsening=1), the SPH front behind the data "
+    "throughout [0.3, 0.7] s. The data's clock is not the SPH's instantaneous gate removal: the first "
+    "sample is already 25 mm past the gate at t = 8.6 ms, which the SPH front reaches at ~0.09 s; with "
+    "the SPH clock shifted by 0.08 s the same window is within 3.9 % (and [1, 3] s within 4.3 %). "
+    "Asserted at 20 % so that the lag cannot grow unseen")
+SPH_LATE_TOLERANCE = 0.05
+SPH_LATE_JUSTIFICATION = (
+    "issue 15's target. Measured 6.8 / 2.4 / 3.0 % over [1, 3] s at dp = 12 / 6 / 4 mm (not monotone: "
+    "at the level of the data and of the authors' lubrication fit of K, which absorbs side-wall drag, "
+    "so no order is asserted); the SPH front runs ahead after 1 s")
 
 
 def _sw1d_tolerance(scheme, dx):
@@ -340,8 +370,11 @@ The data: the measured front of MVI_4776 (`muddy_data/birnbaum2021_dambreak_MVI4
 
 `--as sph` (particle spacing dp = dp x sph_coarsening = {1e3 * params.dp * params.sph_coarsening:g} mm):
 * `MODEL_max_speed` = max_speed_m_s / (2 sqrt(g H)); must be <= 1.
-* `MODEL_front_vs_data` = max over the data times in [{params.sph_compare_from:g}, {params.sph_t_end:g}] s of
-  |x_front(t) - data| / data (your front linearly interpolated); must be <= 0.2.
+* `MODEL_front_vs_data_early` = max over the data times in [{params.sph_compare_from:g},
+  {min(params.sph_early_until, params.sph_t_end):g}] s of |x_front(t) - data| / data (your front linearly
+  interpolated); must be <= {SPH_EARLY_TOLERANCE:g}.
+* `MODEL_front_vs_data`: the same over [{params.sph_early_until:g}, {params.sph_t_end:g}] s (only where
+  sph_t_end > {params.sph_early_until:g} s); must be <= {SPH_LATE_TOLERANCE:g}.
 
 `--as sw1d` (cell size dx = dp / sw1d_refinement = {1e3 * params.dp / params.sw1d_refinement:g} mm):
 * `MODEL_front_vs_data`: the same over [{params.compare_from:g}, {params.t_end:g}] s; must be <= 0.05
@@ -361,7 +394,7 @@ CASE = Case(
     models=("analytic", "sw1d", "sph"),
     simulate=simulate,
     score=score,
-    ci_overrides=("sph_t_end=0.6",),
+    ci_overrides=("sph_t_end=2.0",),
     full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
     tables=("front", "profiles", "diagnostics"),
     roles=("sph", "sw1d"),
