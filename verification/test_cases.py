@@ -89,7 +89,7 @@ def test_sph_error_falls_with_resolution(name):
     case = CASES[name]
     fine = {m.name: m.value for m in run_ci(name).metrics}
     for check in case.convergence:
-        levels = [{m.name: m.value for m in run_ci(name, extra_overrides=overrides).metrics}
+        levels = [{m.name: m.value for m in run_ci(name, check.models or None, overrides).metrics}
                   for overrides in check.coarse] + [fine]
         for metric in check.metrics:
             assert all(metric in level for level in levels), f"{name}: no metric {metric} at some level"

@@ -299,7 +299,8 @@ class ConvergenceCheck:
       log(refinement) and e_inf = e_2 - (e_1 - e_2) / (refinement^p - 1); both differences
       must be positive (the error falls monotonically).
 
-    p must be >= ``min_order``, and e_inf <= ``max_limit``. A tolerance at one resolution
+    p must be >= ``min_order``, and e_inf <= ``max_limit``. ``models``: those the coarse runs
+    need (default: the case's default models). A tolerance at one resolution
     alone passes a discretisation that has stopped converging; this does not.
     ``justification``: the measured table it is set from (``benchmarks/sph_convergence.py``).
     """
@@ -310,6 +311,7 @@ class ConvergenceCheck:
     min_order: float
     justification: str
     max_limit: float = float("inf")
+    models: tuple = ()
 
     def __post_init__(self):
         if not self.refinement > 1.0:

@@ -23,10 +23,12 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   simulated second, measured over 0.35 s; ``benchmarks/viscous_lock_sph.py``). Compared
   with the data over two windows, each with its own metric: the slumping phase
   [``sph_compare_from``, ``sph_early_until``] = [0.3, 1] s (``sph_front_vs_data_early``) and
-  [``sph_early_until``, ``sph_t_end``] (``sph_front_vs_data``; default 3 s, CI 2 s,
-  ``report --full`` 25 s at dp = 6 mm). Their convergence (dp = 12 / 6 / 4 mm, to 3 s):
-  early 17.2 / 17.5 / 15.6 %, late 6.8 / 2.4 / 3.0 %: the early lag does not shrink with dp
-  (a model difference: the data's clock, see below; shifted by 0.08 s, 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
+  [``sph_early_until``, ``sph_t_end``] (``sph_front_vs_data``; default and CI 3 s,
+  ``report --full`` 25 s at dp = 6 mm). Their convergence (dp = 12 / 6 / 4 mm, to 3 s), with
+  delta-SPH (``sph.density_diffusion = 0.1``, the default here): early 14.9 / 14.1 / 12.1 %,
+  late 8.0 / 3.7 / 2.2 %; with the paper's eq. (11): early 17.2 / 17.5 / 15.6 / 13.4 % (3 mm
+  too), late 6.8 / 2.4 / 3.0 / 4.4 %. The early lag shrinks only slowly with dp: most of it
+  is the data's clock (see below; the SPH clock shifted by 0.08 s: 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
   at t = 0.34 s (the SPH front lags by up to 17.5 % over [0.3, 1] s, is within 2.4 % over
   [1, 3] s and leads by 1.8-4.4 % over [3, 10] s and 3.5-7.3 % over [10, 25] s). The
   early lag is not explained: the data's first sample is already 25 mm past the gate at
@@ -82,7 +84,7 @@ import muddy_data
 
 from ..compare import Metric, max_relative_deviation
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
-from .base import Case, CaseResult
+from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import RectangularLock, Sampling, add_sph_samples, lock_walls, run_release, run_sw1d_flume
 
@@ -155,7 +157,11 @@ class ViscousLockParameters(ParameterSet):
                                          doc="eq. (19)'s viscous limit factor (paper 0.1; see module doc)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
-    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
+    sph: SPHNumerics = parameter(SPHNumerics(density_diffusion=0.1), unit="-",
+                                 doc="SPH walls and density diffusion. delta = 0.1 by default (measured at "
+                                     "dp = 12 / 6 / 4 mm: front vs data over [1, 3] s 8.0 / 3.7 / 2.2 %, "
+                                     "[0.3, 1] s 14.9 / 14.1 / 12.1 %; the paper's eq. 11: 6.8 / 2.4 / 3.0 % "
+                                     "and 17.2 / 17.5 / 15.6 %); sph.density_diffusion=0 gives the paper's")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -257,19 +263,19 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
     return result
 
 
-SPH_EARLY_TOLERANCE = 0.20
+SPH_EARLY_TOLERANCE = 0.16
 SPH_EARLY_JUSTIFICATION = (
-    "a model difference, not a discretisation error: measured 17.2 / 17.5 / 15.6 % at dp = 12 / 6 / 4 mm "
-    "(benchmarks/sph_convergence.py viscous-lock --set sph_coarsening=1), the SPH front behind the data "
-    "throughout [0.3, 0.7] s. The data's clock is not the SPH's instantaneous gate removal: the first "
-    "sample is already 25 mm past the gate at t = 8.6 ms, which the SPH front reaches at ~0.09 s; with "
-    "the SPH clock shifted by 0.08 s the same window is within 3.9 % (and [1, 3] s within 4.3 %). "
-    "Asserted at 20 % so that the lag cannot grow unseen")
+    "measured (benchmarks/sph_convergence.py viscous-lock --set sph_coarsening=1 --models analytic,sph) "
+    "with delta = 0.1: 14.9 / 14.1 / 12.1 % at dp = 12 / 6 / 4 mm; the paper's eq. 11: 17.2 / 17.5 / 15.6 "
+    "/ 13.4 % at 12 / 6 / 4 / 3 mm. The SPH front lags throughout [0.3, 0.7] s and the lag shrinks only "
+    "slowly with dp: most of it is the clock. The data's first sample is already 25 mm past the gate at "
+    "t = 8.6 ms, which the SPH front (gate removed at once) reaches at ~0.09 s; with the SPH clock "
+    "shifted by 0.08 s this window is within 3.9 % (dp = 6 mm, paper's eq. 11). 16 % at dp = 6 mm (CI)")
 SPH_LATE_TOLERANCE = 0.05
 SPH_LATE_JUSTIFICATION = (
-    "issue 15's target. Measured 6.8 / 2.4 / 3.0 % over [1, 3] s at dp = 12 / 6 / 4 mm (not monotone: "
-    "at the level of the data and of the authors' lubrication fit of K, which absorbs side-wall drag, "
-    "so no order is asserted); the SPH front runs ahead after 1 s")
+    "issue 15's target. Measured over [1, 3] s with delta = 0.1: 8.0 / 3.7 / 2.2 % at dp = 12 / 6 / 4 mm "
+    "(order 1.1 then 1.3, asserted in CI between 12 and 6 mm); the paper's eq. 11: 6.8 / 2.4 / 3.0 / "
+    "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s")
 
 
 def _sw1d_tolerance(scheme, dx):
@@ -394,7 +400,11 @@ CASE = Case(
     models=("analytic", "sw1d", "sph"),
     simulate=simulate,
     score=score,
-    ci_overrides=("sph_t_end=2.0",),
+    convergence=(ConvergenceCheck(
+        coarse=(("sph_coarsening=6",),), refinement=2.0, metrics=("sph_front_vs_data",), min_order=0.5,
+        models=("analytic", "sph"),
+        justification="measured with delta = 0.1 over [1, 3] s: 8.0 -> 3.7 % from dp = 12 to 6 mm (order "
+                      "1.1), 2.2 % at 4 mm"),),
     full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
     tables=("front", "profiles", "diagnostics"),
     roles=("sph", "sw1d"),
