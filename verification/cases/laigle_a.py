@@ -463,16 +463,23 @@ def _sph_vs_sw1d(params, result, label):
         result.derived[f"{label}_volume_front_t_end_m"] = float(x_v[-1])
         result.derived[f"{label}_volume_front_t_end_vs_sw1d"] = float(x_v[-1] / x_v_sw[-1] - 1.0)
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), 0.15, "-",
+            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), 0.13, "-",
             f"max over the outputs t in [t_end/2, t_end] of |x_q(SPH) - x_q(sw1d exact)| / "
             f"x_q(sw1d), x_q = the x beyond which {percent} of the volume lies (same definition "
             "for both models: sph2d.gauges.downstream_volume_front on particles and on cells)",
             "different models: 2D SPH (no shallow-water or uniform-profile assumption, "
-            "Papanastasiou B = 10 s) vs 1D shallow water with the uniform-flow bed stress; the "
-            "long-wave assumption fails near the gate in the first ~0.2 s (before t_end/2) and at "
-            "the front. 15 % is the agreement the paper reports between its SPH and the "
-            "measurements/1D model (Fig. 5 shows ~10-20 %). The volume front does not depend on "
-            "a thickness threshold that a one-particle sheet passes or not (issue 5)",
+            "Papanastasiou B = 10 s) vs 1D shallow water with the uniform-flow bed stress. SPH "
+            "converges away from sw1d, not towards it (benchmarks/sph_convergence.py laigle-a, "
+            "t_end = 1.5 s): 8.4 / 9.4 / 10.1 % behind at dp = 8 / 5 / 3 mm, a limit of ~11.8 % "
+            "(Richardson, order 0.7): a model difference, not a discretisation error. Measured at "
+            "8 and 5 mm: the SPH bed force is 0.95-1.06 of the uniform-flow law on SPH's own (h, U) "
+            "(worth <= 2 % of the front), but SPH's x-momentum is ~5 % below sw1d's 0.1 s after the "
+            "gate opens (the non-hydrostatic collapse; the same at both dp), 6-8 % by 0.75 s, and its "
+            "depth-integrated pressure is 0.65-0.95 of hydrostatic in the flowing layer. Adami dummy "
+            "walls (16.9 / 18.2 % at 8 / 5 mm): bed force 1.37x the law on a layer only 3-4 particles "
+            "thick, under-resolved. 13 %: the limit and a margin "
+            "(6.8 % at the CI's 8 mm and 1 s). The volume front does not depend on a thickness "
+            "threshold that a one-particle sheet passes or not (issue 5)",
             asserted=True), model=label)
     if not result.has("front", label):
         result.skip(label, f"{label}_vs_sw1d_front", "no front.csv rows")
@@ -494,12 +501,15 @@ def _sph_vs_sw1d(params, result, label):
         window = t_s >= min(0.3, 0.5 * params.t_end)
         x_w = np.interp(t_s[window], t_w_all, x_w_all)
         x_s = x_s_all[window]
+        fine = params.dp <= 0.005 + 1e-12
         result.add_metric(Metric(
             f"{label}_vs_sw1d_front_max_over_time", float(np.max(np.abs(x_s - x_w) / x_w)), 0.15, "-",
             f"max over t in [{t_s[window][0]:.2g}, {params.t_end:g}] s of |x_front(SPH) - x_front(sw1d)| / "
-            "x_front(sw1d) (informational)",
-            "the 15 % of the t_end comparison; the early front (gate removal, not shallow) is where "
-            "the models differ most", asserted=False), model=label)
+            f"x_front(sw1d) ({'asserted at dp <= 5 mm' if fine else 'informational at dp > 5 mm'})",
+            "the early front (gate removal, not shallow) is where the models differ most; measured "
+            "15.6 / 14.0 / 11.8 % at dp = 8 / 5 / 3 mm (t_end = 1.5 s; 16.4 % at the CI's 8 mm and 1 s), "
+            "falling with dp: 15 %, asserted where the resolution meets it (dp <= 5 mm)",
+            asserted=fine), model=label)
     if not result.has("gauges", label):
         result.skip(label, f"{label}_vs_sw1d_peak_gaugeN", "no gauges.csv rows")
         return
@@ -525,9 +535,12 @@ def _sph_vs_sw1d(params, result, label):
         arrival_w = arrival_time(t_w, h_w, params.front_threshold)
         arrival = abs(arrival_s - arrival_w) / arrival_w if math.isfinite(arrival_s) else math.inf
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, 0.2, "-",
+            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, 0.2 if params.dp > 0.005 + 1e-12 else 0.13, "-",
             f"relative difference of the arrival time at x = {station:g} m (inf if SPH stays dry)",
-            "front speeds of the two models agree to ~15 %, arrival within 20 %"), model=label)
+            "SPH arrives later than sw1d (the volume front's model difference). Measured at gauges 1 / "
+            "2 / 3 (t_end = 1.5 s): 12.2 / 2.2 / 7.1 % at dp = 8 mm, 11.8 / 1.2 / 10.2 % at 5 mm, "
+            "9.1 / 3.1 / 9.6 % at 3 mm (15.1 / 0.5 % at the CI's 8 mm and 1 s): 20 % at dp > 5 mm, "
+            "13 % finer"), model=label)
 
 
 # ----------------------------------------------------------------------------- figures
@@ -621,11 +634,13 @@ or read with `--reference DIR`.
 * `MODEL_relaxed_hydrostatic_pressure`: <= 0.05 ({"asserted" if params.viscous.integration == "implicit" else "informational"}).
 * `MODEL_stays_in_flume` = max_x_t_end_m; must be <= flume_length.
 * `MODEL_vs_sw1d_volume_front` = max over your outputs t in [t_end/2, t_end] of |x_q - x_q(sw1d-exact)| /
-  x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= 0.15.
+  x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= 0.13.
 * per gauge N that sw1d-exact wets: `MODEL_vs_sw1d_peak_gaugeN` (relative difference of the peak h;
   must be <= max(0.25, 1.5 dp / peak)) and `MODEL_vs_sw1d_arrival_gaugeN` (of the time h first exceeds
-  dp/2, sw1d's front_threshold; must be <= 0.2); inf, a failure, if your gauge stays dry.
-* informational: `MODEL_vs_sw1d_front` (at t_end) and `MODEL_vs_sw1d_front_max_over_time`.
+  dp/2, sw1d's front_threshold; must be <= {0.2 if params.dp > 0.005 + 1e-12 else 0.13:g}); inf, a failure, if your gauge stays dry.
+* `MODEL_vs_sw1d_front_max_over_time`: max over t >= 0.3 s of the same for the thickness-threshold fronts;
+  must be <= 0.15 ({"asserted" if params.dp <= 0.005 + 1e-12 else "informational at dp > 5 mm"}).
+* informational: `MODEL_vs_sw1d_front` (at t_end).
 
 `--as sw1d`:
 * `MODEL_volume_balance` = |V(t_end) + outflow - V(0)| / V(0) <= 1e-10; `MODEL_outflow` = outflow / V(0) <= 1e-9.
