@@ -31,7 +31,7 @@ import numpy as np
 
 from ..compare import Metric, relative_l1_error
 from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
-from .base import Case, CaseResult
+from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
 
@@ -173,19 +173,19 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         thin = [t for t in times if t > 1.0]
         if thick:
             result.add_metric(Metric(
-                f"{label}_max_l1_h", max(errors[t] for t in thick), 0.25, "-",
+                f"{label}_max_l1_h", max(errors[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
                 f"max over the Ancey times t/T in {thick} of the relative L1 error of the SPH "
-                "column thickness",
-                "loose by design (issue 5): water SPH without artificial viscosity; the column "
-                "thickness is quantised at dp (error up to dp/2 per column, <= 12 % while the mean "
-                "depth is >= 4 dp, i.e. t <= T at dp = 5 mm), and the first instants after the "
-                "gate removal are not shallow; 25 %"), model=label)
+                "column thickness", SPH_MAX_L1_JUSTIFICATION), model=label)
+        fine = params.dp <= 0.005 + 1e-12
         for t in thin:
             result.add_metric(Metric(
                 f"{label}_l1_h_t{t:g}T", errors[t], 0.25, "-",
-                f"relative L1 error of the SPH column thickness at t/T = {t:g} (informational)",
-                "the layer is then only 2-3 particles thick on average: the dp quantisation "
-                "alone is ~20 %, so this is not asserted", asserted=False), model=label)
+                f"relative L1 error of the SPH column thickness at t/T = {t:g} "
+                f"({'asserted at dp <= 5 mm' if fine else 'informational at dp > 5 mm'})",
+                "the layer is then only a few particles thick (the dp quantisation alone is ~20 % at "
+                "2-3 particles), and this error converges: measured at t/T = 2 30.6 / 22.3 / 12.5 % "
+                "at dp = 10 / 5 / 2.5 mm (order 0.5 then 0.8; the CI asserts it between 10 and 5 mm); "
+                "25 %, asserted where the resolution meets it (dp <= 5 mm)", asserted=fine), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
             result.skip(label, f"{label}_front", "no front.csv rows")
@@ -218,6 +218,19 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
 
     result.figures.update(profiles=draw_profiles, front=draw_front)
     return result
+
+
+SPH_MAX_L1_TOLERANCE = 0.21
+SPH_MAX_L1_JUSTIFICATION = (
+    "a model difference that does not fall with dp: measured (delta = 0.1) 17.3 / 18.5 / 18.1 % at "
+    "dp = 10 / 5 / 2.5 mm (benchmarks/sph_convergence.py ideal-dambreak-slope), always at t/T = 0.2, "
+    "with 13-15 % at t/T = 0.4-1. The 2D collapse is not shallow: at the gate the depth-averaged "
+    "bed-normal acceleration is -0.55 to -0.8 g cos(theta) at t/T = 0.05 (the bed pressure 0.3-0.5 of "
+    "hydrostatic) at both dp, so the 2D front accelerates from rest over ~sqrt(H/g) = 0.2 T while "
+    "the long-wave front leaves at 2 U at once, and the still wedge moves before the shallow-water "
+    "rarefaction reaches it; the profiles at 10 and 5 mm nearly coincide. Part of the figure is the "
+    "quadrature on Ancey's 41 points: the rarefaction-head point carries 0.41 of the weight at t/T = "
+    "0.2 (46 % of the error there; 12.6 % on a fine grid). 21 % at the CI's 5 mm")
 
 
 def _threshold_position(profile, threshold):
@@ -280,8 +293,9 @@ Each profile is compared in Ancey's dimensionless variables (x / L, h / H) on hi
 points per time (your profile linearly interpolated, 0 outside it): relative L1 error.
 
 `--as sph` (particle spacing dp = {params.dp:g} m):
-* `MODEL_max_l1_h`: max of the L1 errors over t/T <= 1; must be <= 0.25.
-* `MODEL_l1_h_tNT` (informational) at each later t/T = N.
+* `MODEL_max_l1_h`: max of the L1 errors over t/T <= 1; must be <= {SPH_MAX_L1_TOLERANCE:g}.
+* `MODEL_l1_h_tNT` at each later t/T = N: must be <= 0.25 ({"asserted" if params.dp <= 0.005 + 1e-12
+  else "informational at dp > 5 mm"}).
 * `MODEL_front` = |x_front - x_dp| / x_dp at the last Ancey time, x_dp where Ancey's h = dp; <= 0.2.
 
 `--as sw1d` (cell size dx = dp / sw1d_refinement):
@@ -304,6 +318,11 @@ CASE = Case(
     simulate=simulate,
     score=score,
     ci_overrides=(),
+    convergence=(ConvergenceCheck(
+        coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_l1_h_t2T",), min_order=0.3,
+        models=("analytic", "sph"),
+        justification="measured (delta = 0.1) 30.6 -> 22.3 % from dp = 10 to 5 mm (order 0.46), 12.5 % at "
+                      "2.5 mm (0.83); max_l1_h, a model difference, does not converge and is not in it"),),
     tables=("profiles", "front"),
     roles=("sph", "sw1d"),
     spec=spec,
