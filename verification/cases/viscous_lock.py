@@ -275,7 +275,10 @@ SPH_LATE_TOLERANCE = 0.05
 SPH_LATE_JUSTIFICATION = (
     "issue 15's target. Measured over [1, 3] s with delta = 0.1: 8.0 / 3.7 / 2.2 % at dp = 12 / 6 / 4 mm "
     "(order 1.1 then 1.3, asserted in CI between 12 and 6 mm); the paper's eq. 11: 6.8 / 2.4 / 3.0 / "
-    "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s")
+    "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s, "
+    "more and more: at dp = 6 mm to 25 s (report --full) +4.4 / +6.0 / +8.9 % at 5 / 10 / 25 s, so "
+    "over [1, 25] s this metric is 8.9 % and fails (the layer is then ~5 particles thick; cause "
+    "not measured)")
 
 
 def _sw1d_tolerance(scheme, dx):
