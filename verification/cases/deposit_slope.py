@@ -37,12 +37,13 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
 
 * at rest at ``sph_t_end``: max particle speed below gamma* times the deposit's max
   thickness;
-* the body thickness vs h_c, bounded above by h_c + h (h = 1.3 dp, the smoothing
-  length): the velocity gradient is a kernel average over ~2h, so a yielded bed layer
-  thinner than about h is not resolved (its shear rate is smeared below 1/B and the
-  particles there see the plug's viscosity B tau_c): SPH arrests with up to ~h of
-  material too much on top of h_c, an error expected of first order in dp (measured on
-  ``deposit-slump``: 0.163 h_c at dp = 6 mm, 0.043 h_c at 3 mm);
+* the body thickness vs h_c, within h_c -+ h (h = 1.3 dp, the smoothing length): the
+  velocity gradient is a kernel average over ~2h, so a yielded bed layer thinner than
+  about h is not resolved (its shear rate is smeared below 1/B and the particles there see
+  the plug's viscosity B tau_c): SPH may arrest with up to ~h of material too much on top
+  of h_c (measured on ``deposit-slump`` with the paper's walls and eq. 11: 1.242 / 1.182 /
+  1.084 h_c at dp = 6 / 4 / 3 mm); within 5 % of h_c on dummy walls with delta-SPH at
+  dp <= 4 mm (deposit-slump's default: 1.104 / 1.009 / 0.972 h_c; :func:`body_bounds`);
 * informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``, and the SPH
   front vs Coussot's profile (the volume thickness behind the point where it falls
   through dp/2, as sw1d's with its threshold).
@@ -342,6 +343,26 @@ def score(params: DepositParameters, result: CaseResult, case_name="deposit-slop
     return result
 
 
+def body_bounds(params, h, h_c) -> tuple:
+    """(lower, upper, justification) of the SPH deposit body / h_c.
+
+    Within 5 % of h_c on dummy walls with delta-SPH at dp <= 4 mm (issue 15's target, met
+    there: measured on deposit-slump 1.104 / 1.009 / 0.972 h_c at dp = 6 / 4 / 3 mm); otherwise
+    within one smoothing length h of h_c, the resolution of the yielded bed layer."""
+    if params.sph.wall_model == "dummy" and params.sph.density_diffusion > 0 and params.sph_dp <= 0.004 + 1e-12:
+        return 0.95, 1.05, (
+            "dummy walls with delta-SPH at dp <= 4 mm: measured on deposit-slump 1.104 / 1.009 / 0.972 h_c "
+            "at dp = 6 / 4 / 3 mm (the paper's walls and eq. 11: 1.242 / 1.182 / 1.084; dummy walls "
+            "alone 1.167 / 1.058 / 1.070): within 5 % of h_c, issue 15's target. Below h_c is not "
+            "excluded by the physics (an inertial release can thin below it before it stops: sw1d "
+            "0.78 h_c), but every SPH deposit measured sits within a smoothing length of it")
+    return 1.0 - h / h_c, 1.0 + h / h_c, (
+        f"within one smoothing length h = {1e3 * h:.2g} mm of h_c: a yielded bed layer thinner than ~h "
+        "is not resolved, so SPH may arrest up to ~h off h_c (measured on deposit-slump with the "
+        "paper's walls 1.242 / 1.182 / 1.084 h_c at dp = 6 / 4 / 3 mm, deposit-slope 1.40-1.62 h_c; "
+        "module doc); 5 % on dummy walls with delta-SPH at dp <= 4 mm: 1 -+ h / h_c here")
+
+
 def _smoothing_length(params, theta):
     """sph2d's smoothing length h of the case's SPH set-up [m] (h_factor x sph_dp)."""
     return build_sph(params, theta)[0].h
@@ -370,22 +391,14 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
             "the regularised law (B finite) has no rest state: below tau_c it creeps at shear rates "
             "<= gamma*, so a deposit h_max thick moves at <= gamma* h_max; a faster particle means "
             "the release is still flowing"), model=label)
+    lower, upper, why = body_bounds(params, h, h_c)
     result.add_metric(Metric(
-        f"{label}_body_thickness_over_arrest_depth", body / h_c, 1.0 + h / h_c, "-",
+        f"{label}_body_thickness_over_arrest_depth", body / h_c, upper, "-",
         f"median volume thickness of the SPH deposit between its 90 % and 10 % volume fronts / "
-        f"h_c, dp = {1e3 * dp:g} mm (h_c = {h_c / dp:.2g} dp)",
-        f"a yielded bed layer thinner than ~h = {1e3 * h:.2g} mm (the smoothing length) is not "
-        "resolved, so SPH arrests with up to ~h too much on top of h_c (expected first order in "
-        "dp, measured 0.163 / 0.043 h_c at dp = 6 / 3 mm on deposit-slump; module doc): 1 + h / h_c"),
-        model=label)
+        f"h_c, dp = {1e3 * dp:g} mm (h_c = {h_c / dp:.2g} dp)", why), model=label)
     result.add_metric(Metric(
-        f"{label}_body_thickness_over_arrest_depth_from_below", body / h_c, 1.0 - h / h_c, "-",
-        "the same median thickness / h_c, bounded from below",
-        "not a law (any layer thinner than h_c is static, and an inertial release can thin "
-        "below it: sw1d's slump median is 0.78 h_c), but every SPH deposit measured sits at h_c + "
-        "O(h) (deposit-slump 1.04-1.24 h_c at dp = 3-6 mm, deposit-slope 1.40-1.62 h_c): a body "
-        "more than one smoothing length below h_c would be a change of model, not of resolution",
-        comparison=">="), model=label)
+        f"{label}_body_thickness_over_arrest_depth_from_below", body / h_c, lower, "-",
+        "the same median thickness / h_c, bounded from below", why, comparison=">="), model=label)
     x_tip, s, h_model, h_exact = _front_shape(centres, thickness, 0.5 * dp, params, law, theta, scale)
     error = relative_l1_error(s, h_model, s, h_exact)
     result.derived.update({f"{label}_tip_m": x_tip, f"{label}_front_shape_l1": error})
@@ -393,8 +406,10 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
         f"{label}_front_shape", error, 0.08, "-",
         f"relative L1 of the SPH volume thickness over {params.front_window:g} Coussot lengths "
         "behind its tip (where it falls through dp/2) vs Coussot, Proust & Ancey (1996) (informational)",
-        "sw1d's tolerance; informational: the SPH deposit stands h_c + O(dp) thick (measured on "
-        "deposit-slump 0.29 / 0.16 at dp = 6 / 3 mm: first order)", asserted=False), model=label)
+        "sw1d's tolerance; informational: measured on deposit-slump 0.24 / 0.17 / 0.12 at dp = 6 / 4 "
+        "/ 3 mm on dummy walls with delta-SPH (order 0.97; the CI asserts it from 6 to 4 mm), 0.43 / "
+        "0.30 / 0.22 on the paper's walls: first order, but Coussot's quasi-static profile is not "
+        "that of an inertial release (sw1d 0.14)", asserted=False), model=label)
     if reference is None:
         return
     t_sw, x_sw = result.series("volume_front", reference, "t", "x_front")

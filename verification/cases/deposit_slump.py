@@ -4,10 +4,15 @@ The SPH-affordable deposit. It is ``deposit-slope``'s flume, models and measures
 (:mod:`verification.cases.deposit_slope`, same parameters and code) with a release that
 2D SPH resolves: a mud with material A's K = 3.5 Pa s^n, n = 1/3 and B = 10 s but
 tau_c = 60 Pa, so h_c = tau_c / (rho g sin(theta)) = 21.1 mm on 21 % (3.5 particles at
-dp = 6 mm, 7 at 3 mm), released from a 60 mm x 252 mm lock (2.8 h_c, 10 particles thick
-at 6 mm): its yielded bed layer starts at 39 mm, several smoothing lengths, and the
-viscous step B tau_c = 600 Pa s gives 1.4e-5 s at 6 mm, so the run to rest (1.5 s)
-takes ~1e5 steps of 420 particles (~35 s).
+dp = 6 mm, 5.3 at 4 mm, 7 at 3 mm), released from a 60 mm x 252 mm lock (2.8 h_c, 15
+particles thick at the default sph_dp = 4 mm): its yielded bed layer starts at 39 mm,
+several smoothing lengths. Implicit viscosity; the run to rest (1.5 s) takes ~27 s at 4 mm.
+
+SPH discretisation: **Adami dummy walls with delta-SPH** (``sph.wall_model = "dummy"``,
+``sph.density_diffusion = 0.1``), chosen on the measured table (body / h_c at sph_dp = 6 / 4 / 3
+mm; ``benchmarks/sph_convergence.py deposit-slump --dps 0.006,0.004,0.003``): 1.104 / 1.009 /
+0.972 (front shape vs Coussot 0.24 / 0.17 / 0.12), against 1.242 / 1.182 / 1.084 (0.43 / 0.30 /
+0.22) with the paper's walls and eq. (11), and 1.167 / 1.058 / 1.070 on dummy walls alone.
 
 The release is inertial (sw1d: max |u| 0.76 m/s at 0.5 s, at rest by 3 s): the flow
 thins below h_c before it stops (sw1d median 0.78 h_c), so its deposit front is not
@@ -15,17 +20,19 @@ Coussot's quasi-static profile (sw1d 14 % off it at dx = 2 mm). ``quasi_static``
 false makes those two sw1d comparisons informational; asserted:
 
 * sw1d: at rest, and nowhere thicker than h_c (exact for any static shallow layer);
-* sph: at rest within the regularised creep bound, and the body of the deposit between
-  h_c and h_c + h (``deposit-slope``'s module doc gives the reasons).
+* sph: at rest within the regularised creep bound, and the body of the deposit within 5 % of
+  h_c (dummy walls with delta-SPH at sph_dp <= 4 mm; one smoothing length otherwise:
+  :func:`~verification.cases.deposit_slope.body_bounds`); the front shape's observed order
+  from 6 to 4 mm (CI).
 
 The SPH volume front is informational against sw1d: the models differ by the
-thickness at which they arrest (SPH above h_c by an under-resolved yielded layer, sw1d
-below it by inertia), and for a given volume the deposit length goes as 1 / thickness.
+thickness at which they arrest (SPH near h_c, sw1d below it by inertia: 0.78 h_c), and for
+a given volume the deposit length goes as 1 / thickness (SPH 28-41 % shorter at 6-3 mm).
 """
 from dataclasses import replace
 
-from ..parameters import RheologyParameters
-from .base import Case
+from ..parameters import RheologyParameters, SPHNumerics
+from .base import Case, ConvergenceCheck
 from .deposit_slope import DEPOSIT_TABLES, DepositParameters, scales, score as score_deposit, simulate, spec
 
 __all__ = ["CASE", "SLUMP_PARAMETERS", "run", "simulate", "score"]
@@ -34,7 +41,8 @@ SLUMP_PARAMETERS = replace(
     DepositParameters(),
     rheology=RheologyParameters(tau_c=60.0, K=3.5, n=1.0 / 3.0, B=10.0),
     lock_thickness=0.06, reservoir_length=0.252, flume_length=1.0, t_end=4.0,
-    sph_dp=0.006, sph_t_end=1.5, quasi_static=False)
+    sph_dp=0.004, sph_t_end=1.5, quasi_static=False,
+    sph=SPHNumerics(wall_model="dummy", density_diffusion=0.1))
 
 
 def score(params, result):
@@ -49,6 +57,11 @@ CASE = Case(
     simulate=simulate,
     score=score,
     full_overrides=("dp=0.001", "sph_dp=0.003"),
+    convergence=(ConvergenceCheck(
+        coarse=(("sph_dp=0.006",),), refinement=1.5, metrics=("sph_front_shape",), min_order=0.5,
+        models=("analytic", "sph"),
+        justification="measured on dummy walls with delta-SPH: 0.240 -> 0.166 from sph_dp = 6 to 4 mm "
+                      "(order 0.91), 0.122 at 3 mm"),),
     tables=DEPOSIT_TABLES,
     roles=("sw1d", "sph"),
     references={"sph": ("sw1d",)},
