@@ -224,8 +224,8 @@ def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
     "body is 1.62 h_c (bound 1 + h / h_c = 1.39) and it still creeps (1.19x the creep bound); at "
     "1 mm after 16 s 1.40 h_c (bound 1.19). Not the single-line bed alone: on Adami dummy walls "
     "(sph.wall_model=dummy) at 2 mm after 4 s, 1.48 h_c and creeping at 1.9x the bound (with "
-    "delta-SPH too: 1.50, 1.97x). The release's 5.3 mm yielded layer is ~2 smoothing lengths at 2 mm; "
-    "see verification/cases/deposit_slope.py"))
+    "delta-SPH too: 1.50, 1.97x; at 1 mm after 16 s with both, 1.29 h_c and at rest, 0.93x). The "
+    "release's 5.3 mm yielded layer is ~2 smoothing lengths at 2 mm; see verification/cases/deposit_slope.py"))
 def test_deposit_slope_sph_deposit_at_2mm():
     case = CASES["deposit-slope"]
     params = apply_overrides(case.parameters, ["sph_dp=0.002", "sph_t_end=4"])
