@@ -212,7 +212,7 @@ def test_laigle_eq12_with_the_stress_form_wall_term_agrees_at_1_5_s():
     "the paper's eq. (12) with its Cleary wall term: the leading 5 % of the volume is a sheet "
     "one particle thick floating ~1.6 dp above the bed line that receives only ~0.18 of the "
     "wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over [0.75, 1.5] s at "
-    "dp = 8 mm (tolerance 15 %); see verification/cases/laigle_a.py"))
+    "dp = 8 mm (tolerance 13 %); see verification/cases/laigle_a.py"))
 def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S)
