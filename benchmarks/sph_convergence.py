@@ -4,7 +4,9 @@ For each discretisation (``--configs``: named sets of case overrides, below) and
 resolution it runs the case's SPH model (plus the models the metrics compare with) and
 prints one JSON line with every SPH metric's value; then, per metric and discretisation,
 the observed order of convergence (least-squares slope of log(value) against log(dp),
-meaningful for error metrics that tend to 0).
+meaningful for error metrics that tend to 0) and, over the last three resolutions when they
+share one ratio, Richardson's order and extrapolated limit (for an error that tends to a
+model difference; ``verification.cases.ConvergenceCheck``).
 
 Discretisations (``CONFIGS``):
 
@@ -64,6 +66,30 @@ def orders(rows):
     return out
 
 
+def richardson(rows):
+    """Per metric, over the last three resolutions when they share one refinement ratio:
+    (order, extrapolated limit) of e = e_inf + C dp^p, as CI's ``ConvergenceCheck`` reads
+    an error that tends to a model difference (None where the error is not monotone)."""
+    from verification.cases import ConvergenceCheck
+
+    if len(rows) < 3:
+        return {}
+    last = rows[-3:]
+    ratios = [last[0]["dp_m"] / last[1]["dp_m"], last[1]["dp_m"] / last[2]["dp_m"]]
+    if abs(ratios[0] / ratios[1] - 1.0) > 0.01 or ratios[0] <= 1.0:
+        return {}
+    out = {}
+    for name in last[0]["metrics"]:
+        values = [r["metrics"].get(name, math.nan) for r in last]
+        if not all(isinstance(v, float) for v in values):
+            continue
+        check = ConvergenceCheck(coarse=((), ()), refinement=ratios[0], metrics=(name,), min_order=0.0,
+                                 justification="-")
+        order, limit, problem = check.assess(values)
+        out[name] = None if problem else {"order": round(order, 2), "limit": round(limit, 5)}
+    return out
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case")
@@ -92,6 +118,9 @@ def main(argv=None):
                 rows.append(row)
         if len(rows) >= 2:
             print(json.dumps({"case": args.case, "config": config, "observed_orders": orders(rows)}), flush=True)
+        if len(rows) >= 3:
+            print(json.dumps({"case": args.case, "config": config, "richardson_last_three": richardson(rows)}),
+                  flush=True)
 
 
 if __name__ == "__main__":
