@@ -244,9 +244,12 @@ def _score_sph(params, result, label, x_exact):
         f"{params.sph_compare_front_fraction:g} x_front, {int(round(h0 / dp))} particles deep",
         "2D SPH vs the shallow-water exact solution. Measured (delta = 0.1) 7.48 / 5.55 / 4.59 / "
         "3.99 % at h0/dp = 5 / 10 / 20 / 40, the paper's eq. 11 4.74 % at 20: first order towards a "
-        "limit of 3.0-3.7 % (Richardson over the last / first three), the 2D flow's own departure from "
-        "Ritter's long-wave solution at t sqrt(g / h0) = 4 (non-hydrostatic at the gate) and the dp "
-        "quantisation of the thickness; 5 % at dp <= 5 mm (CI), 10 % coarser"), model=label)
+        "limit of 3.0-3.7 % (Richardson over the last / first three). 2.9 % of it is the same at 5 and "
+        "2.5 mm, upstream of the gate: SPH 6.3 mm below Ritter at the rarefaction head (a linear-dispersion "
+        "smoothing of that kink predicts 5.5 mm) and 7.4 mm above in the upper fan, the 2D flow's own "
+        "departure from the long-wave solution (depth-averaged bed-normal acceleration 0.2-0.3 g there at "
+        "t <= 0.2 s); downstream of the gate the error still falls with dp. 5 % at dp <= 5 mm (CI), "
+        "10 % coarser"), model=label)
     t_match = result.matching_time("front", label, params.t_end)
     if t_match is None:
         result.skip(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
