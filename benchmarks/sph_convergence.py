@@ -57,12 +57,14 @@ def run(case_name, dp, config, extra, progress, only_models=None):
 
 def orders(rows):
     """Observed order per metric: slope of log|value| vs log(dp) over the resolutions."""
+    from verification.compare import observed_order
+
     out = {}
-    dps = np.array([r["dp_m"] for r in rows])
+    dps = [r["dp_m"] for r in rows]
     for name in rows[0]["metrics"]:
         values = np.array([abs(r["metrics"].get(name, np.nan)) for r in rows], dtype=float)
         if np.all(np.isfinite(values)) and np.all(values > 0):
-            out[name] = round(float(np.polyfit(np.log(dps), np.log(values), 1)[0]), 2)
+            out[name] = round(observed_order(dps, values), 2)
     return out
 
 
@@ -70,7 +72,7 @@ def richardson(rows):
     """Per metric, over the last three resolutions when they share one refinement ratio:
     (order, extrapolated limit) of e = e_inf + C dp^p, as CI's ``ConvergenceCheck`` reads
     an error that tends to a model difference (None where the error is not monotone)."""
-    from verification.cases import ConvergenceCheck
+    from verification.compare import richardson_limit
 
     if len(rows) < 3:
         return {}
@@ -83,10 +85,12 @@ def richardson(rows):
         values = [r["metrics"].get(name, math.nan) for r in last]
         if not all(isinstance(v, float) for v in values):
             continue
-        check = ConvergenceCheck(coarse=((), ()), refinement=ratios[0], metrics=(name,), min_order=0.0,
-                                 justification="-")
-        order, limit, problem = check.assess(values)
-        out[name] = None if problem else {"order": round(order, 2), "limit": round(limit, 5)}
+        try:
+            order, limit = richardson_limit(values, ratios[0])
+        except ValueError:
+            out[name] = None
+            continue
+        out[name] = {"order": round(order, 2), "limit": round(limit, 5)}
     return out
 
 

@@ -17,6 +17,7 @@ __all__ = [
     "max_relative_deviation",
     "arrival_time",
     "observed_order",
+    "richardson_limit",
     "front_position",
 ]
 
@@ -143,3 +144,22 @@ def observed_order(resolutions, errors) -> float:
     errors = np.log(np.asarray(errors, float))
     slope, _ = np.polyfit(resolutions, errors, 1)
     return float(slope)
+
+
+def richardson_limit(values, refinement: float):
+    """(order p, limit e_inf) of e(dp) = e_inf + C dp^p from three values, coarsest first,
+    each resolution ``refinement`` times finer than the one before (Richardson).
+
+    p = log((e_0 - e_1) / (e_1 - e_2)) / log(refinement) and e_inf = e_2 - (e_1 - e_2) /
+    (refinement^p - 1). Raises ValueError unless both differences are positive (the values
+    fall monotonically) and refinement > 1.
+    """
+    e0, e1, e2 = (float(v) for v in values)
+    if not refinement > 1.0:
+        raise ValueError(f"refinement = {refinement} must be > 1")
+    step_coarse, step_fine = e0 - e1, e1 - e2
+    if not (step_coarse > 0 and step_fine > 0):
+        raise ValueError(f"values {list(values)} do not fall monotonically")
+    order = math.log(step_coarse / step_fine) / math.log(refinement)
+    limit = e2 - step_fine / (refinement ** order - 1.0) if order > 0 else -math.inf
+    return order, limit

@@ -6,13 +6,29 @@ import pytest
 from hypothesis import given, strategies as st
 
 from verification.compare import (Metric, arrival_time, front_position, max_relative_deviation,
-                                  observed_order, relative_l1_error, relative_l2_error)
+                                  observed_order, relative_l1_error, relative_l2_error, richardson_limit)
 
 
 @given(order=st.floats(0.5, 3.0), constant=st.floats(1e-3, 10.0))
 def test_observed_order_recovers_a_power_law(order, constant):
     dx = np.array([0.04, 0.02, 0.01])
     assert observed_order(dx, constant * dx**order) == pytest.approx(order, rel=1e-9)
+
+
+@given(order=st.floats(0.3, 3.0), constant=st.floats(1e-2, 10.0), limit=st.floats(0.0, 0.2),
+       refinement=st.floats(1.2, 3.0))
+def test_richardson_limit_recovers_order_and_limit(order, constant, limit, refinement):
+    dp = 0.04 / refinement ** np.arange(3)
+    found_order, found_limit = richardson_limit(limit + constant * dp**order, refinement)
+    assert found_order == pytest.approx(order, rel=1e-6)
+    assert found_limit == pytest.approx(limit, abs=1e-9 * (1.0 + constant))
+
+
+def test_richardson_limit_refuses_values_that_do_not_fall():
+    with pytest.raises(ValueError, match="monotonically"):
+        richardson_limit([0.05, 0.04, 0.045], 2.0)
+    with pytest.raises(ValueError, match="refinement"):
+        richardson_limit([0.05, 0.04, 0.035], 1.0)
 
 
 def test_relative_l1_of_a_shifted_triangle():

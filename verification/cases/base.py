@@ -25,12 +25,13 @@ The command line and ``pytest verification/`` call the same ``CASE.run``, so wha
 tested is exactly what users run. A case's ``ci_overrides`` are the ``--set`` items
 that make it CI-sized; the tests apply them and assert every metric passes.
 """
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
-from ..compare import Metric
+from ..compare import Metric, observed_order, richardson_limit
 from ..parameters import ParameterSet
 
 __all__ = ["Case", "CaseResult", "Table", "TableSpec", "TABLES", "MODEL_NAMES", "OUR_LABELS",
@@ -324,20 +325,16 @@ class ConvergenceCheck:
     def assess(self, values):
         """(order, extrapolated limit or None, problem or None) of one metric's values, coarsest
         first and the CI run last."""
-        import math
-
         if len(values) != len(self.coarse) + 1 or not all(math.isfinite(v) for v in values):
             return math.nan, None, f"values {values} are not one finite value per level"
-        log_r = math.log(self.refinement)
         if len(values) == 2:
             if not (values[0] > 0 and values[1] > 0):
                 return math.nan, None, f"values {values} must be positive"
-            return math.log(values[0] / values[1]) / log_r, None, None
-        step_coarse, step_fine = values[0] - values[1], values[1] - values[2]
-        if not (step_coarse > 0 and step_fine > 0):
-            return math.nan, None, f"values {values} do not fall monotonically"
-        order = math.log(step_coarse / step_fine) / log_r
-        limit = values[2] - step_fine / (self.refinement ** order - 1.0) if order > 0 else -math.inf
+            return observed_order([self.refinement, 1.0], values), None, None
+        try:
+            order, limit = richardson_limit(values, self.refinement)
+        except ValueError as error:
+            return math.nan, None, str(error)
         return order, limit, None
 
 
