@@ -87,10 +87,9 @@ def test_sph_error_falls_with_resolution(name):
     resolutions and at the CI one must fall with an observed order >= min_order (and, read
     with Richardson over three resolutions, tend to a limit <= max_limit)."""
     case = CASES[name]
-    fine = {m.name: m.value for m in run_ci(name).metrics}
     for check in case.convergence:
         levels = [{m.name: m.value for m in run_ci(name, check.models or None, overrides).metrics}
-                  for overrides in check.coarse] + [fine]
+                  for overrides in (*check.coarse, ())]
         for metric in check.metrics:
             assert all(metric in level for level in levels), f"{name}: no metric {metric} at some level"
             values = [level[metric] for level in levels]
@@ -111,22 +110,12 @@ def test_open_channel_sw1d_uniform_discharge(tmp_path):
 
 
 def test_open_channel_sph_layer(tmp_path):
-    """eq. (14) on 3 rows of dummy wall particles (the case default), 20 layers; then the same
-    layer at 10 layers: the steady-profile error must fall between them with an observed
-    order >= 0.4 (measured 8.5 -> 5.5 %, order 0.62; 0.54 from 20 to 40 layers, 3.8 %): a
-    discretisation that stopped converging (the paper's eq. 12 with its single line does:
-    10.1 -> 13.7 %) fails, though its 20-layer error alone might pass."""
-    import math
-
+    """eq. (14) on 3 rows of dummy wall particles (the case default), 20 layers. Its order
+    from 10 layers is the case's ConvergenceCheck (``test_sph_error_falls_with_resolution``
+    reuses this run)."""
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
     assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
-    case = CASES["open-channel-hb"]
-    coarse = case.run(apply_overrides(case.parameters, ["dp=0.1"]), ("sph",), progress=False)
-    metric = "sph_steady_vs_regularised_l2"
-    fine_error, coarse_error = ([m.value for m in r.metrics if m.name == metric][0] for r in (result, coarse))
-    order = math.log(coarse_error / fine_error) / math.log(2.0)
-    assert order >= 0.4, (coarse_error, fine_error, order)
 
 
 def test_open_channel_sph_layer_on_morris_rows():

@@ -300,8 +300,9 @@ class ConvergenceCheck:
       log(refinement) and e_inf = e_2 - (e_1 - e_2) / (refinement^p - 1); both differences
       must be positive (the error falls monotonically).
 
-    p must be >= ``min_order``, and e_inf <= ``max_limit``. ``models``: those the coarse runs
-    need (default: the case's default models). A tolerance at one resolution
+    p must be >= ``min_order``, and e_inf <= ``max_limit``. ``models``: those of every level's
+    run, the CI one included (default: the case's default models, so that CI's own run of the
+    case is the finest level). A tolerance at one resolution
     alone passes a discretisation that has stopped converging; this does not.
     ``justification``: the measured table it is set from (``benchmarks/sph_convergence.py``).
     """

@@ -59,7 +59,6 @@ CASE = Case(
     full_overrides=("dp=0.001", "sph_dp=0.003"),
     convergence=(ConvergenceCheck(
         coarse=(("sph_dp=0.006",),), refinement=1.5, metrics=("sph_front_shape",), min_order=0.5,
-        models=("analytic", "sph"),
         justification="measured on dummy walls with delta-SPH: 0.240 -> 0.166 from sph_dp = 6 to 4 mm "
                       "(order 0.91), 0.122 at 3 mm"),),
     tables=DEPOSIT_TABLES,

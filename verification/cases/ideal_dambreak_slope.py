@@ -320,7 +320,6 @@ CASE = Case(
     ci_overrides=(),
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_l1_h_t2T",), min_order=0.3,
-        models=("analytic", "sph"),
         justification="measured (delta = 0.1) 30.6 -> 22.3 % from dp = 10 to 5 mm (order 0.46), 12.5 % at "
                       "2.5 mm (0.83); max_l1_h, a model difference, does not converge and is not in it"),),
     tables=("profiles", "front"),

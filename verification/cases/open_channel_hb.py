@@ -65,7 +65,7 @@ import numpy as np
 from ..compare import Metric, relative_error, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
-from .base import Case, CaseResult
+from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, timed
 from .poiseuille_hb import _row_profile
 
@@ -165,12 +165,12 @@ def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResul
     return result
 
 
-
 def sph_tolerances(params) -> tuple:
     """(steady profile, discharge) tolerances of the SPH layer: each discretisation's own,
     from its measured convergence (see the metrics' reasons): dummy rows 7 % / 3 %, the
     Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 %."""
     return (0.07, 0.03) if params.sph.wall_model == "dummy" else (0.12, 0.15)
+
 
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
     from analytic import open_channel_discharge, regularised_open_channel_velocity
@@ -351,6 +351,12 @@ CASE = Case(
     simulate=simulate,
     score=score,
     full_overrides=("dp=0.025",),
+    convergence=(ConvergenceCheck(
+        coarse=(("dp=0.1",),), refinement=2.0, metrics=("sph_steady_vs_regularised_l2",), min_order=0.4,
+        models=("analytic", "sph"),
+        justification="measured on the dummy rows 8.5 -> 5.5 % from 10 to 20 layers (order 0.62; 0.54 from 20 "
+                      "to 40, 3.8 %): a discretisation that stopped converging (the paper's eq. 12 on its "
+                      "single line: 10.1 -> 13.7 %) fails, though its 20-layer error alone might pass"),),
     tables=("velocity_profile", "discharge"),
     roles=("sph", "sw1d"),
     spec=spec,

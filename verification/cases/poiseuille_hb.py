@@ -250,7 +250,7 @@ CASE = Case(
     score=score,
     full_overrides=("dp=0.05",),
     convergence=(ConvergenceCheck(
-        coarse=(("dp=0.2",),), refinement=2.0, models=("analytic", "sph"),
+        coarse=(("dp=0.2",),), refinement=2.0,
         metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
         justification="measured 10.5 -> 3.8 % (steady) and 6.7 -> 2.3 % (start-up) from 10 to 20 across: "
                       "orders 1.5 and 1.6 (2.9 and 2.2 from 20 to 40 across); at least first order "

@@ -371,7 +371,7 @@ CASE = Case(
     score=score,
     ci_overrides=("dp=0.005",),
     convergence=(ConvergenceCheck(
-        coarse=(("dp=0.02",), ("dp=0.01",)), refinement=2.0, metrics=("sph_l1_h_body",), models=("analytic", "sph"),
+        coarse=(("dp=0.02",), ("dp=0.01",)), refinement=2.0, metrics=("sph_l1_h_body",),
         min_order=0.5, max_limit=0.05,
         justification="measured (delta = 0.1) 7.48 / 5.55 / 4.59 % at dp = 20 / 10 / 5 mm: order 1.01 "
                       "towards 3.65 % (the 2D flow's departure from Ritter; 3.99 % at 2.5 mm, 2.97 % "

@@ -407,7 +407,6 @@ CASE = Case(
     score=score,
     convergence=(ConvergenceCheck(
         coarse=(("sph_coarsening=6",),), refinement=2.0, metrics=("sph_front_vs_data",), min_order=0.5,
-        models=("analytic", "sph"),
         justification="measured with delta = 0.1 over [1, 3] s: 8.0 -> 3.7 % from dp = 12 to 6 mm (order "
                       "1.1), 2.2 % at 4 mm"),),
     full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
