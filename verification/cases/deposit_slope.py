@@ -454,6 +454,7 @@ def _front_shape(x, h, threshold, params, law, theta, scale):
 # ----------------------------------------------------------------------------- spec
 def spec(params: DepositParameters) -> str:
     law, theta, h_c, scale = _material(params)
+    body_lower, body_upper, _ = body_bounds(params, _smoothing_length(params, theta), h_c)
     return f"""\
 ## What to simulate
 
@@ -498,8 +499,8 @@ upslope (200 points).
 * `MODEL_at_rest` = max_speed_t_end_m_s / (gamma* max h), gamma* the regularised law's creep
   shear rate at the yield stress; must be <= 1.
 * `MODEL_body_thickness_over_arrest_depth`: the median h between the 90 % and the 10 % volume
-  fronts of your profile (bins 3 sph_dp wide) / h_c; must be <= {body_bounds(params, 1.3 * params.sph_dp, h_c)[1]:.3g}, and
-  `MODEL_body_thickness_over_arrest_depth_from_below` the same, >= {body_bounds(params, 1.3 * params.sph_dp, h_c)[0]:.3g}
+  fronts of your profile (bins 3 sph_dp wide) / h_c; must be <= {body_upper:.3g}, and
+  `MODEL_body_thickness_over_arrest_depth_from_below` the same, >= {body_lower:.3g}
   (1 -+ 1.3 sph_dp / h_c; 1 -+ 0.05 on our dummy walls with delta-SPH at sph_dp <= 4 mm).
 * `MODEL_front_shape` (informational) and `MODEL_vs_sw1d_volume_front` (informational:
   |x_5 % - x_5 %(sw1d)| / |x_5 %(sw1d)| at sph_t_end, our sw1d run on demand).
