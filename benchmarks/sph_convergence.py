@@ -13,7 +13,9 @@ Discretisations (``CONFIGS``):
 * ``paper``: the paper's walls (eq. 18) and no density diffusion, whatever the case's defaults;
 * ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``), no diffusion;
 * ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1);
-* ``delta``: the paper's walls with delta-SPH.
+* ``delta``: the paper's walls with delta-SPH;
+* ``shift``, ``delta-shift``, ``dummy-delta-shift``: the same with particle shifting
+  (``sph.shifting = 2``, :mod:`sph2d.shifting`); the others have none.
 
     python benchmarks/sph_convergence.py laigle-a --dps 0.008,0.005,0.003 --configs paper,dummy
     python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --set t_end=4
@@ -28,10 +30,13 @@ import time
 import numpy as np
 
 CONFIGS = {
-    "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0"],
-    "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0"],
-    "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1"],
-    "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1"],
+    "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0"],
+    "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0"],
+    "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=0"],
+    "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=0"],
+    "delta-shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=2"],
+    "dummy-delta-shift": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=2"],
+    "shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=2"],
 }
 
 RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}

@@ -41,7 +41,7 @@ from numba import prange
 
 from analytic import viscosity_scalar
 
-from .neighbours import _gradient_terms, gather_velocity_gradient
+from .neighbours import gather_velocity_gradient, scatter_gradient_pair
 from .threads import pair_kernel, twin_kernel
 
 __all__ = [
@@ -94,20 +94,7 @@ walls add theirs: :func:`sph2d.boundaries.dummy_wall_continuity`).""")
 def _velocity_gradient_scatter(count, first, second, rx, ry, f, v, rho, mass, grad_v):
     grad_v[:, :] = 0.0
     for k in range(count):
-        i = first[k]
-        j = second[k]
-        lxx, lxy, lyx, lyy = _gradient_terms(f[k], rx[k], ry[k], v[i, 0], v[i, 1], v[j, 0], v[j, 1])
-        vol_j = mass[j] / rho[j]
-        vol_i = mass[i] / rho[i]
-        # (v_j - v_i) (x) grad_i W_ij for i;  (v_i - v_j) (x) grad_j W_ji = the same for j
-        grad_v[i, 0] -= vol_j * lxx
-        grad_v[i, 1] -= vol_j * lxy
-        grad_v[i, 2] -= vol_j * lyx
-        grad_v[i, 3] -= vol_j * lyy
-        grad_v[j, 0] -= vol_i * lxx
-        grad_v[j, 1] -= vol_i * lxy
-        grad_v[j, 2] -= vol_i * lyx
-        grad_v[j, 3] -= vol_i * lyy
+        scatter_gradient_pair(f[k], rx[k], ry[k], first[k], second[k], v, rho, mass, grad_v)
 
 
 velocity_gradient = pair_kernel(_velocity_gradient_scatter, gather_velocity_gradient, """Difference-form velocity

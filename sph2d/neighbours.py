@@ -169,6 +169,23 @@ def _gradient_terms(fk, dx, dy, vxi, vyi, vxj, vyj):
     return dvx * gx, dvx * gy, dvy * gx, dvy * gy
 
 
+@numba.njit(cache=True, inline="always")
+def scatter_gradient_pair(fk, dx, dy, i, j, v, rho, mass, grad_v):
+    """Add pair (i, j)'s terms to the difference-form velocity gradient: L_i += V_j (v_j - v_i)
+    (x) grad_i W_ij, and L_j gets V_i times the same ((v_i - v_j) (x) grad_j W_ji)."""
+    lxx, lxy, lyx, lyy = _gradient_terms(fk, dx, dy, v[i, 0], v[i, 1], v[j, 0], v[j, 1])
+    vol_j = mass[j] / rho[j]
+    vol_i = mass[i] / rho[i]
+    grad_v[i, 0] -= vol_j * lxx
+    grad_v[i, 1] -= vol_j * lxy
+    grad_v[i, 2] -= vol_j * lyx
+    grad_v[i, 3] -= vol_j * lyy
+    grad_v[j, 0] -= vol_i * lxx
+    grad_v[j, 1] -= vol_i * lxy
+    grad_v[j, 2] -= vol_i * lyx
+    grad_v[j, 3] -= vol_i * lyy
+
+
 @numba.njit(cache=True)
 def search_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, length_y,
                        h, kernel_code, support, v, rho, mass, grad_v, cell_offsets,
@@ -221,18 +238,7 @@ def search_fluid_pairs(x, cell_start, nx, ny, periodic_x, length_x, periodic_y, 
                             pair_f[count] = fk
                         count += 1
                         if with_gradient:
-                            # L_i += V_j (v_j - v_i) (x) grad_i W_ij; L_j gets V_i times the same
-                            lxx, lxy, lyx, lyy = _gradient_terms(fk, dx, dy, v[i, 0], v[i, 1], v[j, 0], v[j, 1])
-                            vol_j = mass[j] / rho[j]
-                            vol_i = mass[i] / rho[i]
-                            grad_v[i, 0] -= vol_j * lxx
-                            grad_v[i, 1] -= vol_j * lxy
-                            grad_v[i, 2] -= vol_j * lyx
-                            grad_v[i, 3] -= vol_j * lyy
-                            grad_v[j, 0] -= vol_i * lxx
-                            grad_v[j, 1] -= vol_i * lxy
-                            grad_v[j, 2] -= vol_i * lyx
-                            grad_v[j, 3] -= vol_i * lyy
+                            scatter_gradient_pair(fk, dx, dy, i, j, v, rho, mass, grad_v)
     cell_offsets[nx * ny] = count
     return count
 

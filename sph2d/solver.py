@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 
-from . import boundaries, equations, implicit, integrator, neighbours
+from . import boundaries, equations, implicit, integrator, neighbours, shifting
 from .boundaries import WallSet
-from .kernels import get_kernel
+from .kernels import get_kernel, kernel_value
 from .state import FluidState, SPHParameters, Wall, validate_positions
 
 __all__ = ["Simulation", "SimulationUnstable"]
@@ -146,6 +146,7 @@ class Simulation:
 
         self.implicit = params.viscous_integration == "implicit"
         self._diffusion = None          # delta-SPH rate of the last evaluation (density_diffusion > 0)
+        self._shift_gradient = None     # particle shifting's grad C of the last evaluation (shifting > 0)
         self.implicit_iterations = 0     # of the last implicit viscous solve (1 for the pairwise sweeps)
         self.fluid = FluidState(x=x, v=v, rho=rho, mass=mass, ids=np.arange(n))
         self.fluid_pairs = neighbours.PairList(30 * n)
@@ -215,7 +216,7 @@ class Simulation:
                                              wall_v, walls.sorted_volume, walls.sorted_normal,
                                              wall_depth, grad_v)
         inverse = np.empty((0, 3))       # Bonet-Lok M_i^-1 (none: the paper's plain sums)
-        if P.gradient_correction != "off" or P.density_diffusion > 0.0:
+        if P.gradient_correction != "off" or P.density_diffusion > 0.0 or P.shifting > 0.0:
             moment = np.empty((n, 3))
             equations.gradient_moment(fp, rho, fluid.mass, moment)
             fluid_moment = moment.copy()
@@ -224,6 +225,7 @@ class Simulation:
                                                 walls.sorted_volume, moment)
             # delta-SPH: dummy walls (a density of their own) take part, eq. (18) walls do not
             self._density_diffusion_rate(fluid, rho, moment if P.wall_model == "dummy" else fluid_moment)
+            self._concentration_gradient(fluid, rho, moment)
         if P.gradient_correction != "off":
             inverse = np.empty((n, 3))
             equations.floored_inverse_moment(moment, equations.CORRECTION_MIN_EIGENVALUE, inverse)
@@ -414,6 +416,31 @@ class Simulation:
         self._wall_viscous_velocity, self._wall_depth = wall_v, np.zeros(walls.n)
         return wall_v, self._wall_depth
 
+    def _concentration_gradient(self, fluid, rho, moment):
+        """Particle shifting's grad C at the evaluation's positions and densities, fluid and
+        wall particles (``self._shift_gradient``; None without shifting), and which particles
+        are shifted (``self._shifted``: not at a free surface, found from the moment matrix
+        with walls ``moment``, nor next to one or to the paper's walls)."""
+        P, fp, wp, walls = self.params, self.fluid_pairs, self.wall_pairs, self.walls
+        if P.shifting <= 0.0:
+            self._shift_gradient = None
+            return
+        h, code = self.h, self.kernel.code
+        w_dp = kernel_value(P.dp, h, code)
+        gradient = np.empty((rho.shape[0], 2))
+        shifting.concentration_gradient(fp, rho, fluid.mass, h, code, w_dp, gradient)
+        if wp.count:
+            shifting.wall_concentration_gradient(wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f,
+                                                 walls.sorted_volume, h, code, w_dp, gradient)
+        smallest = np.empty(rho.shape[0])
+        shifting.smallest_eigenvalues(moment, smallest)
+        near = np.empty(rho.shape[0], np.bool_)
+        shifting.near_surface(fp, smallest, near)
+        shifted = (smallest >= shifting.SURFACE_EIGENVALUE) & ~near   # not at a free surface, nor next to it
+        if P.wall_model == "repulsive" and wp.count:
+            shifted &= np.diff(wp.offsets) == 0                    # nor next to the paper's walls
+        self._shift_gradient, self._shifted = gradient, shifted
+
     def _density_diffusion_rate(self, fluid, rho, fluid_moment):
         """delta-SPH's diffusion term at the evaluation's densities (``self._diffusion``, added
         by :meth:`_continuity`), from the fluid-only moment matrix ``fluid_moment``."""
@@ -484,6 +511,11 @@ class Simulation:
             integrator.kick(new.v, new.acceleration, dt, 1.0 - damping, v_new)
         x_new = np.empty((n, 2))
         integrator.half_drift(x_half, v_new, 0.5 * dt, *self._periodic, x_new)
+        if self._shift_gradient is not None:       # particle shifting (sph2d.shifting), off by default
+            displacement = np.empty((n, 2))
+            coefficient = self.params.shifting * self.h
+            shifting.shift_displacements(self._shift_gradient, self._shifted, v_new, coefficient, dt, displacement)
+            integrator.half_drift(x_new.copy(), displacement, 1.0, *self._periodic, x_new)
         new.drho_dt = self._continuity(v_new, new.mass)
         rho_new = np.empty(n)
         integrator.drift_density(rho_half, new.drho_dt, 0.5 * dt, rho_new)

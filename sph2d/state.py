@@ -114,6 +114,9 @@ class SPHParameters:
     density_diffusion : delta of the delta-SPH density diffusion in continuity (Molteni &
         Colagrossi 2009 with Antuono et al. 2010's renormalised density gradients; default 0
         = the paper's eq. 11; 0.1 is the usual value; :func:`sph2d.equations.density_diffusion`).
+    shifting : coefficient A of particle shifting after each step (Lind et al. 2012 with
+        Skillen et al. 2013's delta r = -A h |v| dt grad C, a departure; default 0 = none, the
+        paper's; 2 is usual, at most 10; :mod:`sph2d.shifting`).
     """
 
     dp: float
@@ -147,6 +150,7 @@ class SPHParameters:
     implicit_max_iterations: int = 2000
     wall_model: str = "repulsive"
     density_diffusion: float = 0.0
+    shifting: float = 0.0
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -242,6 +246,10 @@ class SPHParameters:
         if not 0.0 <= delta <= 1.0:
             raise ValueError(f"density_diffusion (delta) must lie in [0, 1], got {self.density_diffusion!r}")
         s(self, "density_diffusion", delta)
+        shifting = real_number("shifting", self.shifting)
+        if not 0.0 <= shifting <= 10.0:
+            raise ValueError(f"shifting (coefficient A) must lie in [0, 10], got {self.shifting!r}")
+        s(self, "shifting", shifting)
         if self.gradient_correction not in GRADIENT_CORRECTIONS:
             raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
                              f"got {self.gradient_correction!r}")

@@ -263,8 +263,8 @@ class ViscousParameters(ParameterSet):
 @dataclass(frozen=True)
 class SPHNumerics(ParameterSet):
     """sph2d's departures from the paper that change its discretisation (``[sph]`` table of a
-    case file, ``--set sph.wall_model=dummy``): the walls and the density diffusion
-    (``sph2d.SPHParameters`` fields of the same names). The defaults are the paper's."""
+    case file, ``--set sph.wall_model=dummy``): the walls, the density diffusion and the particle
+    shifting (``sph2d.SPHParameters`` fields of the same names). The defaults are the paper's."""
 
     wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
                                 doc="walls: the paper's, eq. (18) repulsion (repulsive), or Adami et al. "
@@ -273,6 +273,11 @@ class SPHNumerics(ParameterSet):
                                          doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
                                              "0.1 usual)")
 
+    shifting: float = parameter(0.0, unit="-", minimum=0.0, maximum=10.0,
+                                doc="particle shifting coefficient A, delta r = -A h |v| dt grad C (0: the "
+                                    "paper's, none; 2 usual; sph2d.shifting)")
+
     def sph_options(self) -> dict:
         """The matching keyword arguments of ``sph2d.SPHParameters``."""
-        return dict(wall_model=self.wall_model, density_diffusion=self.density_diffusion)
+        return dict(wall_model=self.wall_model, density_diffusion=self.density_diffusion,
+                    shifting=self.shifting)

@@ -2,7 +2,8 @@
 on 2 threads is identical, for the explicit and both implicit viscous paths, eq. (12)
 and eq. (14), free surfaces, single-line walls, Morris wall rows, a moving wall and a
 periodic channel, a damped start and a wall removed mid-run (the gate), and the
-departures' own kernels: Adami dummy walls and delta-SPH density diffusion."""
+departures' own kernels: Adami dummy walls, delta-SPH density diffusion and particle
+shifting."""
 import dataclasses
 import math
 
@@ -47,7 +48,8 @@ def sheared_channel(momentum, **options):
 
 def dummy_column(momentum, **options):
     """A 0.2 m x 0.2 m mud column slumping in a 0.4 m wide box of 3 dummy rows at dp, with
-    delta-SPH (wall_model = "dummy", density_diffusion = 0.1)."""
+    delta-SPH and particle shifting (wall_model = "dummy", density_diffusion = 0.1,
+    shifting = 2)."""
     dp, width, height = 0.02, 0.4, 0.2
     depths = (np.arange(3) + 0.5) * dp
     xs = (np.arange(-3, int(round(width / dp)) + 3) + 0.5) * dp
@@ -58,7 +60,7 @@ def dummy_column(momentum, **options):
     walls = [Wall(name, np.concatenate(points), particle_volume=dp * dp) for name, points in rows.items()]
     params = SPHParameters(dp=dp, rho0=1410.0, rheology=MUD, B=10.0, u_ref=2.0 * math.sqrt(9.81 * height),
                            gravity=(0.0, -9.81), momentum=momentum, wall_model="dummy",
-                           density_diffusion=0.1, **options)
+                           density_diffusion=0.1, shifting=2.0, **options)
     return params, lattice_in_box(0.0, 0.5 * width, 0.0, height, dp), walls, None
 
 
