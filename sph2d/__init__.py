@@ -22,7 +22,10 @@ Public API::
                            morris_fraction=1.0,                # in [0, 1]; eq. 14 only
                            viscous_integration="explicit" | "implicit",   # sph2d.implicit
                            implicit_solver="cg" | "pairwise", implicit_theta=1.0,
-                           viscous_corrector=1, implicit_tolerance=1e-6)
+                           viscous_corrector=1, implicit_tolerance=1e-6,
+                           wall_model="repulsive" | "dummy",  # sph2d.boundaries
+                           density_diffusion=0.0,             # delta-SPH, sph2d.equations
+                           shifting=0.0)                      # particle shifting, sph2d.shifting
     sim = Simulation(params, fluid_positions,                       # (N, 2) [m]
                      walls=[Wall("bed", positions, velocity=(0.0, 0.0)), ...],
                      fluid_velocities=None)
@@ -44,8 +47,8 @@ An unstable run raises :class:`SimulationUnstable` (time, step, particle, positi
 keeps the last good state. Bad parameters raise ValueError before any kernel runs.
 
 Modules: kernels, neighbours, equations, boundaries, implicit (the backward-Euler viscous
-step), integrator, state, solver, threads (serial or parallel kernels, the same bits), io,
-cases, gauges. (The exact regularised Poiseuille profile lives in
+step), shifting, integrator, state, solver, threads (serial or parallel kernels, the same
+bits), io, cases, gauges. (The exact regularised Poiseuille profile lives in
 ``analytic.regularised_poiseuille_velocity``.)
 
 Choices beyond the paper (each documented where it lives): the density is drifted like
@@ -60,6 +63,11 @@ Implicit viscosity (a departure, off by default: ``viscous_integration="implicit
 compact part, their wall terms) backward in time with a Picard corrector, the rest
 explicit; eq. (19)'s viscous limit then no longer applies (laigle-a at dp = 3 mm: 30x
 larger steps).
+
+Issue 15's departures, each off by default here (some cases turn them on, on their measured
+tables: docs/model_guide.md): Adami et al. (2012) dummy walls (``wall_model="dummy"``),
+delta-SPH density diffusion (``density_diffusion``) and particle shifting (``shifting``,
+Lind et al. 2012 with Skillen et al. 2013's coefficient, not at free surfaces).
 
 Two departures from the paper for accuracy, both on by default and both keeping every
 momentum sum antisymmetric (linear momentum conserved to round-off; eq. 12 also angular):

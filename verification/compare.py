@@ -70,14 +70,23 @@ def _trapezoid(y, x):
     return float(np.trapezoid(y, x))
 
 
-def relative_l1_error(x_model, h_model, x_ref, h_ref) -> float:
+def relative_l1_error(x_model, h_model, x_ref, h_ref, refine: int = 0) -> float:
     """int |h_model - h_ref| dx / int |h_ref| dx on the reference abscissae.
 
     The model profile is linearly interpolated onto the (possibly unequally spaced)
     reference points, zero outside the model's extent (dry bed).
+
+    ``refine`` > 0: the integrals are taken on the reference points plus ``refine`` equally
+    spaced ones, the reference linearly interpolated between its points. For a reference
+    sampled sparsely where it is linear (Ancey et al.'s profiles give the still reservoir,
+    from the back wall to the rarefaction head, by its two end points), the trapezoid rule on
+    the reference points alone spreads the model's error at one of them over the whole gap.
     """
     x_ref = np.asarray(x_ref, float)
     h_ref = np.asarray(h_ref, float)
+    if refine > 0:
+        fine = np.union1d(x_ref, np.linspace(x_ref.min(), x_ref.max(), int(refine)))
+        x_ref, h_ref = fine, np.interp(fine, x_ref, h_ref)
     h_on_ref = np.interp(x_ref, np.asarray(x_model, float), np.asarray(h_model, float),
                          left=0.0, right=0.0)
     norm = _trapezoid(np.abs(h_ref), x_ref)

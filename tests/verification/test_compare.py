@@ -40,6 +40,24 @@ def test_relative_l1_of_a_shifted_triangle():
     assert relative_l1_error(x[x < 0], h[x < 0], x, h) == pytest.approx(0.5, rel=1e-3)
 
 
+def test_relative_l1_on_a_sparse_reference_needs_the_refined_quadrature():
+    """Ancey-like: the reference h = 1 + x on [-1, 0] given by its two end points and 10
+    more on [0, 0.1]. A model equal to it except for a triangular dip of depth 0.1 and
+    half-width 0.01 at x = 0: the true error is 0.1 * 0.01 / int h (= 0.5 + 0.1 - 0.005).
+    On the reference points alone the trapezoid rule spreads the dip over [-1, 0]: 50x too
+    large; refined, it is found to 1 %."""
+    x_ref = np.concatenate([[-1.0], np.linspace(0.0, 0.1, 11)])
+    h_ref = 1.0 + x_ref
+    x_model = np.linspace(-1.0, 0.1, 11001)
+    h_model = 1.0 + x_model - 0.1 * np.clip(1.0 - np.abs(x_model) / 0.01, 0.0, None)
+    exact = 0.1 * 0.01 / (0.5 + 0.1 + 0.005)
+    assert relative_l1_error(x_model, h_model, x_ref, h_ref) > 40 * exact
+    assert relative_l1_error(x_model, h_model, x_ref, h_ref, refine=20001) == pytest.approx(exact, rel=0.01)
+    # a model that is the reference's own linear interpolant has no error either way
+    between = np.interp(x_model, x_ref, h_ref)
+    assert relative_l1_error(x_model, between, x_ref, h_ref, refine=4001) < 1e-12
+
+
 def test_relative_l2_and_deviation():
     assert relative_l2_error([1.1, 2.2], [1.0, 2.0]) == pytest.approx(0.1)
     t = np.linspace(0.0, 10.0, 101)

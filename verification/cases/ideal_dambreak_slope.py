@@ -11,7 +11,8 @@ The reservoir is the wedge of :mod:`verification.cases.flume` (horizontal free s
 exactly Ancey's initial state h = H (1 + x/L) on -L <= x <= 0.
 
 * ``sw1d`` without friction: relative L1 error of h against every Ancey profile with
-  t <= t_end (the model interpolated onto the 41 unequally spaced reference points), and
+  t <= t_end (integrated on the 41 unequally spaced reference points plus ``REFINED_POINTS``
+  equally spaced ones, the reference linearly interpolated between its points), and
   the front at t_end against 2t + t^2/2 (depth threshold ``front_threshold``).
 * ``sph`` "loosely" (issue 5): water (``sph_viscosity``, no artificial viscosity) released
   from behind the gate after the damped start; the frictionless front accelerates to
@@ -136,7 +137,8 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         errors = {}
         for t in times:
             x, h = result.curve_at("profiles", model, t * scales.time)
-            errors[t] = relative_l1_error(x / scales.length, h / scales.depth, profiles[t].x, profiles[t].h)
+            errors[t] = relative_l1_error(x / scales.length, h / scales.depth, profiles[t].x, profiles[t].h,
+                                          refine=REFINED_POINTS)
         result.derived[f"{model}_l1_errors_by_dimensionless_time"] = errors
         return errors
 
@@ -146,12 +148,9 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         errors = compare_profiles(label)
         worst = max(errors.values())
         result.add_metric(Metric(
-            f"{label}_max_l1_h", worst, 0.03, "-",
+            f"{label}_max_l1_h", worst, SW1D_MAX_L1_TOLERANCE, "-",
             f"max over Ancey times t/T in {times} of the relative L1 error of h, dx = {1e3 * dx:g} mm",
-            "first-order L1 convergence (kinks at the rarefaction head, dry front h ~ (x_f - x)^2) "
-            "as for Ritter, where C dx/L ~ 0.9 dx/L; here L = 0.68 m and the early profiles "
-            "are short (front at 0.42 L for t = 0.2 T), so the relative error is largest there; 3 %",
-        ), model=label)
+            SW1D_MAX_L1_JUSTIFICATION), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
             result.skip(label, f"{label}_front", "no front.csv rows")
@@ -179,13 +178,14 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         fine = params.dp <= 0.005 + 1e-12
         for t in thin:
             result.add_metric(Metric(
-                f"{label}_l1_h_t{t:g}T", errors[t], 0.25, "-",
+                f"{label}_l1_h_t{t:g}T", errors[t], SPH_LATE_L1_TOLERANCE, "-",
                 f"relative L1 error of the SPH column thickness at t/T = {t:g} "
                 f"({'asserted at dp <= 5 mm' if fine else 'informational at dp > 5 mm'})",
                 "the layer is then only a few particles thick (the dp quantisation alone is ~20 % at "
-                "2-3 particles), and this error converges: measured at t/T = 2 30.6 / 22.3 / 12.5 % "
-                "at dp = 10 / 5 / 2.5 mm (order 0.5 then 0.8; the CI asserts it between 10 and 5 mm); "
-                "25 %, asserted where the resolution meets it (dp <= 5 mm)", asserted=fine), model=label)
+                "2-3 particles), and this error converges: measured (delta = 0.1) at t/T = 2 32.4 / 19.3 / "
+                "13.1 % at dp = 10 / 5 / 2.5 mm (order 0.75 then 0.56; the CI asserts >= 0.3 between 10 "
+                "and 5 mm); 22 %, asserted where the resolution meets it (dp <= 5 mm)",
+                asserted=fine), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
             result.skip(label, f"{label}_front", "no front.csv rows")
@@ -220,17 +220,34 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
     return result
 
 
-SPH_MAX_L1_TOLERANCE = 0.21
+REFINED_POINTS = 4001
+"""Equally spaced points added to Ancey's 41 per profile for the L1 integrals (the reference
+linearly interpolated between its points: ``verification.compare.relative_l1_error``'s
+``refine``). On the 41 points alone the trapezoid rule gave the still reservoir, from the
+back wall to the rarefaction head (two points, a linear profile), the model's error at the
+rarefaction head over its whole length: 0.41 of the weight at t/T = 0.2. Measured with delta
+= 0.1 at dp = 10 / 5 / 2.5 mm, on the 41 points -> refined: sw1d 3.5 / 2.5 / 1.4 % -> 0.55 /
+0.37 / 0.35 %; SPH max over t/T <= 1 17.3 / 18.5 / 18.1 % -> 18.3 / 13.7 / 12.4 %, at t/T = 2
+30.6 / 22.3 / 12.5 % -> 32.4 / 19.3 / 13.1 %."""
+
+SW1D_MAX_L1_TOLERANCE = 0.01
+SW1D_MAX_L1_JUSTIFICATION = (
+    "measured (MUSCL, refined quadrature) 0.55 / 0.37 / 0.35 % at dx = 5 / 2.5 / 1.25 mm: first-order "
+    "L1 convergence at the kinks (rarefaction head, dry front h ~ (x_f - x)^2) down to ~0.2 % for t/T <= 1, "
+    "where the linear interpolation of the reference between its points and the thin tip at t/T = 2 "
+    "(0.35 %) stop it; 1 %")
+
+SPH_MAX_L1_TOLERANCE = 0.16
 SPH_MAX_L1_JUSTIFICATION = (
-    "a model difference that does not fall with dp: measured (delta = 0.1) 17.3 / 18.5 / 18.1 % at "
-    "dp = 10 / 5 / 2.5 mm (benchmarks/sph_convergence.py ideal-dambreak-slope), always at t/T = 0.2, "
-    "with 13-15 % at t/T = 0.4-1. The 2D collapse is not shallow: at the gate the depth-averaged "
-    "bed-normal acceleration is -0.55 to -0.8 g cos(theta) at t/T = 0.05 (the bed pressure 0.3-0.5 of "
-    "hydrostatic) at both dp, so the 2D front accelerates from rest over ~sqrt(H/g) = 0.2 T while "
-    "the long-wave front leaves at 2 U at once, and the still wedge moves before the shallow-water "
-    "rarefaction reaches it; the profiles at 10 and 5 mm nearly coincide. Part of the figure is the "
-    "quadrature on Ancey's 41 points: the rarefaction-head point carries 0.41 of the weight at t/T = "
-    "0.2 (46 % of the error there; 12.6 % on a fine grid). 21 % at the CI's 5 mm")
+    "measured (delta = 0.1) 18.3 / 13.7 / 12.4 % at dp = 10 / 5 / 2.5 mm (benchmarks/sph_convergence.py "
+    "ideal-dambreak-slope; order 0.42 then 0.14, Richardson's limit ~12 %: a model difference). The 2D "
+    "collapse is not shallow: at the gate the depth-averaged bed-normal acceleration is -0.55 to -0.8 g "
+    "cos(theta) at t/T = 0.05 (the bed pressure 0.3-0.5 of hydrostatic) at both dp = 10 and 5 mm, so the 2D "
+    "front accelerates from rest over ~sqrt(H/g) = 0.2 T while the long-wave front leaves at 2 U at once, "
+    "and the still wedge moves before the shallow-water rarefaction reaches it. 16 % at the CI's 5 mm; the "
+    "CI also asserts its order >= 0.3 from 10 mm")
+
+SPH_LATE_L1_TOLERANCE = 0.22
 
 
 def _threshold_position(profile, threshold):
@@ -289,17 +306,18 @@ def spec(params: IdealDamBreakParameters) -> str:
 
 ## How it is scored (MODEL = your model name)
 
-Each profile is compared in Ancey's dimensionless variables (x / L, h / H) on his 41
-points per time (your profile linearly interpolated, 0 outside it): relative L1 error.
+Each profile is compared in Ancey's dimensionless variables (x / L, h / H): relative L1
+error, integrated on his 41 points per time plus {REFINED_POINTS} equally spaced ones (his
+profile linearly interpolated between his points, yours between yours, 0 outside it).
 
 `--as sph` (particle spacing dp = {params.dp:g} m):
 * `MODEL_max_l1_h`: max of the L1 errors over t/T <= 1; must be <= {SPH_MAX_L1_TOLERANCE:g}.
-* `MODEL_l1_h_tNT` at each later t/T = N: must be <= 0.25 ({"asserted" if params.dp <= 0.005 + 1e-12
+* `MODEL_l1_h_tNT` at each later t/T = N: must be <= {SPH_LATE_L1_TOLERANCE:g} ({"asserted" if params.dp <= 0.005 + 1e-12
   else "informational at dp > 5 mm"}).
 * `MODEL_front` = |x_front - x_dp| / x_dp at the last Ancey time, x_dp where Ancey's h = dp; <= 0.2.
 
 `--as sw1d` (cell size dx = dp / sw1d_refinement):
-* `MODEL_max_l1_h`: max over all the Ancey times <= t_end; must be <= 0.03.
+* `MODEL_max_l1_h`: max over all the Ancey times <= t_end; must be <= {SW1D_MAX_L1_TOLERANCE:g}.
 * `MODEL_front` = |x_front - x_thr| / x_thr, x_thr where Ancey's h = front_threshold; must be <= 0.02.
 """
 
@@ -319,9 +337,10 @@ CASE = Case(
     score=score,
     ci_overrides=(),
     convergence=(ConvergenceCheck(
-        coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_l1_h_t2T",), min_order=0.3,
-        justification="measured (delta = 0.1) 30.6 -> 22.3 % from dp = 10 to 5 mm (order 0.46), 12.5 % at "
-                      "2.5 mm (0.83); max_l1_h, a model difference, does not converge and is not in it"),),
+        coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_l1_h_t2T", "sph_max_l1_h"), min_order=0.3,
+        justification="measured (delta = 0.1) from dp = 10 to 5 mm: at t/T = 2 32.4 -> 19.3 % (order 0.75; "
+                      "13.1 % at 2.5 mm), max over t/T <= 1 18.3 -> 13.7 % (0.42; 12.4 % at 2.5 mm, towards "
+                      "a model difference of ~12 %)"),),
     tables=("profiles", "front"),
     roles=("sph", "sw1d"),
     spec=spec,
