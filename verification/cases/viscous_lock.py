@@ -277,8 +277,9 @@ SPH_LATE_JUSTIFICATION = (
     "(order 1.1 then 1.3, asserted in CI between 12 and 6 mm); the paper's eq. 11: 6.8 / 2.4 / 3.0 / "
     "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s, "
     "more and more: at dp = 6 mm to 25 s (report --full) +4.4 / +6.0 / +8.9 % at 5 / 10 / 25 s, so "
-    "over [1, 25] s this metric is 8.9 % and fails. The walls decide its sign: on Adami dummy walls "
-    "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at the same dp the front lags instead, "
+    "over [1, 25] s this metric is 8.9 % and fails; at dp = 4 mm +2.4 / +4.0 / +7.4 % (7.4 % over [1, 25] s: "
+    "falling, order ~0.45). The walls decide its sign: on Adami dummy walls "
+    "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
     "on the paper's wall and is over-braked on 3 dummy rows, and the data lie between the two")
 
