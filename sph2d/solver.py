@@ -515,6 +515,7 @@ class Simulation:
             displacement = np.empty((n, 2))
             coefficient = self.params.shifting * self.h
             shifting.shift_displacements(self._shift_gradient, self._shifted, v_new, coefficient, dt, displacement)
+            # x_new + displacement, wrapped into the periodic intervals
             integrator.half_drift(x_new.copy(), displacement, 1.0, *self._periodic, x_new)
         new.drho_dt = self._continuity(v_new, new.mass)
         rho_new = np.empty(n)

@@ -272,7 +272,6 @@ class SPHNumerics(ParameterSet):
     density_diffusion: float = parameter(0.0, unit="-", minimum=0.0, maximum=1.0,
                                          doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
                                              "0.1 usual)")
-
     shifting: float = parameter(0.0, unit="-", minimum=0.0, maximum=10.0,
                                 doc="particle shifting coefficient A, delta r = -A h |v| dt grad C (0: the "
                                     "paper's, none; 2 usual; sph2d.shifting)")
