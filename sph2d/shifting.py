@@ -42,9 +42,9 @@ the support like fluid, and shifting keeps the fluid at the lattice spacing from
 linear momentum sum m v is unchanged to the bit. The velocities are not re-interpolated
 to the shifted positions (the ALE correction delta r . grad v, which Lind et al. add, is
 left out: it would break the exact momentum balance); what that leaves is of the size
-delta r . grad v, and delta r is a fraction of the step's travel |v| dt (rms 0.18, at most 0.36 of it on a
-lattice jittered by 0.05 dp, tests/sph2d/test_shifting.py). Angular momentum sum m x x v
-changes by sum m delta r x v: not conserved.
+delta r . grad v, and delta r is a fraction of the step's travel |v| dt (rms 0.18, at most
+0.36 of it on a lattice jittered by 0.05 dp, as in tests/sph2d/test_shifting.py). Angular
+momentum sum m x x v changes by sum m delta r x v: not conserved.
 """
 from __future__ import annotations
 
