@@ -259,6 +259,13 @@ M_i = -sum_j V_j F_ij r_ij (x) r_ij (zeroed first; walls add theirs with
 :func:`sph2d.boundaries.wall_gradient_moment`). Dimensionless; 1 on a full lattice.""")
 
 
+@numba.njit(cache=True, inline="always")
+def moment_eigenvalue_circle(a, b, c):
+    """(mean, radius) of the eigenvalues of the symmetric 2 x 2 matrix ((a, b), (b, c)):
+    they are mean + radius and mean - radius."""
+    return 0.5 * (a + c), math.sqrt(0.25 * (a - c) * (a - c) + b * b)
+
+
 @twin_kernel
 def floored_inverse_moment(moment, min_eigenvalue, inverse):
     """``inverse[i] = M_i^-1`` as (xx, xy, yy), with the eigenvalues of the symmetric M_i
@@ -267,8 +274,7 @@ def floored_inverse_moment(moment, min_eigenvalue, inverse):
         a = moment[i, 0]
         b = moment[i, 1]
         c = moment[i, 2]
-        mean = 0.5 * (a + c)
-        radius = math.sqrt(0.25 * (a - c) * (a - c) + b * b)
+        mean, radius = moment_eigenvalue_circle(a, b, c)
         if mean - radius >= min_eigenvalue:
             det = a * c - b * b
             inverse[i, 0] = c / det

@@ -53,6 +53,7 @@ import math
 import numba
 from numba import prange
 
+from .equations import moment_eigenvalue_circle
 from .kernels import kernel_value
 from .threads import pair_kernel, twin_kernel
 
@@ -144,10 +145,8 @@ def wall_concentration_gradient(offsets, first, wall, rx, ry, f, wall_volume, h,
 def smallest_eigenvalues(moment, out):
     """``out[i]`` = the smallest eigenvalue of the symmetric 2 x 2 ``moment[i]`` (xx, xy, yy)."""
     for i in prange(moment.shape[0]):
-        mxx = moment[i, 0]
-        mxy = moment[i, 1]
-        myy = moment[i, 2]
-        out[i] = 0.5 * (mxx + myy) - math.sqrt(0.25 * (mxx - myy) * (mxx - myy) + mxy * mxy)
+        mean, radius = moment_eigenvalue_circle(moment[i, 0], moment[i, 1], moment[i, 2])
+        out[i] = mean - radius
 
 
 @numba.njit(cache=True)

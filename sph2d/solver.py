@@ -119,6 +119,7 @@ class Simulation:
         self.kernel = get_kernel(params.kernel)
         self.h = params.h
         self.support = self.kernel.support_radius(self.h)
+        self._kernel_at_dp = kernel_value(params.dp, self.h, self.kernel.code)   # W(dp), shifting's tensile term
         all_x = np.concatenate([x, self.walls.x])
         if params.domain is None:
             margin = 20.0 * self.h
@@ -425,8 +426,7 @@ class Simulation:
         if P.shifting <= 0.0:
             self._shift_gradient = None
             return
-        h, code = self.h, self.kernel.code
-        w_dp = kernel_value(P.dp, h, code)
+        h, code, w_dp = self.h, self.kernel.code, self._kernel_at_dp
         gradient = np.empty((rho.shape[0], 2))
         shifting.concentration_gradient(fp, rho, fluid.mass, h, code, w_dp, gradient)
         if wp.count:
