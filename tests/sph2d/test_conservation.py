@@ -31,6 +31,27 @@ def random_cloud(seed, n_side, dp, jitter=0.2):
     return x, v, rho, mass
 
 
+def run_and_check_periodic_box(x, v, rho, mass, length, steps, **options):
+    """Run the cloud ``steps`` steps in a periodic box (no gravity) with ``options`` of
+    SPHParameters, and assert mass (each particle's, exactly; the total to summation order)
+    and linear momentum (1e-12 of sum m |v| per step). Returns the simulation."""
+    params = SPHParameters(dp=0.01, rho0=1000.0, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
+                           periodic_x=(0.0, length), periodic_y=(0.0, length), max_density_deviation=1.0,
+                           **options)
+    sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
+    sim.advance(steps)
+    d = sim.diagnostics
+    scale = np.sum(mass * np.hypot(v[:, 0], v[:, 1]))
+    for key in ("momentum_x", "momentum_y"):
+        assert np.max(np.abs(d[key] - d[key][0])) < 1e-12 * scale * steps
+    # mass: each particle keeps its mass exactly (arrays are permuted, so compare sorted);
+    # the total differs only by summation order (1e-15 relative)
+    assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
+    assert np.max(np.abs(d["total_mass"] - mass.sum())) < 1e-14 * mass.sum()
+    assert np.isfinite(d["kinetic_energy"]).all()
+    return sim
+
+
 VISCOUS_PATHS = [{"viscous_integration": "explicit"},
                  {"viscous_integration": "implicit", "implicit_solver": "cg"},
                  {"viscous_integration": "implicit", "implicit_solver": "pairwise"}]
@@ -46,24 +67,29 @@ def test_linear_momentum_and_mass_periodic_box(viscous, momentum, gradient_corre
     terms are antisymmetric by construction, see sph2d.equations), with explicit and
     implicit viscosity (sph2d.implicit: the pair exchanges conserve momentum exactly;
     conjugate gradients do so after removing the residual's mass-weighted mean)."""
-    dp, n_side, steps = 0.01, 12, 40
+    dp, n_side = 0.01, 12
+    x, v, rho, mass = random_cloud(seed, n_side, dp)
+    run_and_check_periodic_box(x, v, rho, mass, n_side * dp, 40, rheology=law, momentum=momentum,
+                               gradient_correction=gradient_correction, morris_fraction=morris_fraction, **viscous)
+
+
+@settings(max_examples=8, deadline=None)
+@given(seed=st.integers(0, 2**20), law=rheologies, coefficient=st.floats(0.5, 6.0),
+       delta=st.sampled_from([0.0, 0.1]), momentum=st.sampled_from(["eq12", "eq14"]))
+def test_particle_shifting_keeps_mass_and_linear_momentum(seed, law, coefficient, delta, momentum):
+    """Particle shifting (sph2d.shifting) moves positions only: on a random cloud, 30 steps
+    with and without it, each particle keeps its mass and sum m v changes only by round-off
+    in both, and the shifted positions do differ from the unshifted run's (the shift acted)."""
+    dp, n_side = 0.01, 10
     x, v, rho, mass = random_cloud(seed, n_side, dp)
     L = n_side * dp
-    params = SPHParameters(dp=dp, rho0=1000.0, rheology=law, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
-                           momentum=momentum, periodic_x=(0.0, L), periodic_y=(0.0, L),
-                           max_density_deviation=1.0, gradient_correction=gradient_correction,
-                           morris_fraction=morris_fraction, **viscous)
-    sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
-    sim.advance(steps)
-    d = sim.diagnostics
-    scale = np.sum(mass * np.hypot(v[:, 0], v[:, 1]))
-    for key in ("momentum_x", "momentum_y"):
-        assert np.max(np.abs(d[key] - d[key][0])) < 1e-12 * scale * steps
-    # mass: each particle keeps its mass exactly (arrays are permuted, so compare sorted);
-    # the total differs only by summation order (1e-15 relative)
-    assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
-    assert np.max(np.abs(d["total_mass"] - mass.sum())) < 1e-14 * mass.sum()
-    assert np.isfinite(d["kinetic_energy"]).all()
+    final = []
+    for a in (0.0, coefficient):
+        sim = run_and_check_periodic_box(x, v, rho, mass, L, 30, rheology=law, momentum=momentum,
+                                         density_diffusion=delta, shifting=a)
+        final.append(sim.fluid.x[np.argsort(sim.fluid.ids)])
+    moved = np.abs(final[1] - final[0]) % L
+    assert np.max(np.minimum(moved, L - moved)) > 1e-4 * dp
 
 
 @settings(max_examples=10)

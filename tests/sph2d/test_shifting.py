@@ -1,10 +1,9 @@
 """Particle shifting (sph2d.shifting, ``SPHParameters.shifting``): zero on a perfect
-lattice and at rest, back towards the lattice on a disordered one, only along a free
-surface, and still exact in mass and linear momentum."""
+lattice and at rest, back towards the lattice on a disordered one, never at a free
+surface nor next to the paper's walls. (Mass and linear momentum under shifting:
+tests/sph2d/test_conservation.py.)"""
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from analytic import HerschelBulkley
 from sph2d import SPHParameters, Simulation, Wall, equations, shifting
@@ -127,34 +126,3 @@ def test_next_to_the_papers_walls_the_wall_force_alone_sets_the_distance(wall_mo
     else:
         bed_row = np.round((sim.fluid.x[:, 1] - 0.5 * DP) / DP) == 0
         assert np.mean(sim._shifted[bed_row]) > 0.8
-
-
-@settings(max_examples=8, deadline=None)
-@given(seed=st.integers(0, 2**20), coefficient=st.floats(0.5, 6.0), delta=st.sampled_from([0.0, 0.1]),
-       momentum=st.sampled_from(["eq12", "eq14"]))
-def test_shifting_keeps_mass_exact_and_linear_momentum_to_round_off(seed, coefficient, delta, momentum):
-    """A random cloud with random velocities in a periodic box, 30 shifted steps: every
-    particle keeps its mass, sum m v changes only by round-off (1e-12 of sum m |v| per
-    step, as tests/sph2d/test_conservation.py), and the positions do differ from the
-    unshifted run's (the shift acted)."""
-    n_side = 10
-    length = n_side * DP
-    rng = np.random.default_rng(seed)
-    x = (lattice_in_box(0.0, length, 0.0, length, DP) + 0.2 * DP * rng.uniform(-1, 1, (n_side ** 2, 2))) % length
-    v = rng.normal(0.0, 0.1, size=x.shape)
-    final = []
-    for a in (0.0, coefficient):
-        p = SPHParameters(dp=DP, rho0=1000.0, rheology=LAW, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
-                          momentum=momentum, periodic_x=(0.0, length), periodic_y=(0.0, length),
-                          max_density_deviation=1.0, density_diffusion=delta, shifting=a)
-        sim = Simulation(p, x, fluid_velocities=v)
-        mass = sim.fluid.mass.copy()
-        sim.advance(30)
-        d = sim.diagnostics
-        scale = np.sum(mass * np.hypot(v[:, 0], v[:, 1]))
-        assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
-        for key in ("momentum_x", "momentum_y"):
-            assert np.max(np.abs(d[key] - d[key][0])) < 1e-12 * scale * 30
-        final.append(sim.fluid.x[np.argsort(sim.fluid.ids)])
-    moved = np.abs(final[1] - final[0]) % length
-    assert np.max(np.minimum(moved, length - moved)) > 1e-4 * DP
