@@ -328,22 +328,34 @@ def wall_forces(offsets, first, wall, rx, ry, f, v, rho, mass, eta, strain_rate,
 
 
 @numba.njit(cache=True, inline="always")
-def _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y):
+def _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y,
+                 wall_v, wall_normal, wall_depth):
     """Pair k's terms of the dummy wall particle's Shepard sums: W, (p_f + g . (x_w - x_f) rho_f) W,
-    v_f W."""
+    u_f W, with u_f = v_f (Adami's mirror) or, where the wall has a no-slip surface
+    (``wall_depth`` > 0), the fluid velocity seen from the wall, v_wall + (d_w / d_f) (v_f - v_wall)
+    (see :func:`dummy_wall_fields`)."""
     i = first[k]
+    w = wall[k]
     kernel = kernel_value(math.sqrt(rx[k] * rx[k] + ry[k] * ry[k]), h, kernel_code)
     p_i = c2 * (rho[i] - rho0)
+    ux = v[i, 0]
+    uy = v[i, 1]
+    if wall_depth[w] > 0.0:
+        ratio = no_slip_factor(rx[k], ry[k], wall_normal[w, 0], wall_normal[w, 1], wall_depth[w]) - 1.0
+        ux = wall_v[w, 0] + ratio * (ux - wall_v[w, 0])
+        uy = wall_v[w, 1] + ratio * (uy - wall_v[w, 1])
     # x_w - x_f = -r_fw: g . (x_w - x_f) rho_f W
     return (kernel, (p_i - (gravity_x * rx[k] + gravity_y * ry[k]) * rho[i]) * kernel,
-            v[i, 0] * kernel, v[i, 1] * kernel)
+            ux * kernel, uy * kernel)
 
 
 @numba.njit(cache=True)
-def _dummy_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, sums):
+def _dummy_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y,
+                   wall_v, wall_normal, wall_depth, sums):
     sums[:, :] = 0.0
     for k in range(count):
-        terms = _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y)
+        terms = _dummy_terms(k, first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y,
+                             wall_v, wall_normal, wall_depth)
         w = wall[k]
         for a in range(4):
             sums[w, a] += terms[a]
@@ -351,12 +363,12 @@ def _dummy_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, 
 
 @numba.njit(cache=True, parallel=True)
 def _dummy_gather(row_offsets, row_pair, first, wall, rx, ry, f, h, kernel_code, v, rho, rho0, c2, gravity_x,
-                  gravity_y, sums):
+                  gravity_y, wall_v, wall_normal, wall_depth, sums):
     for w in prange(sums.shape[0]):
         s0 = s1 = s2 = s3 = 0.0
         for e in range(row_offsets[w], row_offsets[w + 1]):
             t = _dummy_terms(row_pair[e], first, wall, rx, ry, h, kernel_code, v, rho, rho0, c2, gravity_x,
-                             gravity_y)
+                             gravity_y, wall_v, wall_normal, wall_depth)
             s0 += t[0]
             s1 += t[1]
             s2 += t[2]
@@ -371,7 +383,7 @@ _dummy_sums = pair_kernel(_dummy_scatter, _dummy_gather, by="walls")
 
 
 def dummy_wall_fields(pairs, n_walls, h, kernel_code, v, rho, rho0, sound_speed, gravity_x, gravity_y, wall_v,
-                      wall_p, wall_rho, wall_v_viscous):
+                      wall_normal, wall_depth, wall_p, wall_rho, wall_v_viscous):
     """Dummy wall particles (Adami, Hu & Adams 2012, J. Comput. Phys. 231: 7057), a
     departure from the paper's eq. (18) walls (``SPHParameters.wall_model = "dummy"``).
 
@@ -380,17 +392,26 @@ def dummy_wall_fields(pairs, n_walls, h, kernel_code, v, rho, rho0, sound_speed,
         p_w = [sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf] / sum_f W_wf    (Adami eq. 27,
               static or uniformly moving walls: no wall acceleration)
         rho_w = rho0 + p_w / c^2                                             (eq. 15 inverted)
-        v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf                         (Adami eq. 23)
+        v_w = 2 v_wall - sum_f u_f W_wf / sum_f W_wf                         (Adami eq. 23)
 
     p_w and rho_w enter the pressure term and continuity, v_w the viscous terms and the
     strain rate (the mirrored velocity puts the no-slip point on the wall surface, half-way
-    between the first fluid and first wall rows). A wall particle with no fluid neighbour
-    gets p = 0, rho = rho0, v = v_wall. The sums over each wall particle's fluid neighbours
-    run as :func:`wall_stress`'s. ``wall_v`` is the prescribed wall velocity; the outputs
-    are (n_walls,) / (n_walls, 2) arrays."""
+    between the first fluid and first wall rows). Adami's u_f is the fluid velocity v_f.
+    Where the wall has a no-slip surface (``wall_depth`` d_w > 0, the wall particle's depth
+    behind it; 0 elsewhere, and everywhere for Adami's mirror, ``SPHParameters.dummy_mirror
+    = "adami"``), u_f is the fluid velocity seen from the wall particle,
+    u_f = v_wall + (d_w / d_f) (v_f - v_wall), d_f the fluid particle's distance in front of
+    the surface (the ratio capped at 3, as :func:`no_slip_factor`'s Morris factor; our
+    departure from Adami, after Morris et al. 1997's mirror): v_w then continues any
+    linear shear through the surface exactly, whatever the wall particle's neighbours,
+    where Adami's mirror gives -<v_f>, the shear at its neighbours' mean depth.
+    A wall particle with no fluid neighbour gets p = 0, rho = rho0, v = v_wall. The sums
+    over each wall particle's fluid neighbours run as :func:`wall_stress`'s. ``wall_v`` is
+    the prescribed wall velocity; the outputs are (n_walls,) / (n_walls, 2) arrays."""
     sums = np.empty((n_walls, 4))        # Shepard weight, pressure, velocity sums
     c2 = sound_speed * sound_speed
-    _dummy_sums(pairs, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, sums)
+    _dummy_sums(pairs, h, kernel_code, v, rho, rho0, c2, gravity_x, gravity_y, wall_v, wall_normal, wall_depth,
+                sums)
     _dummy_from_sums(sums, wall_v, rho0, c2, wall_p, wall_rho, wall_v_viscous)
 
 

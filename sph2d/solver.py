@@ -411,8 +411,10 @@ class Simulation:
             self._wall_viscous_velocity, self._wall_depth = walls.sorted_v, walls.sorted_depth
             return walls.sorted_v, walls.sorted_depth
         wall_p, wall_rho, wall_v = np.empty(walls.n), np.empty(walls.n), np.empty((walls.n, 2))
+        mirror_depth = walls.sorted_depth if P.dummy_mirror == "linear" else np.zeros(walls.n)
         boundaries.dummy_wall_fields(wp, walls.n, self.h, self.kernel.code, v, rho, P.rho0, P.sound_speed,
-                                     P.gravity[0], P.gravity[1], walls.sorted_v, wall_p, wall_rho, wall_v)
+                                     P.gravity[0], P.gravity[1], walls.sorted_v, walls.sorted_normal, mirror_depth,
+                                     wall_p, wall_rho, wall_v)
         self._dummy_walls = (wall_p, wall_rho)
         self._wall_viscous_velocity, self._wall_depth = wall_v, np.zeros(walls.n)
         return wall_v, self._wall_depth

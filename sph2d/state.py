@@ -15,12 +15,13 @@ from analytic.validation import positive, real_number
 from .kernels import get_kernel
 
 __all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
-           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "validate_positions"]
+           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "DUMMY_MIRRORS", "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
 GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
 VISCOUS_INTEGRATIONS = ("explicit", "implicit")
 WALL_MODELS = ("repulsive", "dummy")
+DUMMY_MIRRORS = ("linear", "adami")
 IMPLICIT_SOLVERS = ("cg", "pairwise")
 
 
@@ -111,6 +112,10 @@ class SPHParameters:
         the wall surface, with the fluid's pressure and mirrored velocity extrapolated onto
         them; no eq. 18 force, ``boundary_stiffness`` and the boundary dt limit unused;
         :func:`sph2d.boundaries.dummy_wall_fields`).
+    dummy_mirror : the dummy walls' mirrored velocity: ``"linear"`` (default; where a wall
+        has a no-slip surface, each fluid velocity is extrapolated through it by the ratio of
+        the distances, so that a linear shear is continued exactly; Adami's elsewhere) or
+        ``"adami"`` (Adami et al.'s 2 v_wall - <v_f> everywhere).
     density_diffusion : delta of the delta-SPH density diffusion in continuity (Molteni &
         Colagrossi 2009 with Antuono et al. 2010's renormalised density gradients; default 0
         = the paper's eq. 11; 0.1 is the usual value; :func:`sph2d.equations.density_diffusion`).
@@ -149,6 +154,7 @@ class SPHParameters:
     implicit_tolerance: float = 1e-6
     implicit_max_iterations: int = 2000
     wall_model: str = "repulsive"
+    dummy_mirror: str = "linear"
     density_diffusion: float = 0.0
     shifting: float = 0.0
 
@@ -242,6 +248,8 @@ class SPHParameters:
         s(self, "implicit_tolerance", tolerance)
         if self.wall_model not in WALL_MODELS:
             raise ValueError(f"wall_model must be one of {WALL_MODELS}, got {self.wall_model!r}")
+        if self.dummy_mirror not in DUMMY_MIRRORS:
+            raise ValueError(f"dummy_mirror must be one of {DUMMY_MIRRORS}, got {self.dummy_mirror!r}")
         delta = real_number("density_diffusion", self.density_diffusion)
         if not 0.0 <= delta <= 1.0:
             raise ValueError(f"density_diffusion (delta) must lie in [0, 1], got {self.density_diffusion!r}")

@@ -269,6 +269,10 @@ class SPHNumerics(ParameterSet):
     wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
                                 doc="walls: the paper's, eq. (18) repulsion (repulsive), or Adami et al. "
                                     "(2012) dummy particles, 3 rows at dp (dummy)")
+    dummy_mirror: str = parameter("linear", unit="-", choices=("linear", "adami"),
+                                  doc="dummy walls' mirrored velocity where a wall has a no-slip surface: "
+                                      "extrapolated by the distance ratio (linear) or Adami's 2 v_wall - <v_f> "
+                                      "(adami)")
     density_diffusion: float = parameter(0.0, unit="-", minimum=0.0, maximum=1.0,
                                          doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
                                              "0.1 usual)")
@@ -278,5 +282,5 @@ class SPHNumerics(ParameterSet):
 
     def sph_options(self) -> dict:
         """The matching keyword arguments of ``sph2d.SPHParameters``."""
-        return dict(wall_model=self.wall_model, density_diffusion=self.density_diffusion,
-                    shifting=self.shifting)
+        return dict(wall_model=self.wall_model, dummy_mirror=self.dummy_mirror,
+                    density_diffusion=self.density_diffusion, shifting=self.shifting)

@@ -137,3 +137,37 @@ def test_density_diffusion_keeps_mass_and_momentum(delta):
     assert np.array_equal(np.sort(sim.fluid.mass), np.sort(mass))
     for key in ("momentum_x", "momentum_y"):
         assert np.max(np.abs(d[key] - d[key][0])) < 1e-12 * scale * 40
+
+
+@pytest.mark.parametrize("mirror", ["linear", "adami"])
+def test_the_mirrored_velocity_continues_a_linear_shear_through_a_no_slip_surface(mirror):
+    """Dummy rows under a periodic channel's fluid in the linear shear u = a (y + b), zero on
+    the bottom wall's no-slip surface y = -b (the top wall, at rest under a moving fluid, is
+    not read). The exact continuation is u_w = a (y_w + b) = -a d_w. The linear mirror (the
+    default) extrapolates each fluid velocity by the ratio of the distances: exact to
+    round-off in every wall row with fluid neighbours. Adami's 2 v_wall - <v_f> gives
+    -a <d_f>, the shear at the neighbours' mean depth: measured here 1.08 / 0.33 of the exact
+    value in the first / second row (d_w = dp/2 and 3 dp/2), so the 5 % bound must fail."""
+    from sph2d.cases import poiseuille_channel
+
+    n_across, b, a = 20, 1.0, 0.7
+    channel = poiseuille_channel(n_across, b, wall_layers=3)
+    dp = 2.0 * b / n_across
+    fluid = channel.fluid_positions
+    velocities = np.column_stack([a * (fluid[:, 1] + b), np.zeros(len(fluid))])
+    params = SPHParameters(dp=dp, rho0=1.0, rheology=newtonian(1.0), sound_speed=10.0, gravity=(0.0, 0.0),
+                           momentum="eq14", kernel="cubic_spline", wall_model="dummy", dummy_mirror=mirror,
+                           periodic_x=channel.periodic_x, domain=channel.domain)
+    sim = Simulation(params, fluid, walls=channel.walls, fluid_velocities=velocities)
+    y_w = sim.walls.sorted_x[:, 1]
+    u_w = sim._wall_viscous_velocity[:, 0]
+    exact = a * (y_w + b)
+    for depth in (0.5 * dp, 1.5 * dp):            # the third row has no fluid neighbour
+        row = np.isclose(y_w, -b - depth)
+        assert row.sum() == 10
+        error = np.abs(u_w[row] - exact[row]).max() / (a * depth)
+        print(f"{mirror}: row at d_w = {depth / dp:.1f} dp, u_w / exact = {u_w[row].mean() / exact[row].mean():.3f}")
+        if mirror == "linear":
+            assert error < 1e-12
+        else:
+            assert error > 0.05
