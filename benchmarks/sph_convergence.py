@@ -12,6 +12,8 @@ Discretisations (``CONFIGS``):
 
 * ``paper``: the paper's walls (eq. 18) and no density diffusion, whatever the case's defaults;
 * ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``), no diffusion;
+  ``dummy-adami`` the same with Adami's own mirrored velocity (``sph.dummy_mirror = "adami"``)
+  where a wall has a no-slip surface (the channels);
 * ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1);
 * ``delta``: the paper's walls with delta-SPH;
 * ``shift``, ``delta-shift``, ``dummy-delta-shift``: the same with particle shifting
@@ -32,6 +34,7 @@ import numpy as np
 CONFIGS = {
     "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0"],
     "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0"],
+    "dummy-adami": ["sph.wall_model=dummy", "sph.dummy_mirror=adami", "sph.density_diffusion=0", "sph.shifting=0"],
     "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=0"],
     "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=0"],
     "delta-shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=2"],

@@ -26,11 +26,15 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
 The SPH discretisation: eq. (14), 20 layers, on 3 wall rows at dp below the bed, z = 0.
 By default the rows are Adami et al.'s (2012) dummy particles (``sph.wall_model = "dummy"``,
 a departure from the paper: pressure and velocity extrapolated from the fluid, no-slip
-through the mirrored velocity). Measured (relative L2 steady / discharge / start-up,
-``python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --configs
-dummy,paper``): 8.5 / 3.8 / 16.8 % at 10 layers, 5.5 / 1.6 / 12.4 % at 20, 3.8 / 0.04 /
-9.3 % at 40 (steady-profile order 0.62 then 0.54; the discharge error changes sign near 40
-layers). With poiseuille-hb's Morris rows (``sph.wall_model = "repulsive"``: the rows carry
+through the mirrored velocity, which here continues a linear shear exactly through the bed
+surface: ``sph.dummy_mirror = "linear"``, see ``sph2d.boundaries.dummy_wall_fields``).
+Measured (relative L2 steady / discharge / start-up, ``python -m verification run
+open-channel-hb --dp D``): 7.8 / 3.3 / 16.3 % at 10 layers, 5.1 / 1.4 / 12.1 % at 20,
+3.9 / 0.19 / 9.2 % at 40 (steady-profile order 0.60 then 0.39). With Adami's own mirror
+(``sph.dummy_mirror = "adami"``; ``python benchmarks/sph_convergence.py open-channel-hb
+--dps 0.1,0.05,0.025 --configs dummy-adami,paper``): 8.5 / 3.8 / 16.8 %, 5.5 /
+1.6 / 12.4 %, 3.8 / 0.04 / 9.3 % (orders 0.62 and 0.54; the discharge error changes sign
+near 40 layers). With poiseuille-hb's Morris rows (``sph.wall_model = "repulsive"``: the rows carry
 the Morris no-slip factor, the fluid is held by eq. 18): 16.0 / 12.1 / 21.0 % at 10 layers,
 8.3 / 5.0 / 12.6 % at 20, 5.9 / 2.6 / 9.3 % at 40: it converges too, slower (orders ~0.5-1).
 The rest of this paragraph is about the Morris rows. SPH is slow everywhere (40
@@ -104,7 +108,7 @@ class OpenChannelParameters(ParameterSet):
     sph: SPHNumerics = parameter(SPHNumerics(wall_model="dummy"), unit="-",
                                  doc="SPH walls and density diffusion. Dummy walls (Adami et al. 2012) by "
                                      "default: they converge faster than the Morris rows here (steady "
-                                     "profile 8.5 / 5.5 / 3.8 % at 10 / 20 / 40 layers against 16.0 / 8.3 / "
+                                     "profile 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers against 16.0 / 8.3 / "
                                      "5.9 %); sph.wall_model=repulsive gives the Morris rows")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
@@ -167,9 +171,9 @@ def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResul
 
 def sph_tolerances(params) -> tuple:
     """(steady profile, discharge) tolerances of the SPH layer: each discretisation's own,
-    from its measured convergence (see the metrics' reasons): dummy rows 7 % / 3 %, the
+    from its measured convergence (see the metrics' reasons): dummy rows 6.5 % / 3 %, the
     Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 %."""
-    return (0.07, 0.03) if params.sph.wall_model == "dummy" else (0.12, 0.15)
+    return (0.065, 0.03) if params.sph.wall_model == "dummy" else (0.12, 0.15)
 
 
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
@@ -211,17 +215,17 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
             "from this case's own convergence (eq. 14, 3 dummy wall rows, a free surface where "
-            "the kernel is truncated): 8.5 / 5.5 / 3.8 % at 10 / 20 / 40 layers, observed order "
-            "0.6 (test_cases asserts >= 0.4 between 10 and 20); the default and CI run 20 "
-            "layers: 7 %, the measured 5.5 % and a quarter of it for run-to-run changes of the "
-            "particle arrangement (the Morris rows: 16.0 / 8.3 / 5.9 %, need "
+            "the kernel is truncated; the linear mirror): 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers, "
+            "observed order 0.60 then 0.39 (test_cases asserts >= 0.4 between 10 and 20; Adami's "
+            "mirror 8.5 / 5.5 / 3.8 %); the default and CI run 20 layers: 6.5 %, the measured "
+            "5.1 % and a quarter of it for run-to-run changes of the particle arrangement (the Morris rows: 16.0 / 8.3 / 5.9 %, need "
             "sph.wall_model=repulsive and 12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
             f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), discharge_tolerance, "-",
             "|sum(u_row dp) - open_channel_discharge| / exact",
-            "dummy rows: 3.8 / 1.6 / 0.04 % at 10 / 20 / 40 layers (the slow rows' deficit and "
+            "dummy rows: 3.3 / 1.4 / 0.19 % at 10 / 20 / 40 layers (Adami's mirror 3.8 / 1.6 / 0.04 %: the slow rows' deficit and "
             "the regularisation's own discharge change, "
             f"{100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %, "
             "cancel near 40 layers): 3 %, under the 10-layer value (Morris rows: 12.1 / 5.0 / 2.6 %, 15 %)"),
@@ -236,7 +240,8 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 f"{label}_startup_vs_fipy_l2", max(errors), 0.15, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model, early profiles are thin bed boundary layers: 15 % "
-                "(measured 16.8 / 12.4 / 9.3 % at 10 / 20 / 40 layers; Morris rows 21.0 / 12.6 / 9.3 %)"),
+                "(measured 16.3 / 12.1 / 9.2 % at 10 / 20 / 40 layers; Adami's mirror 16.8 / 12.4 / 9.3 %; Morris "
+                "rows 21.0 / 12.6 / 9.3 %)"),
                 model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
@@ -354,8 +359,8 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.1",),), refinement=2.0, metrics=("sph_steady_vs_regularised_l2",), min_order=0.4,
         models=("analytic", "sph"),
-        justification="measured on the dummy rows 8.5 -> 5.5 % from 10 to 20 layers (order 0.62; 0.54 from 20 "
-                      "to 40, 3.8 %): a discretisation that stopped converging (the paper's eq. 12 on its "
+        justification="measured on the dummy rows 7.8 -> 5.1 % from 10 to 20 layers (order 0.60; 0.39 from 20 "
+                      "to 40, 3.9 %): a discretisation that stopped converging (the paper's eq. 12 on its "
                       "single line: 10.1 -> 13.7 %) fails, though its 20-layer error alone might pass"),),
     tables=("velocity_profile", "discharge"),
     roles=("sph", "sw1d"),

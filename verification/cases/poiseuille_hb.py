@@ -139,8 +139,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
             "measured (benchmarks/sph_convergence.py poiseuille-hb --dps 0.2,0.1,0.05): 10.5 / 3.8 / "
-            "0.51 % at 10 / 20 / 40 across on the Morris rows (order 1.5 then 2.9; dummy walls 12.8 / "
-            "5.6 / 2.0 %, not adopted); 5 % at 20 across (CI), the order asserted beside it"), model=label)
+            "0.51 % at 10 / 20 / 40 across on the Morris rows (order 1.5 then 2.9; dummy walls 11.9 / "
+            "4.8 / 1.5 %, with Adami's mirror 12.8 / 5.6 / 2.0 %, not adopted); 5 % at 20 across (CI), "
+            "the order asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             0.05 + result.derived["regularised_vs_exact_l2"], "-",
