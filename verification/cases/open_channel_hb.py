@@ -94,6 +94,8 @@ class OpenChannelParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
+    kernel: str = parameter("cubic_spline", unit="-", choices=("wendland_c2", "cubic_spline"),
+                            doc="SPH kernel")
     sph_wall_layers: int = parameter(3, unit="-", minimum=0, maximum=5,
                                      doc="bed: rows of wall particles at dp (Morris), 0 = the "
                                          "paper's single line at dp/3")
@@ -283,7 +285,7 @@ def _run_sph(params, theta, law, B, times, progress):
     speed = max(u_max, math.sqrt(g_normal * h))
     x0, x1 = channel.periodic_x
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
-                        gravity=(g_along, -g_normal), momentum=params.momentum, kernel="cubic_spline",
+                        gravity=(g_along, -g_normal), momentum=params.momentum, kernel=params.kernel,
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
                         periodic_x=(x0, x1), **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(x0, x1, -6 * dp, 2.0 * h))

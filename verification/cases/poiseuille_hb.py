@@ -15,7 +15,8 @@ References (``analytic``):
 * the start-up transient from rest (``analytic.startup_poiseuille``, FiPy, regularised).
 
 ``sph``: sph2d's channel builder (``sph2d.cases.poiseuille_channel``: 3 rows of wall
-particles per wall, Morris no-slip), started from rest; velocity profile = mean u_x of
+particles per wall, Morris no-slip, eq. 18's repulsion at K_b = ``wall_stiffness`` u_max^2),
+eq. (14) with the Wendland C2 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
 with both steady profiles (relative L2 over the rows).
 
@@ -36,6 +37,10 @@ from .common import timed
 
 __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score"]
 
+# relative L2 bounds at the default 20 across (see the metrics' reasons)
+STEADY_TOLERANCE = 0.035
+STARTUP_TOLERANCE = 0.035
+
 
 @dataclass(frozen=True)
 class PoiseuilleParameters(ParameterSet):
@@ -55,8 +60,15 @@ class PoiseuilleParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("cubic_spline", unit="-", choices=("wendland_c2", "cubic_spline"),
-                            doc="SPH kernel")
+    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "cubic_spline"),
+                            doc="SPH kernel (the cubic spline: 10.5 / 3.8 / 0.51 % at 10 / 20 / 40 across "
+                                "with wall_stiffness = 1, its default until the Wendland kernel and the "
+                                "weaker repulsion were measured better)")
+    wall_stiffness: float = parameter(0.25, unit="-", minimum=0.0, maximum=100.0, exclusive_minimum=True,
+                                      doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
+                                          "(u_max the exact centreline speed); a stronger one holds the "
+                                          "first row further off the wall and lets it slip (Wendland, 40 "
+                                          "across: 0.26 / 2.4 / 11.6 % at 0.25 / 1 / 4)")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
     sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
@@ -135,16 +147,17 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
         n_across = int(round(2 * b / params.dp))
         error_reg = relative_l2_error(u_end, reg_rows)
         result.add_metric(Metric(
-            f"{label}_steady_vs_regularised_l2", error_reg, 0.05, "-",
+            f"{label}_steady_vs_regularised_l2", error_reg, STEADY_TOLERANCE, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
-            "measured (benchmarks/sph_convergence.py poiseuille-hb --dps 0.2,0.1,0.05): 10.5 / 3.8 / "
-            "0.51 % at 10 / 20 / 40 across on the Morris rows (order 1.5 then 2.9; dummy walls 11.9 / "
-            "4.8 / 1.5 %, with Adami's mirror 12.8 / 5.6 / 2.0 %, not adopted); 5 % at 20 across (CI), "
-            "the order asserted beside it"), model=label)
+            "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05): 9.05 / 2.70 / "
+            "0.26 % at 10 / 20 / 40 across on the Morris rows (order 1.7 then 3.4; the cubic spline "
+            "with K_b = u_max^2 10.5 / 3.8 / 0.51 %; dummy walls, cubic, 11.9 / 4.8 / 1.5 %, not "
+            "adopted); 3.5 % at 20 across (CI), the measured 2.7 % and a quarter of it for run-to-run "
+            "changes, the order asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
-            0.05 + result.derived["regularised_vs_exact_l2"], "-",
+            STEADY_TOLERANCE + result.derived["regularised_vs_exact_l2"], "-",
             "relative L2 of the SPH steady profile vs exact (unregularised) HB",
             f"the SPH tolerance above plus the regularisation's own departure, "
             f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"), model=label)
@@ -156,12 +169,12 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 fipy = np.interp(y, y_fipy, u_fipy)
                 worst = max(worst, relative_l2_error(u, fipy))
             result.add_metric(Metric(
-                f"{label}_startup_vs_fipy_l2", worst, 0.05, "-",
+                f"{label}_startup_vs_fipy_l2", worst, STARTUP_TOLERANCE, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured "
-                "6.7 / 2.3 / 0.49 % at 10 / 20 / 40 across (order 1.6 then 2.2); as the steady "
-                "tolerance: 5 %"), model=label)
+                "5.96 / 2.06 / 0.53 % at 10 / 20 / 40 across (order 1.5 then 2.0; the cubic spline "
+                "with K_b = u_max^2 6.7 / 2.3 / 0.49 %); as the steady tolerance: 3.5 %"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 
@@ -185,7 +198,7 @@ def _run_sph(params, law, B, times, progress):
     u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=b, rheology=law))
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
-                        kernel=params.kernel, boundary_stiffness=u_max ** 2,
+                        kernel=params.kernel, boundary_stiffness=params.wall_stiffness * u_max ** 2,
                         periodic_x=channel.periodic_x, domain=channel.domain,
                         **params.viscous.sph_options(), **params.sph.sph_options())
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
@@ -225,12 +238,12 @@ def spec(params: PoiseuilleParameters) -> str:
 
 * `MODEL_steady_vs_regularised_l2` = sqrt(sum (u - u_reg)^2 / sum u_reg^2) at t_end over
   your points y, u_reg the steady profile of the regularised law
-  (`analytic.regularised_poiseuille_velocity`); must be <= 0.05.
+  (`analytic.regularised_poiseuille_velocity`); must be <= {STEADY_TOLERANCE:g}.
 * `MODEL_steady_vs_exact_hb_l2`: the same against the exact HB profile
-  (`analytic.poiseuille_velocity`); must be <= 0.05 + the regularisation's own departure.
+  (`analytic.poiseuille_velocity`); must be <= {STEADY_TOLERANCE:g} + the regularisation's own departure.
 * `MODEL_startup_vs_fipy_l2`: the max over the sample times of the same norm against FiPy's
   regularised start-up (`analytic.startup_poiseuille`, {params.fipy_cells} cells), interpolated
-  onto your y; must be <= 0.05.
+  onto your y; must be <= {STARTUP_TOLERANCE:g}.
 """
 
 
@@ -253,8 +266,8 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.2",),), refinement=2.0,
         metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
-        justification="measured 10.5 -> 3.8 % (steady) and 6.7 -> 2.3 % (start-up) from 10 to 20 across: "
-                      "orders 1.5 and 1.6 (2.9 and 2.2 from 20 to 40 across); at least first order "
+        justification="measured 9.05 -> 2.70 % (steady) and 5.96 -> 2.06 % (start-up) from 10 to 20 across: "
+                      "orders 1.7 and 1.5 (3.4 and 2.0 from 20 to 40 across); at least first order "
                       "(the wall rows' O(dp) no-slip surface)"),),
     tables=("velocity_profile",),
     roles=("sph",),
