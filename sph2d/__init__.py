@@ -24,6 +24,7 @@ Public API::
                            implicit_solver="cg" | "pairwise", implicit_theta=1.0,
                            viscous_corrector=1, implicit_tolerance=1e-6,
                            wall_model="repulsive" | "dummy",  # sph2d.boundaries
+                           dummy_mirror="linear" | "adami",   # dummy walls' mirrored velocity
                            density_diffusion=0.0,             # delta-SPH, sph2d.equations
                            shifting=0.0)                      # particle shifting, sph2d.shifting
     sim = Simulation(params, fluid_positions,                       # (N, 2) [m]
@@ -65,7 +66,10 @@ explicit; eq. (19)'s viscous limit then no longer applies (laigle-a at dp = 3 mm
 larger steps).
 
 Issue 15's departures, each off by default here (some cases turn them on, on their measured
-tables: docs/model_guide.md): Adami et al. (2012) dummy walls (``wall_model="dummy"``),
+tables: docs/model_guide.md): Adami et al. (2012) dummy walls (``wall_model="dummy"``; where a
+wall has a no-slip surface their mirrored velocity extrapolates each fluid velocity by the
+ratio of the distances, exact for a linear shear, ``dummy_mirror="linear"``, or is Adami's own,
+``"adami"``),
 delta-SPH density diffusion (``density_diffusion``) and particle shifting (``shifting``,
 Lind et al. 2012 with Skillen et al. 2013's coefficient, not at free surfaces).
 
