@@ -220,15 +220,15 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "the kernel is truncated; the linear mirror): 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers, "
             "observed order 0.60 then 0.39 (test_cases asserts >= 0.4 between 10 and 20; Adami's "
             "mirror 8.5 / 5.5 / 3.8 %); the default and CI run 20 layers: 6.5 %, the measured "
-            "5.1 % and a quarter of it for run-to-run changes of the particle arrangement (the Morris rows: 16.0 / 8.3 / 5.9 %, need "
-            "sph.wall_model=repulsive and 12 %)"), model=label)
+            "5.1 % and a quarter of it for run-to-run changes of the particle arrangement (the "
+            "Morris rows: 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and 12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
             f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), discharge_tolerance, "-",
             "|sum(u_row dp) - open_channel_discharge| / exact",
-            "dummy rows: 3.3 / 1.4 / 0.19 % at 10 / 20 / 40 layers (Adami's mirror 3.8 / 1.6 / 0.04 %: the slow rows' deficit and "
-            "the regularisation's own discharge change, "
+            "dummy rows: 3.3 / 1.4 / 0.19 % at 10 / 20 / 40 layers (Adami's mirror 3.8 / 1.6 / 0.04 %: "
+            "the slow rows' deficit and the regularisation's own discharge change, "
             f"{100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %, "
             "cancel near 40 layers): 3 %, under the 10-layer value (Morris rows: 12.1 / 5.0 / 2.6 %, 15 %)"),
             model=label)

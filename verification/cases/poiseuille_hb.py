@@ -68,7 +68,8 @@ class PoiseuilleParameters(ParameterSet):
                                       doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
                                           "(u_max the exact centreline speed); a stronger one holds the "
                                           "first row further off the wall and lets it slip (Wendland, 40 "
-                                          "across: 0.26 / 2.4 / 11.6 % at 0.25 / 1 / 4)")
+                                          "across, a script on sph2d: 0.39 / 2.4 / 11.6 % at 0.25 / 1 / 4; "
+                                          "docs/model_guide.md)")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
     sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
