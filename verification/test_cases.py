@@ -119,16 +119,17 @@ def test_open_channel_sph_layer(tmp_path):
 
 
 def test_open_channel_sph_layer_on_morris_rows():
-    """The same layer on poiseuille-hb's Morris rows (``sph.wall_model=repulsive``), with
-    their own tolerances (measured 8.3 / 5.0 / 12.6 % at 20 layers)."""
+    """The same layer on poiseuille-hb's Morris rows (``sph.wall_model=repulsive``) with the
+    cubic spline, with their own tolerances (measured 8.3 / 5.0 / 12.6 % at 20 layers)."""
     case = CASES["open-channel-hb"]
-    params = apply_overrides(case.parameters, ["sph.wall_model=repulsive"])
+    params = apply_overrides(case.parameters, ["sph.wall_model=repulsive", "kernel=cubic_spline"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 
 def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
-    """The SPH layer on its Morris rows with a Newtonian fluid (tau_c = 0, eta = 3 Pa s, rho = 1: viscous time
-    rho H^2 / eta = 0.33 s, steady long before t_end = 8 s), 20 layers, against the exact
+    """The SPH layer on its Morris rows (cubic spline) with a Newtonian fluid (tau_c = 0,
+    eta = 3 Pa s, rho = 1: viscous time rho H^2 / eta = 0.33 s, steady long before t_end = 8 s),
+    20 layers, against the exact
     u(z) = rho g sin(theta) (H z - z^2 / 2) / eta. The bed row (z_1 ~ dp/2) must move at the exact
     velocity of its own height within 25 % (25 % of z_1 is a slip length of ~dp/8; measured
     +12 %): the wall rows without their no-slip surface (a bug of this case, fixed) gave +130 %.
@@ -140,7 +141,8 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
 
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["rheology.tau_c=0", "rheology.K=3", "rheology.n=1",
-                                               "sample_times=[1.0]", "sph.wall_model=repulsive"])
+                                               "sample_times=[1.0]", "sph.wall_model=repulsive",
+                                               "kernel=cubic_spline"])
     result = case.run(params, ("sph",), progress=False)
     rows = sorted((y, u) for model, t, y, u in result.table("velocity_profile").rows
                   if model == "sph" and t == params.t_end)
@@ -159,7 +161,8 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     "h = 1.3 dp, fixed in dp) err in opposite directions; see verification/cases/open_channel_hb.py"))
 def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
     case = CASES["open-channel-hb"]
-    params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive"])
+    params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive",
+                                               "kernel=cubic_spline"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 

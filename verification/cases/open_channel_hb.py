@@ -23,18 +23,25 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the exact discharge.
 
-The SPH discretisation: eq. (14), 20 layers, on 3 wall rows at dp below the bed, z = 0.
-By default the rows are Adami et al.'s (2012) dummy particles (``sph.wall_model = "dummy"``,
-a departure from the paper: pressure and velocity extrapolated from the fluid, no-slip
-through the mirrored velocity, which here continues a linear shear exactly through the bed
-surface: ``sph.dummy_mirror = "linear"``, see ``sph2d.boundaries.dummy_wall_fields``).
-Measured (relative L2 steady / discharge / start-up, ``python -m verification run
-open-channel-hb --dp D``): 7.8 / 3.3 / 16.3 % at 10 layers, 5.1 / 1.4 / 12.1 % at 20,
-3.9 / 0.19 / 9.2 % at 40 (steady-profile order 0.60 then 0.39). With Adami's own mirror
-(``sph.dummy_mirror = "adami"``; ``python benchmarks/sph_convergence.py open-channel-hb
---dps 0.1,0.05,0.025 --configs dummy-adami,paper``): 8.5 / 3.8 / 16.8 %, 5.5 /
-1.6 / 12.4 %, 3.8 / 0.04 / 9.3 % (orders 0.62 and 0.54; the discharge error changes sign
-near 40 layers). With poiseuille-hb's Morris rows (``sph.wall_model = "repulsive"``: the rows carry
+The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 1.3 dp, on 3 wall
+rows at dp below the bed, z = 0. By default the rows are Adami et al.'s (2012) dummy particles
+(``sph.wall_model = "dummy"``, a departure from the paper: pressure and velocity extrapolated
+from the fluid, no-slip through the mirrored velocity, which here continues a linear shear
+exactly through the bed surface: ``sph.dummy_mirror = "linear"``, see
+``sph2d.boundaries.dummy_wall_fields``). Measured (relative L2 steady / discharge against
+the exact HB discharge / start-up, ``python -m verification run open-channel-hb --dp D``):
+5.4 / 1.6 / 3.2 % at 10 layers, 1.9 / 2.1 / 3.7 % at 20, 1.3 / 2.6 / 7.9 % at 40
+(steady-profile order 1.5 then 0.57). The discharge tends to the regularised law's, 4.2 %
+above the exact one. The start-up error grows: the layer runs 3 / 7 % fast at its top at
+t = 0.5 s at 20 / 40 layers. FiPy is converged to 0.2 % there, and the cubic spline drifts
+the same way (-6.6 / -2.4 / +1.3 %), so the cause is not known. With the cubic spline
+(``kernel = "cubic_spline"``, the default until the Wendland kernel was measured better):
+7.8 / 3.3 / 16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With
+the cubic spline and Adami's own mirror (``sph.dummy_mirror = "adami"``; ``python
+benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --configs dummy-adami,paper
+--set kernel=cubic_spline``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 / 9.3 %
+(orders 0.62 and 0.54). With poiseuille-hb's Morris rows and the cubic spline
+(``sph.wall_model = "repulsive"``: the rows carry
 the Morris no-slip factor, the fluid is held by eq. 18): 16.0 / 12.1 / 21.0 % at 10 layers,
 8.3 / 5.0 / 12.6 % at 20, 5.9 / 2.6 / 9.3 % at 40: it converges too, slower (orders ~0.5-1).
 The rest of this paragraph is about the Morris rows. SPH is slow everywhere (40
@@ -94,8 +101,9 @@ class OpenChannelParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("cubic_spline", unit="-", choices=("wendland_c2", "cubic_spline"),
-                            doc="SPH kernel")
+    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "cubic_spline"),
+                            doc="SPH kernel (the cubic spline: steady 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 "
+                                "layers, against 5.4 / 1.9 / 1.3 %)")
     sph_wall_layers: int = parameter(3, unit="-", minimum=0, maximum=5,
                                      doc="bed: rows of wall particles at dp (Morris), 0 = the "
                                          "paper's single line at dp/3")
@@ -110,8 +118,8 @@ class OpenChannelParameters(ParameterSet):
     sph: SPHNumerics = parameter(SPHNumerics(wall_model="dummy"), unit="-",
                                  doc="SPH walls and density diffusion. Dummy walls (Adami et al. 2012) by "
                                      "default: they converge faster than the Morris rows here (steady "
-                                     "profile 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers against 16.0 / 8.3 / "
-                                     "5.9 %); sph.wall_model=repulsive gives the Morris rows")
+                                     "profile, cubic spline, 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers against "
+                                     "16.0 / 8.3 / 5.9 %); sph.wall_model=repulsive gives the Morris rows")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -172,10 +180,11 @@ def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResul
 
 
 def sph_tolerances(params) -> tuple:
-    """(steady profile, discharge) tolerances of the SPH layer: each discretisation's own,
-    from its measured convergence (see the metrics' reasons): dummy rows 6.5 % / 3 %, the
-    Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 %."""
-    return (0.065, 0.03) if params.sph.wall_model == "dummy" else (0.12, 0.15)
+    """(steady profile, discharge, start-up) tolerances of the SPH layer: each
+    discretisation's own, from its measured convergence (see the metrics' reasons): dummy
+    rows 2.5 % / 3 % / 10 %, the Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 % /
+    15 %."""
+    return (0.025, 0.03, 0.10) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
 
 
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
@@ -207,7 +216,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "converges to ~1e-12 relative; the terminal velocity is approached exponentially, "
             "measured 2.8 % / 0.11 % short at 4 / 8 s (rate ~0.8 1/s), so ~1e-7 at 20 s: 1e-6"),
             model=label)
-    steady_tolerance, discharge_tolerance = sph_tolerances(params)
+    steady_tolerance, discharge_tolerance, startup_tolerance = sph_tolerances(params)
     for label in result.labels("sph"):
         z_end, u_end = result.curve_at("velocity_profile", label, params.t_end, "velocity profile")
         reg_rows = regularised_open_channel_velocity(z_end, depth=h, slope=theta, rho=params.rho,
@@ -216,21 +225,23 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
         result.add_metric(Metric(
             f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
-            "from this case's own convergence (eq. 14, 3 dummy wall rows, a free surface where "
-            "the kernel is truncated; the linear mirror): 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers, "
-            "observed order 0.60 then 0.39 (test_cases asserts >= 0.4 between 10 and 20; Adami's "
-            "mirror 8.5 / 5.5 / 3.8 %); the default and CI run 20 layers: 6.5 %, the measured "
-            "5.1 % and a quarter of it for run-to-run changes of the particle arrangement (the "
-            "Morris rows: 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and 12 %)"), model=label)
+            "from this case's own convergence (eq. 14, Wendland C2, 3 dummy wall rows, the linear "
+            "mirror, a free surface where the kernel is truncated): 5.4 / 1.9 / 1.3 % at 10 / 20 / 40 "
+            "layers, observed order 1.5 then 0.57 (test_cases asserts >= 0.4 between 10 and 20; the "
+            "cubic spline 7.8 / 5.1 / 3.9 %); the default and CI run 20 layers: 2.5 %, the measured "
+            "1.9 % and a quarter of it for run-to-run changes of the particle arrangement (the "
+            "Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and 12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
             f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), discharge_tolerance, "-",
             "|sum(u_row dp) - open_channel_discharge| / exact",
-            "dummy rows: 3.3 / 1.4 / 0.19 % at 10 / 20 / 40 layers (Adami's mirror 3.8 / 1.6 / 0.04 %: "
-            "the slow rows' deficit and the regularisation's own discharge change, "
+            "dummy rows: 1.6 / 2.1 / 2.6 % at 10 / 20 / 40 layers, tending to the regularisation's own "
+            "discharge change, "
             f"{100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %, "
-            "cancel near 40 layers): 3 %, under the 10-layer value (Morris rows: 12.1 / 5.0 / 2.6 %, 15 %)"),
+            "as the profile converges (the cubic spline 3.3 / 1.4 / 0.19 %: its slow rows' deficit "
+            "cancels that change near 40 layers): 3 % at the layers this case runs (Morris rows: "
+            "12.1 / 5.0 / 2.6 %, 15 %)"),
             model=label)
         if "analytic" in result.models and times:
             errors = []
@@ -239,11 +250,12 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 z_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
                 errors.append(relative_l2_error(u, np.interp(z, z_fipy, u_fipy)))
             result.add_metric(Metric(
-                f"{label}_startup_vs_fipy_l2", max(errors), 0.15, "-",
+                f"{label}_startup_vs_fipy_l2", max(errors), startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
-                "same regularised model, early profiles are thin bed boundary layers: 15 % "
-                "(measured 16.3 / 12.1 / 9.2 % at 10 / 20 / 40 layers; Adami's mirror 16.8 / 12.4 / 9.3 %; Morris "
-                "rows 21.0 / 12.6 / 9.3 %)"),
+                "same regularised model, early profiles are thin bed boundary layers. Dummy rows: "
+                "measured 3.2 / 3.7 / 7.9 % at 10 / 20 / 40 layers, growing (the layer fast at t = 0.5 s; "
+                "the cubic spline 16.3 / 12.1 / 9.2 %): 10 %, above the 40-layer value. Morris rows "
+                "(cubic) 21.0 / 12.6 / 9.3 %: 15 %"),
                 model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
@@ -304,7 +316,7 @@ def _run_sph(params, theta, law, B, times, progress):
 
 def spec(params: OpenChannelParameters) -> str:
     law, B, h, theta = _geometry(params)
-    steady, discharge = sph_tolerances(params)
+    steady, discharge, startup = sph_tolerances(params)
     times = ", ".join(f"{t:g}" for t in sorted({t for t in params.sample_times if t < params.t_end}))
     return f"""\
 ## What to simulate
@@ -334,7 +346,7 @@ def spec(params: OpenChannelParameters) -> str:
 * `MODEL_discharge_vs_exact` = |sum(u) dp - q_exact| / q_exact, q_exact = `analytic.open_channel_discharge`
   (your profile on rows dp apart); must be <= {discharge:g}.
 * `MODEL_startup_vs_fipy_l2`: max over the sample times of the relative L2 against FiPy's start-up;
-  must be <= 0.15.
+  must be <= {startup:g}.
 
 `--as sw1d`:
 * `MODEL_uniform_discharge` = |q - q_exact| / q_exact; must be <= 1e-6.
@@ -361,8 +373,8 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.1",),), refinement=2.0, metrics=("sph_steady_vs_regularised_l2",), min_order=0.4,
         models=("analytic", "sph"),
-        justification="measured on the dummy rows 7.8 -> 5.1 % from 10 to 20 layers (order 0.60; 0.39 from 20 "
-                      "to 40, 3.9 %): a discretisation that stopped converging (the paper's eq. 12 on its "
+        justification="measured on the dummy rows 5.4 -> 1.9 % from 10 to 20 layers (order 1.5; 0.57 from 20 "
+                      "to 40, 1.3 %): a discretisation that stopped converging (the paper's eq. 12 on its "
                       "single line: 10.1 -> 13.7 %) fails, though its 20-layer error alone might pass"),),
     tables=("velocity_profile", "discharge"),
     roles=("sph", "sw1d"),
