@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .state import Wall
+from .state import SPHParameters, Wall, validate_positions
 
 __all__ = ["lattice_in_box", "lattice_in_polygon", "wall_segment", "poiseuille_channel",
-           "PoiseuilleChannel", "dam_break_tank", "DamBreakTank"]
+           "PoiseuilleChannel", "dam_break_tank", "DamBreakTank", "hydrostatic_densities"]
 
 
 def _spacing(name, value):
@@ -21,6 +21,30 @@ def _spacing(name, value):
     if not (math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be finite and > 0, got {value!r}")
     return value
+
+
+def hydrostatic_densities(positions, params: SPHParameters) -> np.ndarray:
+    """Densities (N,) [kg/m^3] of a fluid at rest under the gravity's y component.
+
+    Each particle carries the weight of the fluid above it in its column (particles whose
+    x rounds to the same multiple of dp), up to half a spacing above the column's top
+    particle: p = rho0 |g_y| (y_top + dp/2 - y), and eq. (15) inverted, rho = rho0 + p / c^2.
+    Exact for a lattice layer or column at rest on a bed normal to y. On a slope in the
+    bed-aligned frame (gravity (g sin(theta), -g cos(theta))) it is the bed-normal
+    hydrostatic pressure of a layer, and the along-bed part is left to the damped steps
+    (:meth:`sph2d.Simulation.relax`). Without a downward y component (g_y >= 0) every
+    particle gets rho0.
+    """
+    x = validate_positions("positions", positions, allow_empty=True)
+    rho = np.full(x.shape[0], params.rho0)
+    weight = -params.gravity[1]
+    if x.shape[0] == 0 or weight <= 0.0:
+        return rho
+    column = np.rint((x[:, 0] - x[:, 0].min()) / params.dp).astype(np.int64)
+    top = np.full(column.max() + 1, -np.inf)
+    np.maximum.at(top, column, x[:, 1])
+    depth = top[column] + 0.5 * params.dp - x[:, 1]
+    return rho + params.rho0 * weight * depth / params.sound_speed ** 2
 
 
 def lattice_in_box(x0, x1, y0, y1, dp) -> np.ndarray:

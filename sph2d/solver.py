@@ -159,15 +159,18 @@ class Simulation:
         self._diagnostics = {k: [] for k in ("time", "dt", "kinetic_energy", "total_mass",
                                              "momentum_x", "momentum_y", "max_speed",
                                              "max_density_deviation")}
-        # First force evaluation at the initial state: rates for the first mid-point
-        # prediction, fields for output, and the first time step.
+        self._evaluate_state()
+        self._record(0.0)
+
+    # ------------------------------------------------------------------ physics
+    def _evaluate_state(self):
+        """Force evaluation at the current state: rates for the first mid-point prediction,
+        fields for output, and the next time step."""
         fluid = self._sorted(self.fluid.x, self.fluid)
         self._evaluate(fluid, fluid.x, fluid.v, fluid.rho)
         fluid.drho_dt = self._continuity(fluid.v, fluid.mass)
         self.fluid = fluid
-        self._record(0.0)
 
-    # ------------------------------------------------------------------ physics
     def _sorted(self, x_at, fluid):
         """Counting sort by the cells of positions ``x_at``: a permuted copy of ``fluid``."""
         g = self.grid
@@ -565,12 +568,25 @@ class Simulation:
     def relax(self, n_steps: int = 3000, damping: float = 0.02) -> None:
         """Damped start (Monaghan 1994): ``n_steps`` steps with velocity damping, walls
         fixed, time not advanced, so that the hydrostatic pressure builds up. Velocities
-        are zero at the end."""
+        are zero at the end.
+
+        With ``params.initial_density = "hydrostatic"`` the fluid first takes the densities
+        of its columns at rest (:func:`sph2d.cases.hydrostatic_densities`), and the damped
+        steps only remove what that estimate misses (the free surface's truncated kernel,
+        the walls, a slope). From rho0 the damped steps must build the whole pressure: an
+        over-damped collapse whose pseudo-time, several acoustic periods of the fluid body,
+        does not shrink with dp while the step does (open-channel-hb, 1 m layer, 1000 steps:
+        the layer still breathes at 0.06 m/s after the start)."""
         n_steps = int(n_steps)
         if n_steps < 0:
             raise ValueError(f"n_steps must be >= 0, got {n_steps}")
         if not 0.0 < damping < 1.0:
             raise ValueError(f"damping must lie in (0, 1), got {damping!r}")
+        if self.params.initial_density == "hydrostatic":
+            from .cases import hydrostatic_densities
+
+            self.fluid.rho[:] = hydrostatic_densities(self.fluid.x, self.params)
+            self._evaluate_state()
         moving = self.walls.moving
         self.walls.moving = False
         try:

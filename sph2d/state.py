@@ -15,13 +15,15 @@ from analytic.validation import positive, real_number
 from .kernels import get_kernel
 
 __all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
-           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "DUMMY_MIRRORS", "validate_positions"]
+           "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "DUMMY_MIRRORS", "INITIAL_DENSITIES",
+           "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
 GRADIENT_CORRECTIONS = ("off", "strain_rate", "stress")
 VISCOUS_INTEGRATIONS = ("explicit", "implicit")
 WALL_MODELS = ("repulsive", "dummy")
 DUMMY_MIRRORS = ("linear", "adami")
+INITIAL_DENSITIES = ("reference", "hydrostatic")
 IMPLICIT_SOLVERS = ("cg", "pairwise")
 
 
@@ -122,6 +124,13 @@ class SPHParameters:
     shifting : coefficient A of particle shifting after each step (Lind et al. 2012 with
         Skillen et al. 2013's delta r = -A h |v| dt grad C, a departure; default 0 = none, the
         paper's; 2 is usual, at most 10; :mod:`sph2d.shifting`).
+    initial_density : where :meth:`sph2d.Simulation.relax` starts its damped steps from:
+        ``"reference"`` (default, the paper: the fluid as built, at rho0 unless densities
+        were given) or ``"hydrostatic"`` (a departure: each particle at the density of
+        eq. 15 for the weight of the fluid above it in its column,
+        :func:`sph2d.cases.hydrostatic_densities`). Damping alone needs a pseudo-time of
+        several acoustic periods of the fluid body, independent of dp, so a fixed number of
+        damped steps relaxes less at finer dp.
     """
 
     dp: float
@@ -157,6 +166,7 @@ class SPHParameters:
     dummy_mirror: str = "linear"
     density_diffusion: float = 0.0
     shifting: float = 0.0
+    initial_density: str = "reference"
 
     def __post_init__(self) -> None:
         s = object.__setattr__
@@ -258,6 +268,8 @@ class SPHParameters:
         if not 0.0 <= shifting <= 10.0:
             raise ValueError(f"shifting (coefficient A) must lie in [0, 10], got {self.shifting!r}")
         s(self, "shifting", shifting)
+        if self.initial_density not in INITIAL_DENSITIES:
+            raise ValueError(f"initial_density must be one of {INITIAL_DENSITIES}, got {self.initial_density!r}")
         if self.gradient_correction not in GRADIENT_CORRECTIONS:
             raise ValueError(f"gradient_correction must be one of {GRADIENT_CORRECTIONS}, "
                              f"got {self.gradient_correction!r}")

@@ -263,8 +263,9 @@ class ViscousParameters(ParameterSet):
 @dataclass(frozen=True)
 class SPHNumerics(ParameterSet):
     """sph2d's departures from the paper that change its discretisation (``[sph]`` table of a
-    case file, ``--set sph.wall_model=dummy``): the walls, the density diffusion and the particle
-    shifting (``sph2d.SPHParameters`` fields of the same names). The defaults are the paper's."""
+    case file, ``--set sph.wall_model=dummy``): the walls, the density diffusion, the particle
+    shifting and the initial density of the damped start (``sph2d.SPHParameters`` fields of the
+    same names). The defaults are the paper's."""
 
     wall_model: str = parameter("repulsive", unit="-", choices=("repulsive", "dummy"),
                                 doc="walls: the paper's, eq. (18) repulsion (repulsive), or Adami et al. "
@@ -279,8 +280,13 @@ class SPHNumerics(ParameterSet):
     shifting: float = parameter(0.0, unit="-", minimum=0.0, maximum=10.0,
                                 doc="particle shifting coefficient A, delta r = -A h |v| dt grad C (0: the "
                                     "paper's, none; 2 usual; sph2d.shifting)")
+    initial_density: str = parameter("reference", unit="-", choices=("reference", "hydrostatic"),
+                                     doc="the damped start begins from the fluid at rho0 (reference, the "
+                                         "paper's) or at its columns' hydrostatic densities (hydrostatic; "
+                                         "sph2d.cases.hydrostatic_densities)")
 
     def sph_options(self) -> dict:
         """The matching keyword arguments of ``sph2d.SPHParameters``."""
         return dict(wall_model=self.wall_model, dummy_mirror=self.dummy_mirror,
-                    density_diffusion=self.density_diffusion, shifting=self.shifting)
+                    density_diffusion=self.density_diffusion, shifting=self.shifting,
+                    initial_density=self.initial_density)

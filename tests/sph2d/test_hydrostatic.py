@@ -9,6 +9,8 @@ the walls, so the one-sided kernel support of the wall rows is excluded):
   weakly compressible SPH without density diffusion carries acoustic noise of this size).
 Control: without relaxation (p = 0 everywhere) the same check fails.
 """
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -56,3 +58,50 @@ def test_relaxed_column_is_hydrostatic(relaxed):
 def test_unrelaxed_column_fails_the_check():
     gradient_ratio, rms = hydrostatic_errors(column())
     assert abs(gradient_ratio - 1.0) > 0.5 and rms > 0.3
+
+
+def test_hydrostatic_densities_carry_the_weight_of_each_column():
+    """Two columns of 20 and 10 particles: p = c^2 (rho - rho0) must be rho0 g (y_top + dp/2
+    - y) in each (eq. 15 inverted, round-off only), and rho0 without a downward gravity."""
+    from sph2d.cases import hydrostatic_densities
+
+    fluid = np.concatenate([lattice_in_box(0.0, DP, 0.0, 20 * DP, DP), lattice_in_box(DP, 2 * DP, 0.0, 10 * DP, DP)])
+    params = column().params
+    rho = hydrostatic_densities(fluid, params)
+    top = np.where(fluid[:, 0] < DP, 20 * DP, 10 * DP)
+    exact = params.rho0 * G * (top - fluid[:, 1])
+    assert np.allclose(params.sound_speed ** 2 * (rho - params.rho0), exact, rtol=1e-12, atol=1e-9)
+    level = dataclasses.replace(params, gravity=(G, 0.0))
+    assert np.array_equal(hydrostatic_densities(fluid, level), np.full(len(fluid), params.rho0))
+
+
+
+def _breathing_speed(initial_density, n_layers=20, damped_steps=200):
+    """Largest vertical speed over 0.2 s after the damped start of a periodic 1 m layer
+    (Newtonian, eta = 3 Pa s, rho0 = 1, c = 10 sqrt(g H)) on 3 dummy bed rows, in units of
+    g H / c (the speed scale of its acoustic collapse)."""
+    from sph2d.cases import poiseuille_channel
+
+    depth, dp = 1.0, 1.0 / n_layers
+    channel = poiseuille_channel(2 * n_layers, depth, wall_layers=3)
+    fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, depth])
+    bed = next(w for w in channel.walls if w.name == "bottom").translated((0.0, depth), name="bed")
+    c = 10.0 * np.sqrt(G * depth)
+    params = SPHParameters(dp=dp, rho0=1.0, rheology=newtonian(3.0), sound_speed=c, gravity=(0.0, -G),
+                           momentum="eq14", wall_model="dummy", periodic_x=channel.periodic_x,
+                           domain=(*channel.periodic_x, -6 * dp, 2 * depth), initial_density=initial_density)
+    sim = Simulation(params, fluid, walls=[bed])
+    sim.relax(damped_steps)
+    speeds = []
+    sim.run(0.2, on_step=lambda s: speeds.append(np.abs(s.fluid.v[:, 1]).max()))
+    return max(speeds) / (G * depth / c)
+
+
+def test_a_hydrostatic_start_leaves_the_layer_at_rest():
+    """From rho0 the damped steps must build the whole pressure: an over-damped collapse over
+    several acoustic periods of the layer, a pseudo-time that does not shrink with dp while
+    the step does, so 200 steps leave a layer of 20 particles breathing (measured 0.68 g H / c;
+    0.17 at 10 layers). From the hydrostatic densities (``initial_density = "hydrostatic"``)
+    the same steps leave 0.027 g H / c. Bounds: above 0.3 from rho0, below 0.1 hydrostatic."""
+    assert _breathing_speed("reference") > 0.3
+    assert _breathing_speed("hydrostatic") < 0.1

@@ -30,6 +30,7 @@ def params(**kw):
     ("rheology", HerschelBulkley(0.0, 1.0, 0.5), "infinite viscosity at rest"),
     ("wall_stress_form", "yes", "wall_stress_form"),
     ("wall_model", "ghost", "wall_model"), ("dummy_mirror", "quadratic", "dummy_mirror"),
+    ("initial_density", "lithostatic", "initial_density"),
 ])
 def test_bad_parameters(field, value, words):
     with pytest.raises(ValueError, match=words):
