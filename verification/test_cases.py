@@ -120,9 +120,11 @@ def test_open_channel_sph_layer(tmp_path):
 
 def test_open_channel_sph_layer_on_morris_rows():
     """The same layer on poiseuille-hb's Morris rows (``sph.wall_model=repulsive``) with the
-    cubic spline, with their own tolerances (measured 8.3 / 5.0 / 12.6 % at 20 layers)."""
+    cubic spline and the damped start from rho0, as measured, with their own tolerances
+    (8.3 / 8.9 / 12.6 % at 20 layers)."""
     case = CASES["open-channel-hb"]
-    params = apply_overrides(case.parameters, ["sph.wall_model=repulsive", "kernel=cubic_spline"])
+    params = apply_overrides(case.parameters, ["sph.wall_model=repulsive", "kernel=cubic_spline",
+                                               "sph.initial_density=reference"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 
@@ -142,7 +144,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["rheology.tau_c=0", "rheology.K=3", "rheology.n=1",
                                                "sample_times=[1.0]", "sph.wall_model=repulsive",
-                                               "kernel=cubic_spline"])
+                                               "kernel=cubic_spline", "sph.initial_density=reference"])
     result = case.run(params, ("sph",), progress=False)
     rows = sorted((y, u) for model, t, y, u in result.table("velocity_profile").rows
                   if model == "sph" and t == params.t_end)
@@ -156,13 +158,14 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
     "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "
-    "(tolerance 12 %), discharge 15.0 % (at its 15 % tolerance); 10 layers 10.1 / 2.3 %: the single line's "
+    "(tolerance 12 %), discharge 10.4 % above the regularised one (15.0 % above the exact HB one); "
+    "10 layers 10.1 / 2.3 % (the discharge against the exact one): the single line's "
     "bed drag (O(dp)) and eq. (12)'s Cleary viscous term (a shear Laplacian x ~0.81 at "
     "h = 1.3 dp, fixed in dp) err in opposite directions; see verification/cases/open_channel_hb.py"))
 def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive",
-                                               "kernel=cubic_spline"])
+                                               "kernel=cubic_spline", "sph.initial_density=reference"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 

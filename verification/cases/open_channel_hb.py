@@ -21,22 +21,32 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   wall particles (sph2d's Morris no-slip walls, as in ``sph2d.cases.poiseuille_channel``),
   free surface on top, gravity (g sin(theta), -g cos(theta)), started from rest; row-mean
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
-  discharge sum(u_row dp) vs the exact discharge.
+  discharge sum(u_row dp) vs the regularised steady discharge (4.2 % above the exact HB one).
 
 The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 1.3 dp, on 3 wall
 rows at dp below the bed, z = 0. By default the rows are Adami et al.'s (2012) dummy particles
 (``sph.wall_model = "dummy"``, a departure from the paper: pressure and velocity extrapolated
 from the fluid, no-slip through the mirrored velocity, which here continues a linear shear
 exactly through the bed surface: ``sph.dummy_mirror = "linear"``, see
-``sph2d.boundaries.dummy_wall_fields``). Measured (relative L2 steady / discharge against
-the exact HB discharge / start-up, ``python -m verification run open-channel-hb --dp D``):
-5.4 / 1.6 / 3.2 % at 10 layers, 1.9 / 2.1 / 3.7 % at 20, 1.3 / 2.6 / 7.9 % at 40
-(steady-profile order 1.5 then 0.57). The discharge tends to the regularised law's, 4.2 %
-above the exact one. The start-up error grows: the layer runs 3 / 7 % fast at its top at
-t = 0.5 s at 20 / 40 layers. FiPy is converged to 0.2 % there, and the cubic spline drifts
-the same way (-6.6 / -2.4 / +1.3 %), so the cause is not known. With the cubic spline
-(``kernel = "cubic_spline"``, the default until the Wendland kernel was measured better):
-7.8 / 3.3 / 16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With
+``sph2d.boundaries.dummy_wall_fields``). The damped start begins at the hydrostatic densities
+(``sph.initial_density = "hydrostatic"``, a departure, ``sph2d.cases.hydrostatic_densities``).
+Measured (relative L2 steady / discharge against the regularised discharge / start-up,
+``python -m verification run open-channel-hb --dp D``): 2.3 / 2.1 / 2.2 % at 10 layers,
+1.3 / 1.2 / 3.1 % at 20, 2.2 / 2.2 / 3.3 % at 40 (steady-profile order 0.82 from 10 to 20).
+Beyond 20 layers the error is not monotone: the rows slide past each other, and the kernel
+sums of a lattice at h = 1.3 dp change with the rows' offset, an error of ~2 % fixed in dp
+(the same layer with a Newtonian fluid overshoots its start-up by 3 % at 10 layers with
+h = 1.3 dp, 1 % with h = 2 dp; steady it is within 0.6 %). The regularised discharge is 4.2 %
+above the exact HB one (eq. 16 at B = 10 s): a model difference, not an SPH error. From
+rho0 (``sph.initial_density = "reference"``, the paper's start) the 1000 damped steps cover
+0.06 / 0.03 s of pseudo-time at 20 / 40 layers (the explicit viscous step binds), less than the
+layer's acoustic period 4 H / c = 0.13 s: the layer starts under-compressed and breathes at up
+to 0.06 m/s, its strain rate picks up the breathing's dw/dz and the plug's viscosity falls, so
+the start-up error grew with resolution: 5.4 / 1.9 / 1.3 % steady, -5.6 / -2.0 / -1.6 %
+discharge, 3.2 / 3.7 / 7.9 % start-up (the layer 7 % fast at t = 0.5 s at 40 layers).
+With the cubic spline
+(``kernel = "cubic_spline"``, the default until the Wendland kernel was measured better; from
+rho0, and here and below the discharge against the exact HB one): 7.8 / 3.3 / 16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With
 the cubic spline and Adami's own mirror (``sph.dummy_mirror = "adami"``; ``python
 benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --configs dummy-adami,paper
 --set kernel=cubic_spline``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 / 9.3 %
@@ -115,11 +125,13 @@ class OpenChannelParameters(ParameterSet):
                                    doc="sw1d channel length")
     sw1d_t_end: float = parameter(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                   doc="sw1d end time (waves from the ends must not reach the middle)")
-    sph: SPHNumerics = parameter(SPHNumerics(wall_model="dummy"), unit="-",
-                                 doc="SPH walls and density diffusion. Dummy walls (Adami et al. 2012) by "
-                                     "default: they converge faster than the Morris rows here (steady "
+    sph: SPHNumerics = parameter(SPHNumerics(wall_model="dummy", initial_density="hydrostatic"), unit="-",
+                                 doc="SPH walls, density diffusion and damped start. Dummy walls (Adami et al. "
+                                     "2012) by default: they converge faster than the Morris rows here (steady "
                                      "profile, cubic spline, 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 layers against "
-                                     "16.0 / 8.3 / 5.9 %); sph.wall_model=repulsive gives the Morris rows")
+                                     "16.0 / 8.3 / 5.9 %); sph.wall_model=repulsive gives the Morris rows. The "
+                                     "damped start begins at the hydrostatic densities (start-up 2.2 / 3.1 / 3.3 % "
+                                     "against 3.2 / 3.7 / 7.9 % from rho0: sph.initial_density=reference)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -173,30 +185,39 @@ def simulate(params: OpenChannelParameters, models, progress=False) -> CaseResul
     if "sph" in models:
         result.add_model("sph", "sph", "sph")
         with timed(result, "sph"):
-            profiles = _run_sph(params, theta, law, B, times, progress)
+            profiles = _run_sph(params, times, progress)
         for t, (z, u) in profiles.items():
             table.extend("sph", np.full(z.size, t), z, u)
     return result
 
 
-def sph_tolerances(params) -> tuple:
-    """(steady profile, discharge, start-up) tolerances of the SPH layer: each
-    discretisation's own, from its measured convergence (see the metrics' reasons): dummy
-    rows 2.5 % / 3 % / 10 %, the Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 % /
-    15 %."""
-    return (0.025, 0.03, 0.10) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
-
-
-def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
+def _discharges(params) -> tuple:
+    """(exact HB, regularised) steady discharges [m^2/s]: ``open_channel_discharge`` and the
+    trapezoidal integral of the regularised profile on 1001 points (error ~1e-6 relative)."""
     from analytic import open_channel_discharge, regularised_open_channel_velocity
 
     law, B, h, theta = _geometry(params)
+    z = np.linspace(0.0, h, 1001)
+    regularised = regularised_open_channel_velocity(z, depth=h, slope=theta, rho=params.rho, rheology=law, B=B,
+                                                    g=GRAVITY)
     q_exact = float(open_channel_discharge(h, slope=theta, rho=params.rho, rheology=law, g=GRAVITY))
-    z_ref = np.linspace(0.0, h, 101)
-    regularised = regularised_open_channel_velocity(z_ref, depth=h, slope=theta, rho=params.rho,
-                                                    rheology=law, B=B, g=GRAVITY)
-    result.derived.update(theta_rad=theta, exact_discharge_m2_s=q_exact,
-                          regularised_discharge_m2_s=float(np.trapezoid(regularised, z_ref)),
+    return q_exact, float(np.trapezoid(regularised, z))
+
+
+def sph_tolerances(params) -> tuple:
+    """(steady profile, discharge, start-up) tolerances of the SPH layer: each
+    discretisation's own, from its measured convergence (see the metrics' reasons): dummy
+    rows 2.5 % / 3 % / 4 %, the Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 % /
+    15 %."""
+    return (0.025, 0.03, 0.04) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
+
+
+def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
+    from analytic import regularised_open_channel_velocity
+
+    law, B, h, theta = _geometry(params)
+    q_exact, q_regularised = _discharges(params)
+    result.derived.update(theta_rad=theta, exact_discharge_m2_s=q_exact, regularised_discharge_m2_s=q_regularised,
                           plug_thickness_m=law.tau_c / (params.rho * GRAVITY * math.sin(theta)))
     times = sorted({t for t in params.sample_times if t < params.t_end})
     for label in result.labels("sw1d"):
@@ -226,22 +247,26 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
             "from this case's own convergence (eq. 14, Wendland C2, 3 dummy wall rows, the linear "
-            "mirror, a free surface where the kernel is truncated): 5.4 / 1.9 / 1.3 % at 10 / 20 / 40 "
-            "layers, observed order 1.5 then 0.57 (test_cases asserts >= 0.4 between 10 and 20; the "
-            "cubic spline 7.8 / 5.1 / 3.9 %); the default and CI run 20 layers: 2.5 %, the measured "
-            "1.9 % and a quarter of it for run-to-run changes of the particle arrangement (the "
-            "Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and 12 %)"), model=label)
+            "mirror, the hydrostatic damped start, a free surface where the kernel is truncated): "
+            "2.3 / 1.3 / 2.2 % at 10 / 20 / 40 layers, order 0.82 from 10 to 20 (test_cases asserts "
+            ">= 0.4), not monotone beyond: the rows slide past each other and the kernel sums of a "
+            "lattice at h = 1.3 dp change with their offset, a ~2 % error fixed in dp (the "
+            "Newtonian layer's start-up overshoots 3 % with it at h = 1.3 dp and 1 % at h = 2 dp); "
+            "2.5 %, above all three (from rho0: 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
+            "3.9 %; the Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and "
+            "12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
-            f"{label}_discharge_vs_exact", relative_error(q_sph, q_exact), discharge_tolerance, "-",
-            "|sum(u_row dp) - open_channel_discharge| / exact",
-            "dummy rows: 1.6 / 2.1 / 2.6 % at 10 / 20 / 40 layers, tending to the regularisation's own "
-            "discharge change, "
-            f"{100 * relative_error(result.derived['regularised_discharge_m2_s'], q_exact):.1f} %, "
-            "as the profile converges (the cubic spline 3.3 / 1.4 / 0.19 %: its slow rows' deficit "
-            "cancels that change near 40 layers): 3 % at the layers this case runs (Morris rows: "
-            "12.1 / 5.0 / 2.6 %, 15 %)"),
+            f"{label}_discharge_vs_regularised", relative_error(q_sph, q_regularised), discharge_tolerance, "-",
+            "|sum(u_row dp) - q_B| / q_B, q_B the discharge of the regularised steady profile SPH solves",
+            "dummy rows: 2.1 / 1.2 / 2.2 % at 10 / 20 / 40 layers (slow, fast, fast: the arrangement "
+            "error of the steady profile's reason): 3 %. Against the exact HB discharge SPH tends to "
+            "the regularised discharge, "
+            f"{100 * relative_error(q_regularised, q_exact):.1f} % above the exact one at B = {B:g} s, a model "
+            "difference of eq. (16), not an SPH error (the exact discharge is open_channel_discharge; "
+            "sw1d's is held to it). From rho0: -5.6 / -2.0 / -1.6 %; the cubic spline -7.2 / -5.3 / "
+            "-4.2 %; the Morris rows (cubic, from rho0) 8.9 % at 20 layers: 15 %"),
             model=label)
         if "analytic" in result.models and times:
             errors = []
@@ -252,10 +277,13 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             result.add_metric(Metric(
                 f"{label}_startup_vs_fipy_l2", max(errors), startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
-                "same regularised model, early profiles are thin bed boundary layers. Dummy rows: "
-                "measured 3.2 / 3.7 / 7.9 % at 10 / 20 / 40 layers, growing (the layer fast at t = 0.5 s; "
-                "the cubic spline 16.3 / 12.1 / 9.2 %): 10 %, above the 40-layer value. Morris rows "
-                "(cubic) 21.0 / 12.6 / 9.3 %: 15 %"),
+                "same regularised model (FiPy within 0.05 % of an explicit finite-difference solution at "
+                "100 and 200 cells). Dummy rows, hydrostatic damped start: 2.2 / 3.1 / 3.3 % at 10 / 20 / "
+                "40 layers, largest at t = 1 s, where the sliding rows' arrangement error (steady "
+                "profile's reason) is largest: 4 %. From rho0 the damped start is unfinished and the "
+                "layer breathes (3.2 / 3.7 / 7.9 %, growing with 1/dp; sph2d.Simulation.relax). The "
+                "cubic spline 16.3 / 12.1 / 9.2 %; Morris rows (cubic, from rho0) 21.0 / 12.6 / 9.3 %: "
+                "15 %"),
                 model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
@@ -280,14 +308,20 @@ def _run_sw1d(params, theta, law, progress):
     return float(run_.times[-1]), float(grid.centres[middle]), float(run_.q[-1][middle])
 
 
-def _run_sph(params, theta, law, B, times, progress):
+def layer_simulation(params: OpenChannelParameters, length_cells: int = 10, **sph_overrides):
+    """The case's SPH layer after its damped start (at rest, t = 0): a ``sph2d.Simulation``.
+    ``length_cells`` (periodic length in dp) and ``sph_overrides`` (``sph2d.SPHParameters``
+    fields, e.g. ``h_factor``) are for ``benchmarks/open_channel_start.py``."""
+    import dataclasses
+
     from sph2d import SPHParameters, Simulation
     from sph2d.cases import poiseuille_channel
 
-    h, dp = params.depth, params.dp
+    law, B, h, theta = _geometry(params)
+    dp = params.dp
     n_layers = int(round(h / dp))
     # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
-    channel = poiseuille_channel(2 * n_layers, h, wall_layers=params.sph_wall_layers)
+    channel = poiseuille_channel(2 * n_layers, h, length_cells=length_cells, wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
     bed = bottom.translated((0.0, h), name="bed")  # with its no-slip surface, now at z = 0
@@ -301,8 +335,14 @@ def _run_sph(params, theta, law, B, times, progress):
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
                         periodic_x=(x0, x1), **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(x0, x1, -6 * dp, 2.0 * h))
-    sim = Simulation(sph, fluid, walls=[bed])
+    sim = Simulation(dataclasses.replace(sph, **sph_overrides), fluid, walls=[bed])
     sim.relax(n_steps=params.relax_steps)  # hydrostatic pressure first; velocities zeroed after
+    return sim
+
+
+def _run_sph(params, times, progress):
+    dp = params.dp
+    sim = layer_simulation(params)
     profiles = {}
 
     def on_output(s):
@@ -317,6 +357,7 @@ def _run_sph(params, theta, law, B, times, progress):
 def spec(params: OpenChannelParameters) -> str:
     law, B, h, theta = _geometry(params)
     steady, discharge, startup = sph_tolerances(params)
+    q_exact, q_regularised = _discharges(params)
     times = ", ".join(f"{t:g}" for t in sorted({t for t in params.sample_times if t < params.t_end}))
     return f"""\
 ## What to simulate
@@ -343,8 +384,9 @@ def spec(params: OpenChannelParameters) -> str:
 `--as sph` (particle spacing dp = {params.dp:g} m: `--set dp=...`):
 * `MODEL_steady_vs_regularised_l2`: relative L2 of u at t_end against the regularised steady
   profile (`analytic.regularised_open_channel_velocity`) at your z; must be <= {steady:g}.
-* `MODEL_discharge_vs_exact` = |sum(u) dp - q_exact| / q_exact, q_exact = `analytic.open_channel_discharge`
-  (your profile on rows dp apart); must be <= {discharge:g}.
+* `MODEL_discharge_vs_regularised` = |sum(u) dp - q_B| / q_B, q_B the discharge of the regularised
+  steady profile (your profile on rows dp apart); must be <= {discharge:g}. (The exact HB
+  discharge, `analytic.open_channel_discharge`, is {100 * (1 - q_exact / q_regularised):.1f} % lower at B = {B:g} s.)
 * `MODEL_startup_vs_fipy_l2`: max over the sample times of the relative L2 against FiPy's start-up;
   must be <= {startup:g}.
 
@@ -373,9 +415,10 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.1",),), refinement=2.0, metrics=("sph_steady_vs_regularised_l2",), min_order=0.4,
         models=("analytic", "sph"),
-        justification="measured on the dummy rows 5.4 -> 1.9 % from 10 to 20 layers (order 1.5; 0.57 from 20 "
-                      "to 40, 1.3 %): a discretisation that stopped converging (the paper's eq. 12 on its "
-                      "single line: 10.1 -> 13.7 %) fails, though its 20-layer error alone might pass"),),
+        justification="measured on the dummy rows 2.3 -> 1.3 % from 10 to 20 layers (order 0.82; 2.2 % at 40, "
+                      "the sliding rows' arrangement error): a discretisation that stopped converging (the "
+                      "paper's eq. 12 on its single line: 10.1 -> 13.7 %) fails, though its 20-layer error "
+                      "alone might pass"),),
     tables=("velocity_profile", "discharge"),
     roles=("sph", "sw1d"),
     spec=spec,
