@@ -10,13 +10,12 @@ u / u_FiPy, the SPH strain rate and viscosity against FiPy's |du/dz| and eta_B(|
 
     PYTHONPATH=. python benchmarks/open_channel_start.py --layers 20 --start reference hydrostatic
     PYTHONPATH=. python benchmarks/open_channel_start.py --layers 10 --newtonian 3 --times 1 1.5 2 2.5 \\
-        --h-factor 1.3 2.0 --length-cells 16
+        --h-factor 1.3 2.0
 
 ``--newtonian ETA`` replaces the HB law by a Newtonian fluid (eta = ETA Pa s), whose start-up
 shows the arrangement error that remains (the rows slide past each other and the kernel
-sums of the lattice change with their offset; smaller with ``--h-factor 2``, which needs
-``--length-cells 16``: the periodic length must hold 3 support radii). ``--set`` takes the
-case's overrides (``--set kernel=cubic_spline``).
+sums of the lattice change with their offset; smaller with ``--h-factor 2``, the case's
+``h_factor``). ``--set`` takes the case's overrides (``--set kernel=cubic_spline``).
 """
 import argparse
 import time
@@ -37,7 +36,6 @@ def main():
     parser.add_argument("--times", type=float, nargs="+", default=[0.25, 0.5, 1.0])
     parser.add_argument("--newtonian", type=float, default=None, help="a Newtonian fluid of this eta [Pa s]")
     parser.add_argument("--h-factor", type=float, nargs="+", default=[1.3])
-    parser.add_argument("--length-cells", type=int, default=10)
     parser.add_argument("--rows", type=int, default=10, help="rows printed per time (evenly spread)")
     parser.add_argument("--set", action="append", default=[], help="case override key=value")
     args = parser.parse_args()
@@ -56,7 +54,7 @@ def main():
         for start in args.start:
             run_params = apply_overrides(params, [f"sph.initial_density={start}"])
             began = time.perf_counter()
-            sim = case.layer_simulation(run_params, length_cells=args.length_cells, h_factor=h_factor)
+            sim = case.layer_simulation(apply_overrides(run_params, [f"h_factor={h_factor!r}"]))
             vertical = []
             snapshots = sim.run(times[-1], output_times=times,
                                 on_step=lambda s: vertical.append(float(np.abs(s.fluid.v[:, 1]).max())))
@@ -78,7 +76,8 @@ def main():
                 eta_ref = law.viscosity(rate_ref, B=B)
                 rate, eta = mean(snap["shear_rate"]), mean(snap["viscosity"])
                 l2 = np.linalg.norm(u_row - u_ref) / np.linalg.norm(u_ref)
-                print(f"  t = {t:g} s: relative L2 {100 * l2:.2f} %, rms w {np.sqrt(np.mean(snap['velocities'][:, 1] ** 2)):.2g} m/s")
+                rms_w = np.sqrt(np.mean(snap["velocities"][:, 1] ** 2))
+                print(f"  t = {t:g} s: relative L2 {100 * l2:.2f} %, rms w {rms_w:.2g} m/s")
                 for k in shown:
                     print(f"    z = {z_row[k]:.3f} m  u/u_FiPy {u_row[k] / u_ref[k]:.3f}  strain rate {rate[k]:.3f} "
                           f"(FiPy {rate_ref[k]:.3f}) 1/s  eta {eta[k]:.3f} (FiPy {eta_ref[k]:.3f}) Pa s")

@@ -10,7 +10,8 @@ model difference; ``verification.cases.ConvergenceCheck``).
 
 Discretisations (``CONFIGS``):
 
-* ``paper``: the paper's walls (eq. 18) and no density diffusion, whatever the case's defaults;
+* ``paper``: the paper's walls (eq. 18), no density diffusion and the damped start from rho0,
+  whatever the case's defaults;
 * ``dummy``: Adami et al. (2012) dummy walls (``sph.wall_model = "dummy"``), no diffusion;
   ``dummy-adami`` the same with Adami's own mirrored velocity (``sph.dummy_mirror = "adami"``)
   where a wall has a no-slip surface (the channels);
@@ -32,7 +33,8 @@ import time
 import numpy as np
 
 CONFIGS = {
-    "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0"],
+    "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0",
+              "sph.initial_density=reference"],
     "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0"],
     "dummy-adami": ["sph.wall_model=dummy", "sph.dummy_mirror=adami", "sph.density_diffusion=0", "sph.shifting=0"],
     "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=0"],

@@ -120,11 +120,11 @@ def test_open_channel_sph_layer(tmp_path):
 
 def test_open_channel_sph_layer_on_morris_rows():
     """The same layer on poiseuille-hb's Morris rows (``sph.wall_model=repulsive``) with the
-    cubic spline and the damped start from rho0, as measured, with their own tolerances
+    cubic spline, h = 1.3 dp and the damped start from rho0, as measured, with their own tolerances
     (8.3 / 8.9 / 12.6 % at 20 layers)."""
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["sph.wall_model=repulsive", "kernel=cubic_spline",
-                                               "sph.initial_density=reference"])
+                                               "sph.initial_density=reference", "h_factor=1.3"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 
@@ -144,7 +144,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["rheology.tau_c=0", "rheology.K=3", "rheology.n=1",
                                                "sample_times=[1.0]", "sph.wall_model=repulsive",
-                                               "kernel=cubic_spline", "sph.initial_density=reference"])
+                                               "kernel=cubic_spline", "sph.initial_density=reference", "h_factor=1.3"])
     result = case.run(params, ("sph",), progress=False)
     rows = sorted((y, u) for model, t, y, u in result.table("velocity_profile").rows
                   if model == "sph" and t == params.t_end)
@@ -165,7 +165,7 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
 def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive",
-                                               "kernel=cubic_spline", "sph.initial_density=reference"])
+                                               "kernel=cubic_spline", "sph.initial_density=reference", "h_factor=1.3"])
     assert_passed(case.run(params, ("analytic", "sph"), progress=False))
 
 

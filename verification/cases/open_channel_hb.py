@@ -23,33 +23,38 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the regularised steady discharge (4.2 % above the exact HB one).
 
-The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 1.3 dp, on 3 wall
-rows at dp below the bed, z = 0. By default the rows are Adami et al.'s (2012) dummy particles
+The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 2 dp
+(``h_factor``, a departure from the paper's 1.3), on 3 wall rows at dp below the bed, z = 0,
+periodic over 14 dp. By default the rows are Adami et al.'s (2012) dummy particles
 (``sph.wall_model = "dummy"``, a departure from the paper: pressure and velocity extrapolated
 from the fluid, no-slip through the mirrored velocity, which here continues a linear shear
 exactly through the bed surface: ``sph.dummy_mirror = "linear"``, see
 ``sph2d.boundaries.dummy_wall_fields``). The damped start begins at the hydrostatic densities
 (``sph.initial_density = "hydrostatic"``, a departure, ``sph2d.cases.hydrostatic_densities``).
 Measured (relative L2 steady / discharge against the regularised discharge / start-up,
-``python -m verification run open-channel-hb --dp D``): 2.3 / 2.1 / 2.2 % at 10 layers,
-1.3 / 1.2 / 3.1 % at 20, 2.2 / 2.2 / 3.3 % at 40 (steady-profile order 0.82 from 10 to 20).
-Beyond 20 layers the error is not monotone: the rows slide past each other, and the kernel
-sums of a lattice at h = 1.3 dp change with the rows' offset, an error of ~2 % fixed in dp
-(the same layer with a Newtonian fluid overshoots its start-up by 3 % at 10 layers with
+``python -m verification run open-channel-hb --dp D``): 7.5 / 7.4 / 5.1 % at 10 layers
+(the support, 4 dp, is 40 % of the layer), 1.22 / 1.18 / 0.87 % at 20, 1.24 / 1.21 / 0.97 % at
+40: steady-profile order 2.6 from 10 to 20, then a plateau of 1.2 %, an error fixed in h / dp
+(the kernel's truncation at the free surface and the particle arrangement below; SPH
+converges only as h / dp grows too). At h = 1.3 dp (``h_factor = 1.3``): 2.3 / 2.1 / 2.2 %,
+1.3 / 1.2 / 3.1 %, 2.2 / 2.2 / 3.3 %, not monotone: the rows slide past each other, and the
+kernel sums of a lattice at h = 1.3 dp change with the rows' offset, an error of ~2-3 % fixed
+in dp (the same layer with a Newtonian fluid overshoots its start-up by 3 % at 10 layers with
 h = 1.3 dp, 1 % with h = 2 dp; steady it is within 0.6 %). The regularised discharge is 4.2 %
 above the exact HB one (eq. 16 at B = 10 s): a model difference, not an SPH error. From
-rho0 (``sph.initial_density = "reference"``, the paper's start) the 1000 damped steps cover
-0.06 / 0.03 s of pseudo-time at 20 / 40 layers (the explicit viscous step binds), less than the
-layer's acoustic period 4 H / c = 0.13 s: the layer starts under-compressed and breathes at up
-to 0.06 m/s, its strain rate picks up the breathing's dw/dz and the plug's viscosity falls, so
-the start-up error grew with resolution: 5.4 / 1.9 / 1.3 % steady, -5.6 / -2.0 / -1.6 %
-discharge, 3.2 / 3.7 / 7.9 % start-up (the layer 7 % fast at t = 0.5 s at 40 layers).
-With the cubic spline
+rho0 (``sph.initial_density = "reference"``, the paper's start; h = 1.3 dp) the 1000 damped
+steps cover 0.06 / 0.03 s of pseudo-time at 20 / 40 layers (the explicit viscous step binds),
+less than the layer's acoustic period 4 H / c = 0.13 s: the layer starts under-compressed and
+breathes at up to 0.06 m/s, its strain rate picks up the breathing's dw/dz and the
+regularised viscosity falls, so the start-up error grew with resolution: 5.4 / 1.9 / 1.3 %
+steady, -5.6 / -2.0 / -1.6 % discharge, 3.2 / 3.7 / 7.9 % start-up (the layer 7 % fast at
+t = 0.5 s at 40 layers). With the cubic spline
 (``kernel = "cubic_spline"``, the default until the Wendland kernel was measured better; from
-rho0, and here and below the discharge against the exact HB one): 7.8 / 3.3 / 16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With
-the cubic spline and Adami's own mirror (``sph.dummy_mirror = "adami"``; ``python
-benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --configs dummy-adami,paper
---set kernel=cubic_spline``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 / 9.3 %
+rho0 at h = 1.3 dp, and here and below the discharge against the exact HB one): 7.8 / 3.3 /
+16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With the cubic spline
+and Adami's own mirror (``sph.dummy_mirror = "adami"``; ``python benchmarks/sph_convergence.py
+open-channel-hb --dps 0.1,0.05,0.025 --configs dummy-adami,paper --set kernel=cubic_spline
+--set h_factor=1.3 --set sph.initial_density=reference``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 / 9.3 %
 (orders 0.62 and 0.54). With poiseuille-hb's Morris rows and the cubic spline
 (``sph.wall_model = "repulsive"``: the rows carry
 the Morris no-slip factor, the fluid is held by eq. 18): 16.0 / 12.1 / 21.0 % at 10 layers,
@@ -114,6 +119,10 @@ class OpenChannelParameters(ParameterSet):
     kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "cubic_spline"),
                             doc="SPH kernel (the cubic spline: steady 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 "
                                 "layers, against 5.4 / 1.9 / 1.3 %)")
+    h_factor: float = parameter(2.0, unit="-", minimum=1.0, maximum=3.0,
+                                doc="SPH smoothing length h / dp (support 2 h; the paper's 1.3: steady 1.3 / 2.2 %, "
+                                    "start-up 3.1 / 3.3 % at 20 / 40 layers, against 1.22 / 1.24 and 0.87 / "
+                                    "0.97 %)")
     sph_wall_layers: int = parameter(3, unit="-", minimum=0, maximum=5,
                                      doc="bed: rows of wall particles at dp (Morris), 0 = the "
                                          "paper's single line at dp/3")
@@ -207,9 +216,9 @@ def _discharges(params) -> tuple:
 def sph_tolerances(params) -> tuple:
     """(steady profile, discharge, start-up) tolerances of the SPH layer: each
     discretisation's own, from its measured convergence (see the metrics' reasons): dummy
-    rows 2.5 % / 3 % / 4 %, the Morris rows (``sph.wall_model = "repulsive"``) 12 % / 15 % /
-    15 %."""
-    return (0.025, 0.03, 0.04) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
+    rows at h = 2 dp 1.6 % / 1.5 % / 1.1 %, the Morris rows (``sph.wall_model = "repulsive"``,
+    measured at h = 1.3 dp with the cubic spline) 12 % / 15 % / 15 %."""
+    return (0.016, 0.015, 0.011) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
 
 
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
@@ -246,13 +255,12 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
         result.add_metric(Metric(
             f"{label}_steady_vs_regularised_l2", relative_l2_error(u_end, reg_rows), steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised profile, {n_layers} layers",
-            "from this case's own convergence (eq. 14, Wendland C2, 3 dummy wall rows, the linear "
-            "mirror, the hydrostatic damped start, a free surface where the kernel is truncated): "
-            "2.3 / 1.3 / 2.2 % at 10 / 20 / 40 layers, order 0.82 from 10 to 20 (test_cases asserts "
-            ">= 0.4), not monotone beyond: the rows slide past each other and the kernel sums of a "
-            "lattice at h = 1.3 dp change with their offset, a ~2 % error fixed in dp (the "
-            "Newtonian layer's start-up overshoots 3 % with it at h = 1.3 dp and 1 % at h = 2 dp); "
-            "2.5 %, above all three (from rho0: 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
+            "from this case's own convergence (eq. 14, Wendland C2 at h = 2 dp, 3 dummy wall rows, the "
+            "linear mirror, the hydrostatic damped start, a free surface where the kernel is "
+            "truncated): 7.5 / 1.22 / 1.24 % at 10 / 20 / 40 layers, order 2.6 from 10 to 20 "
+            "(test_cases asserts >= 0.4), then a plateau fixed in h / dp: 1.6 %, the 20-layer value "
+            "and a quarter of it, above the 40-layer one (h = 1.3 dp: 2.3 / 1.3 / 2.2 %, not monotone, "
+            "the sliding rows' lattice sums; from rho0 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
             "3.9 %; the Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and "
             "12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
@@ -260,8 +268,9 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
         result.add_metric(Metric(
             f"{label}_discharge_vs_regularised", relative_error(q_sph, q_regularised), discharge_tolerance, "-",
             "|sum(u_row dp) - q_B| / q_B, q_B the discharge of the regularised steady profile SPH solves",
-            "dummy rows: 2.1 / 1.2 / 2.2 % at 10 / 20 / 40 layers (slow, fast, fast: the arrangement "
-            "error of the steady profile's reason): 3 %. Against the exact HB discharge SPH tends to "
+            "dummy rows at h = 2 dp: -7.4 / -1.18 / +1.21 % at 10 / 20 / 40 layers: 1.5 %, the 20-layer "
+            "value and a quarter of it, above the 40-layer one (h = 1.3 dp: -2.1 / +1.2 / +2.2 %). "
+            "Against the exact HB discharge SPH tends to "
             "the regularised discharge, "
             f"{100 * relative_error(q_regularised, q_exact):.1f} % above the exact one at B = {B:g} s, a model "
             "difference of eq. (16), not an SPH error (the exact discharge is open_channel_discharge; "
@@ -278,12 +287,13 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 f"{label}_startup_vs_fipy_l2", max(errors), startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model (FiPy within 0.05 % of an explicit finite-difference solution at "
-                "100 and 200 cells). Dummy rows, hydrostatic damped start: 2.2 / 3.1 / 3.3 % at 10 / 20 / "
-                "40 layers, largest at t = 1 s, where the sliding rows' arrangement error (steady "
-                "profile's reason) is largest: 4 %. From rho0 the damped start is unfinished and the "
-                "layer breathes (3.2 / 3.7 / 7.9 %, growing with 1/dp; sph2d.Simulation.relax). The "
-                "cubic spline 16.3 / 12.1 / 9.2 %; Morris rows (cubic, from rho0) 21.0 / 12.6 / 9.3 %: "
-                "15 %"),
+                "100 and 200 cells). Dummy rows, h = 2 dp, hydrostatic damped start: 5.1 / 0.87 / 0.97 % "
+                "at 10 / 20 / 40 layers: 1.1 %, the 20-layer value and a quarter of it, above the "
+                "40-layer one. At h = 1.3 dp 2.2 / 3.1 / 3.3 %, largest at t = 1 s, where the sliding "
+                "rows' lattice-sum error is largest. From rho0 (h = 1.3 dp) the damped start is "
+                "unfinished and the layer breathes (3.2 / 3.7 / 7.9 %, growing with 1/dp; "
+                "sph2d.Simulation.relax). The cubic spline 16.3 / 12.1 / 9.2 %; Morris rows (cubic, "
+                "from rho0) 21.0 / 12.6 / 9.3 %: 15 %"),
                 model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 
@@ -308,12 +318,10 @@ def _run_sw1d(params, theta, law, progress):
     return float(run_.times[-1]), float(grid.centres[middle]), float(run_.q[-1][middle])
 
 
-def layer_simulation(params: OpenChannelParameters, length_cells: int = 10, **sph_overrides):
-    """The case's SPH layer after its damped start (at rest, t = 0): a ``sph2d.Simulation``.
-    ``length_cells`` (periodic length in dp) and ``sph_overrides`` (``sph2d.SPHParameters``
-    fields, e.g. ``h_factor``) are for ``benchmarks/open_channel_start.py``."""
-    import dataclasses
-
+def layer_simulation(params: OpenChannelParameters):
+    """The case's SPH layer after its damped start (at rest, t = 0): a ``sph2d.Simulation``
+    (also run by ``benchmarks/open_channel_start.py``). Periodic over 10 dp, or 3 support
+    radii and 2 dp for a wider kernel."""
     from sph2d import SPHParameters, Simulation
     from sph2d.cases import poiseuille_channel
 
@@ -321,6 +329,7 @@ def layer_simulation(params: OpenChannelParameters, length_cells: int = 10, **sp
     dp = params.dp
     n_layers = int(round(h / dp))
     # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
+    length_cells = max(10, math.ceil(6.0 * params.h_factor) + 2)
     channel = poiseuille_channel(2 * n_layers, h, length_cells=length_cells, wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
@@ -332,10 +341,11 @@ def layer_simulation(params: OpenChannelParameters, length_cells: int = 10, **sp
     x0, x1 = channel.periodic_x
     sph = SPHParameters(dp=dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * speed,
                         gravity=(g_along, -g_normal), momentum=params.momentum, kernel=params.kernel,
+                        h_factor=params.h_factor,
                         boundary_stiffness=speed ** 2, beta=1.0 if params.sph_wall_layers else 3.0,
                         periodic_x=(x0, x1), **params.viscous.sph_options(), **params.sph.sph_options(),
                         domain=(x0, x1, -6 * dp, 2.0 * h))
-    sim = Simulation(dataclasses.replace(sph, **sph_overrides), fluid, walls=[bed])
+    sim = Simulation(sph, fluid, walls=[bed])
     sim.relax(n_steps=params.relax_steps)  # hydrostatic pressure first; velocities zeroed after
     return sim
 
@@ -415,10 +425,10 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.1",),), refinement=2.0, metrics=("sph_steady_vs_regularised_l2",), min_order=0.4,
         models=("analytic", "sph"),
-        justification="measured on the dummy rows 2.3 -> 1.3 % from 10 to 20 layers (order 0.82; 2.2 % at 40, "
-                      "the sliding rows' arrangement error): a discretisation that stopped converging (the "
-                      "paper's eq. 12 on its single line: 10.1 -> 13.7 %) fails, though its 20-layer error "
-                      "alone might pass"),),
+        justification="measured on the dummy rows at h = 2 dp 7.5 -> 1.22 % from 10 to 20 layers (order 2.6; "
+                      "1.24 % at 40, a plateau fixed in h / dp): a discretisation that stopped converging "
+                      "(the paper's eq. 12 on its single line: 10.1 -> 13.7 %) fails, though its 20-layer "
+                      "error alone might pass"),),
     tables=("velocity_profile", "discharge"),
     roles=("sph", "sw1d"),
     spec=spec,

@@ -25,6 +25,7 @@ Table: ``velocity_profile`` (``model,t,y,u``): the exact and regularised steady 
 each model's row profile at the sample times and t_end. An outside code (any 2D or 1D
 channel solver) is scored like ``sph``.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,6 +65,10 @@ class PoiseuilleParameters(ParameterSet):
                             doc="SPH kernel (the cubic spline: 10.5 / 3.8 / 0.51 % at 10 / 20 / 40 across "
                                 "with wall_stiffness = 1, its default until the Wendland kernel and the "
                                 "weaker repulsion were measured better)")
+    h_factor: float = parameter(1.3, unit="-", minimum=1.0, maximum=3.0,
+                                doc="SPH smoothing length h / dp (support 2 h); the wall rows and the periodic "
+                                    "length grow with the support (h = 2 dp at 20 across: steady 7.0 %, "
+                                    "start-up 5.0 %, against 2.7 / 2.1 %)")
     wall_stiffness: float = parameter(0.25, unit="-", minimum=0.0, maximum=100.0, exclusive_minimum=True,
                                       doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
                                           "(u_max the exact centreline speed); a stronger one holds the "
@@ -195,11 +200,13 @@ def _run_sph(params, law, B, times, progress):
 
     b = params.half_width
     n_across = int(round(2 * b / params.dp))
-    channel = poiseuille_channel(n_across, b, wall_layers=3)
+    channel = poiseuille_channel(n_across, b, length_cells=max(10, math.ceil(6.0 * params.h_factor) + 2),
+                                 wall_layers=max(3, math.ceil(2.0 * params.h_factor)))
     u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=b, rheology=law))
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
-                        kernel=params.kernel, boundary_stiffness=params.wall_stiffness * u_max ** 2,
+                        kernel=params.kernel, h_factor=params.h_factor,
+                        boundary_stiffness=params.wall_stiffness * u_max ** 2,
                         periodic_x=channel.periodic_x, domain=channel.domain,
                         **params.viscous.sph_options(), **params.sph.sph_options())
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
