@@ -26,7 +26,8 @@ Public API::
                            wall_model="repulsive" | "dummy",  # sph2d.boundaries
                            dummy_mirror="linear" | "adami",   # dummy walls' mirrored velocity
                            density_diffusion=0.0,             # delta-SPH, sph2d.equations
-                           shifting=0.0)                      # particle shifting, sph2d.shifting
+                           shifting=0.0,                      # particle shifting, sph2d.shifting
+                           initial_density="reference" | "hydrostatic")   # where relax() starts
     sim = Simulation(params, fluid_positions,                       # (N, 2) [m]
                      walls=[Wall("bed", positions, velocity=(0.0, 0.0)), ...],
                      fluid_velocities=None)
@@ -70,8 +71,11 @@ tables: docs/model_guide.md): Adami et al. (2012) dummy walls (``wall_model="dum
 wall has a no-slip surface their mirrored velocity extrapolates each fluid velocity by the
 ratio of the distances, exact for a linear shear, ``dummy_mirror="linear"``, or is Adami's own,
 ``"adami"``),
-delta-SPH density diffusion (``density_diffusion``) and particle shifting (``shifting``,
-Lind et al. 2012 with Skillen et al. 2013's coefficient, not at free surfaces).
+delta-SPH density diffusion (``density_diffusion``), particle shifting (``shifting``,
+Lind et al. 2012 with Skillen et al. 2013's coefficient, not at free surfaces), and the damped
+start from each column's hydrostatic densities (``initial_density="hydrostatic"``,
+:func:`sph2d.cases.hydrostatic_densities`: from rho0 a fixed number of damped steps is a
+pseudo-time that shrinks with dp, too short at fine dp for the fluid body's acoustic collapse).
 
 Two departures from the paper for accuracy, both on by default and both keeping every
 momentum sum antisymmetric (linear momentum conserved to round-off; eq. 12 also angular):
