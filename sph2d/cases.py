@@ -33,7 +33,8 @@ def hydrostatic_densities(positions, params: SPHParameters) -> np.ndarray:
     bed-aligned frame (gravity (g sin(theta), -g cos(theta))) it is the bed-normal
     hydrostatic pressure of a layer, and the along-bed part is left to the damped steps
     (:meth:`sph2d.Simulation.relax`). Without a downward y component (g_y >= 0) every
-    particle gets rho0.
+    particle gets rho0. The masses are not changed (rho0 dp^2), so a particle's volume m / rho
+    is below dp^2 by p / (rho0 c^2), the weakly compressible fluid's own compression.
     """
     x = validate_positions("positions", positions, allow_empty=True)
     rho = np.full(x.shape[0], params.rho0)

@@ -573,9 +573,9 @@ class Simulation:
         With ``params.initial_density = "hydrostatic"`` the fluid first takes the densities
         of its columns at rest (:func:`sph2d.cases.hydrostatic_densities`), and the damped
         steps only remove what that estimate misses (the free surface's truncated kernel,
-        the walls, a slope). From rho0 the damped steps must build the whole pressure: an
-        over-damped collapse whose pseudo-time, several acoustic periods of the fluid body,
-        does not shrink with dp while the step does (open-channel-hb, 1 m layer, 1000 steps:
+        the walls, a slope). From rho0 the damped steps must build the whole pressure: a
+        damped collapse whose pseudo-time, several acoustic periods of the fluid body, does
+        not shrink with dp while the step does (open-channel-hb, 1 m layer, 1000 steps:
         the layer still breathes at 0.06 m/s after the start)."""
         n_steps = int(n_steps)
         if n_steps < 0:

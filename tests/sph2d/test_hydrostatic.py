@@ -75,7 +75,6 @@ def test_hydrostatic_densities_carry_the_weight_of_each_column():
     assert np.array_equal(hydrostatic_densities(fluid, level), np.full(len(fluid), params.rho0))
 
 
-
 def _breathing_speed(initial_density, n_layers=20, damped_steps=200):
     """Largest vertical speed over 0.2 s after the damped start of a periodic 1 m layer
     (Newtonian, eta = 3 Pa s, rho0 = 1, c = 10 sqrt(g H)) on 3 dummy bed rows, in units of

@@ -34,13 +34,13 @@ exactly through the bed surface: ``sph.dummy_mirror = "linear"``, see
 Measured (relative L2 steady / discharge against the regularised discharge / start-up,
 ``python -m verification run open-channel-hb --dp D``): 7.5 / 7.4 / 5.1 % at 10 layers
 (the support, 4 dp, is 40 % of the layer), 1.22 / 1.18 / 0.87 % at 20, 1.24 / 1.21 / 0.97 % at
-40: steady-profile order 2.6 from 10 to 20, then a plateau of 1.2 %, an error fixed in h / dp
-(the kernel's truncation at the free surface and the particle arrangement below; SPH
-converges only as h / dp grows too). At h = 1.3 dp (``h_factor = 1.3``): 2.3 / 2.1 / 2.2 %,
+40: steady-profile order 2.6 from 10 to 20, then a plateau of 1.2 %, an error that does not
+fall with dp at a fixed h / dp (its cause is not measured; the kernel's truncation at the free
+surface and the particle arrangement are candidates; SPH converges only as h / dp grows too). At h = 1.3 dp (``h_factor = 1.3``): 2.3 / 2.1 / 2.2 %,
 1.3 / 1.2 / 3.1 %, 2.2 / 2.2 / 3.3 %, not monotone: the rows slide past each other, and the
 kernel sums of a lattice at h = 1.3 dp change with the rows' offset, an error of ~2-3 % fixed
-in dp (the same layer with a Newtonian fluid overshoots its start-up by 3 % at 10 layers with
-h = 1.3 dp, 1 % with h = 2 dp; steady it is within 0.6 %). The regularised discharge is 4.2 %
+in dp (the same layer with a Newtonian fluid runs up to 2.8 % ahead of its start-up at 10
+layers with h = 1.3 dp, within 0.8 % of it with h = 2 dp; steady it is within 0.6 %). The regularised discharge is 4.2 %
 above the exact HB one (eq. 16 at B = 10 s): a model difference, not an SPH error. From
 rho0 (``sph.initial_density = "reference"``, the paper's start; h = 1.3 dp) the 1000 damped
 steps cover 0.06 / 0.03 s of pseudo-time at 20 / 40 layers (the explicit viscous step binds),
@@ -216,9 +216,12 @@ def _discharges(params) -> tuple:
 def sph_tolerances(params) -> tuple:
     """(steady profile, discharge, start-up) tolerances of the SPH layer: each
     discretisation's own, from its measured convergence (see the metrics' reasons): dummy
-    rows at h = 2 dp 1.6 % / 1.5 % / 1.1 %, the Morris rows (``sph.wall_model = "repulsive"``,
-    measured at h = 1.3 dp with the cubic spline) 12 % / 15 % / 15 %."""
-    return (0.016, 0.015, 0.011) if params.sph.wall_model == "dummy" else (0.12, 0.15, 0.15)
+    rows at h = 2 dp 1.6 % / 1.5 % / 1.1 %, at a narrower kernel (measured at h = 1.3 dp)
+    2.5 % / 3 % / 4 %, the Morris rows (``sph.wall_model = "repulsive"``, measured at
+    h = 1.3 dp with the cubic spline) 12 % / 15 % / 15 %."""
+    if params.sph.wall_model != "dummy":
+        return 0.12, 0.15, 0.15
+    return (0.016, 0.015, 0.011) if params.h_factor >= 2.0 else (0.025, 0.03, 0.04)
 
 
 def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
@@ -260,7 +263,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "truncated): 7.5 / 1.22 / 1.24 % at 10 / 20 / 40 layers, order 2.6 from 10 to 20 "
             "(test_cases asserts >= 0.4), then a plateau fixed in h / dp: 1.6 %, the 20-layer value "
             "and a quarter of it, above the 40-layer one (h = 1.3 dp: 2.3 / 1.3 / 2.2 %, not monotone, "
-            "the sliding rows' lattice sums; from rho0 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
+            "the sliding rows' lattice sums: 2.5 %; from rho0 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
             "3.9 %; the Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and "
             "12 %)"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
@@ -269,7 +272,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             f"{label}_discharge_vs_regularised", relative_error(q_sph, q_regularised), discharge_tolerance, "-",
             "|sum(u_row dp) - q_B| / q_B, q_B the discharge of the regularised steady profile SPH solves",
             "dummy rows at h = 2 dp: -7.4 / -1.18 / +1.21 % at 10 / 20 / 40 layers: 1.5 %, the 20-layer "
-            "value and a quarter of it, above the 40-layer one (h = 1.3 dp: -2.1 / +1.2 / +2.2 %). "
+            "value and a quarter of it, above the 40-layer one (h = 1.3 dp: -2.1 / +1.2 / +2.2 %: 3 %). "
             "Against the exact HB discharge SPH tends to "
             "the regularised discharge, "
             f"{100 * relative_error(q_regularised, q_exact):.1f} % above the exact one at B = {B:g} s, a model "
@@ -290,7 +293,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 "100 and 200 cells). Dummy rows, h = 2 dp, hydrostatic damped start: 5.1 / 0.87 / 0.97 % "
                 "at 10 / 20 / 40 layers: 1.1 %, the 20-layer value and a quarter of it, above the "
                 "40-layer one. At h = 1.3 dp 2.2 / 3.1 / 3.3 %, largest at t = 1 s, where the sliding "
-                "rows' lattice-sum error is largest. From rho0 (h = 1.3 dp) the damped start is "
+                "rows' lattice-sum error is largest: 4 %. From rho0 (h = 1.3 dp) the damped start is "
                 "unfinished and the layer breathes (3.2 / 3.7 / 7.9 %, growing with 1/dp; "
                 "sph2d.Simulation.relax). The cubic spline 16.3 / 12.1 / 9.2 %; Morris rows (cubic, "
                 "from rho0) 21.0 / 12.6 / 9.3 %: 15 %"),
