@@ -2,8 +2,8 @@
 on 2 threads is identical, for the explicit and both implicit viscous paths, eq. (12)
 and eq. (14), free surfaces, single-line walls, Morris wall rows, a moving wall and a
 periodic channel, a damped start and a wall removed mid-run (the gate), and the
-departures' own kernels: Adami dummy walls, delta-SPH density diffusion and particle
-shifting."""
+departures' own kernels: Adami dummy walls (with the linear mirror where a wall has a
+no-slip surface), delta-SPH density diffusion and particle shifting."""
 import dataclasses
 import math
 
@@ -46,6 +46,13 @@ def sheared_channel(momentum, **options):
     return params, ch.fluid_positions, walls, v
 
 
+def dummy_channel(momentum, **options):
+    """The sheared channel on its 3 rows as dummy particles: the walls have a no-slip surface,
+    so the mirrored velocity takes the linear mirror's branch (dummy_mirror = "linear")."""
+    params, x, walls, v = sheared_channel(momentum, **options)
+    return dataclasses.replace(params, wall_model="dummy"), x, walls, v
+
+
 def dummy_column(momentum, **options):
     """A 0.2 m x 0.2 m mud column slumping in a 0.4 m wide box of 3 dummy rows at dp, with
     delta-SPH and particle shifting (wall_model = "dummy", density_diffusion = 0.1,
@@ -82,12 +89,14 @@ COMBINATIONS = [  # every kernel: both momentum forms, Cleary and stress-form wa
     ("mud-column", "eq12", 0), ("mud-column", "eq14", 1), ("mud-column", "eq14", 2),
     ("sheared-channel", "eq14", 0), ("sheared-channel", "eq12", 1), ("sheared-channel", "eq12", 2),
     ("dummy-column", "eq14", 0), ("dummy-column", "eq14", 1), ("dummy-column", "eq12", 2),
+    ("dummy-channel", "eq14", 0), ("dummy-channel", "eq14", 1),
 ]
 
 
 @pytest.mark.parametrize("case, momentum, path", COMBINATIONS)
 def test_one_and_two_threads_give_the_same_bits(case, momentum, path):
-    builder = {"mud-column": mud_column, "sheared-channel": sheared_channel, "dummy-column": dummy_column}[case]
+    builder = {"mud-column": mud_column, "sheared-channel": sheared_channel, "dummy-column": dummy_column,
+               "dummy-channel": dummy_channel}[case]
     serial = run(1, builder, momentum, PATHS[path])
     threaded = run(2, builder, momentum, PATHS[path])
     assert serial.keys() == threaded.keys()
