@@ -23,39 +23,39 @@ and without a free surface. (Material A itself is a poor choice for a steady SPH
   velocities vs FiPy during the start-up and vs the steady profiles at t_end, and the
   discharge sum(u_row dp) vs the regularised steady discharge (4.2 % above the exact HB one).
 
-The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 2 dp
-(``h_factor``, a departure from the paper's 1.3), on 3 wall rows at dp below the bed, z = 0,
-periodic over 14 dp. By default the rows are Adami et al.'s (2012) dummy particles
-(``sph.wall_model = "dummy"``, a departure from the paper: pressure and velocity extrapolated
-from the fluid, no-slip through the mirrored velocity, which here continues a linear shear
-exactly through the bed surface: ``sph.dummy_mirror = "linear"``, see
-``sph2d.boundaries.dummy_wall_fields``). The damped start begins at the hydrostatic densities
-(``sph.initial_density = "hydrostatic"``, a departure, ``sph2d.cases.hydrostatic_densities``).
-Measured (relative L2 steady / discharge against the regularised discharge / start-up,
-``python -m verification run open-channel-hb --dp D``): 7.5 / 7.4 / 5.1 % at 10 layers
-(the support, 4 dp, is 40 % of the layer), 1.22 / 1.18 / 0.87 % at 20, 1.24 / 1.21 / 0.97 % at
-40: steady-profile order 2.6 from 10 to 20, then a plateau of 1.2 %, an error that does not
-fall with dp at a fixed h / dp (its cause is not measured; the kernel's truncation at the free
-surface and the particle arrangement are candidates; SPH converges only as h / dp grows too). At h = 1.3 dp (``h_factor = 1.3``): 2.3 / 2.1 / 2.2 %,
-1.3 / 1.2 / 3.1 %, 2.2 / 2.2 / 3.3 %, not monotone: the rows slide past each other, and the
-kernel sums of a lattice at h = 1.3 dp change with the rows' offset, an error of ~2-3 % fixed
-in dp (the same layer with a Newtonian fluid runs up to 2.8 % ahead of its start-up at 10
-layers with h = 1.3 dp, within 0.8 % of it with h = 2 dp; steady it is within 0.6 %). The regularised discharge is 4.2 %
-above the exact HB one (eq. 16 at B = 10 s): a model difference, not an SPH error. From
-rho0 (``sph.initial_density = "reference"``, the paper's start; h = 1.3 dp) the 1000 damped
-steps cover 0.06 / 0.03 s of pseudo-time at 20 / 40 layers (the explicit viscous step binds),
-less than the layer's acoustic period 4 H / c = 0.13 s: the layer starts under-compressed and
-breathes at up to 0.06 m/s, its strain rate picks up the breathing's dw/dz and the
-regularised viscosity falls, so the start-up error grew with resolution: 5.4 / 1.9 / 1.3 %
-steady, -5.6 / -2.0 / -1.6 % discharge, 3.2 / 3.7 / 7.9 % start-up (the layer 7 % fast at
-t = 0.5 s at 40 layers). With the cubic spline
-(``kernel = "cubic_spline"``, the default until the Wendland kernel was measured better; from
-rho0 at h = 1.3 dp, and here and below the discharge against the exact HB one): 7.8 / 3.3 /
-16.3 %, 5.1 / 1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With the cubic spline
-and Adami's own mirror (``sph.dummy_mirror = "adami"``; ``python benchmarks/sph_convergence.py
-open-channel-hb --dps 0.1,0.05,0.025 --configs dummy-adami,paper --set kernel=cubic_spline
---set h_factor=1.3 --set sph.initial_density=reference``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 / 9.3 %
-(orders 0.62 and 0.54). With poiseuille-hb's Morris rows and the cubic spline
+The SPH discretisation: eq. (14), 20 layers, the Wendland C2 kernel at h = 2 dp (``h_factor``,
+a departure from the paper's 1.3), on 3 wall rows at dp below the bed, z = 0, periodic over 14
+dp. By default the rows are Adami et al.'s (2012) dummy particles (``sph.wall_model =
+"dummy"``, a departure from the paper: pressure and velocity extrapolated from the fluid,
+no-slip through the mirrored velocity, which here continues a linear shear exactly through the
+bed surface: ``sph.dummy_mirror = "linear"``, see ``sph2d.boundaries.dummy_wall_fields``). The
+damped start begins at the hydrostatic densities (``sph.initial_density = "hydrostatic"``, a
+departure, ``sph2d.cases.hydrostatic_densities``). Measured (relative L2 steady / discharge
+against the regularised discharge / start-up, ``python -m verification run open-channel-hb --dp
+D``): 7.5 / 7.4 / 5.1 % at 10 layers (the support, 4 dp, is 40 % of the layer), 1.22 / 1.18 /
+0.87 % at 20, 1.24 / 1.21 / 0.97 % at 40: steady-profile order 2.6 from 10 to 20, then a
+plateau of 1.2 %, an error that does not fall with dp at a fixed h / dp (its cause is not
+measured; the kernel's truncation at the free surface and the particle arrangement are
+candidates; SPH converges only as h / dp grows too). At h = 1.3 dp (``h_factor = 1.3``): 2.3 /
+2.1 / 2.2 %, 1.3 / 1.2 / 3.1 %, 2.2 / 2.2 / 3.3 %, not monotone: the rows slide past each
+other, and the kernel sums of a lattice at h = 1.3 dp change with the rows' offset, an error of
+~2-3 % fixed in dp (the same layer with a Newtonian fluid runs up to 2.8 % ahead of its
+start-up at 10 layers with h = 1.3 dp, within 0.8 % of it with h = 2 dp; steady it is within
+0.6 %). The regularised discharge is 4.2 % above the exact HB one (eq. 16 at B = 10 s): a model
+difference, not an SPH error. From rho0 (``sph.initial_density = "reference"``, the paper's
+start; h = 1.3 dp) the 1000 damped steps cover 0.06 / 0.03 s of pseudo-time at 20 / 40 layers
+(the explicit viscous step binds), less than the layer's acoustic period 4 H / c = 0.13 s: the
+layer starts under-compressed and breathes at up to 0.06 m/s, its strain rate picks up the
+breathing's dw/dz and the regularised viscosity falls, so the start-up error grew with
+resolution: 5.4 / 1.9 / 1.3 % steady, -5.6 / -2.0 / -1.6 % discharge, 3.2 / 3.7 / 7.9 %
+start-up (the layer 7 % fast at t = 0.5 s at 40 layers). With the cubic spline (``kernel =
+"cubic_spline"``, the default until the Wendland kernel was measured better; from rho0 at h =
+1.3 dp, and here and below the discharge against the exact HB one): 7.8 / 3.3 / 16.3 %, 5.1 /
+1.4 / 12.1 %, 3.9 / 0.19 / 9.2 % (orders 0.60 and 0.39). With the cubic spline and Adami's own
+mirror (``sph.dummy_mirror = "adami"``; ``python benchmarks/sph_convergence.py open-channel-hb
+--dps 0.1,0.05,0.025 --configs dummy-adami,paper --set kernel=cubic_spline --set h_factor=1.3
+--set sph.initial_density=reference``): 8.5 / 3.8 / 16.8 %, 5.5 / 1.6 / 12.4 %, 3.8 / 0.04 /
+9.3 % (orders 0.62 and 0.54). With poiseuille-hb's Morris rows and the cubic spline
 (``sph.wall_model = "repulsive"``: the rows carry
 the Morris no-slip factor, the fluid is held by eq. 18): 16.0 / 12.1 / 21.0 % at 10 layers,
 8.3 / 5.0 / 12.6 % at 20, 5.9 / 2.6 / 9.3 % at 40: it converges too, slower (orders ~0.5-1).
