@@ -1,13 +1,20 @@
 """Helpers shared by the case modules: timing, filling tables from model results, captions."""
+import math
 import time
 from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["timed", "add_sw1d_run", "resample", "caption", "GRAVITY"]
+__all__ = ["timed", "add_sw1d_run", "resample", "caption", "periodic_channel_cells", "GRAVITY"]
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2] used by every case and passed to every model."""
+
+
+def periodic_channel_cells(h_factor: float) -> int:
+    """Periodic length, in dp, of the channel cases' SPH box: 10, or for a wider kernel the 3
+    support radii (2 h each) that ``sph2d.SPHParameters`` requires, and 2 dp more."""
+    return max(10, math.ceil(6.0 * h_factor) + 2)
 
 
 @contextmanager

@@ -92,7 +92,7 @@ from ..compare import Metric, relative_error, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import GRAVITY, timed
+from .common import GRAVITY, periodic_channel_cells, timed
 from .poiseuille_hb import _row_profile
 
 __all__ = ["OpenChannelParameters", "CASE", "run", "simulate", "score"]
@@ -323,8 +323,8 @@ def _run_sw1d(params, theta, law, progress):
 
 def layer_simulation(params: OpenChannelParameters):
     """The case's SPH layer after its damped start (at rest, t = 0): a ``sph2d.Simulation``
-    (also run by ``benchmarks/open_channel_start.py``). Periodic over 10 dp, or 3 support
-    radii and 2 dp for a wider kernel."""
+    (also run by ``benchmarks/open_channel_start.py``), periodic over
+    ``periodic_channel_cells(h_factor)`` dp."""
     from sph2d import SPHParameters, Simulation
     from sph2d.cases import poiseuille_channel
 
@@ -332,8 +332,8 @@ def layer_simulation(params: OpenChannelParameters):
     dp = params.dp
     n_layers = int(round(h / dp))
     # the lower half of a channel of half-width h: fluid in [0, h], bed wall rows below 0
-    length_cells = max(10, math.ceil(6.0 * params.h_factor) + 2)
-    channel = poiseuille_channel(2 * n_layers, h, length_cells=length_cells, wall_layers=params.sph_wall_layers)
+    channel = poiseuille_channel(2 * n_layers, h, length_cells=periodic_channel_cells(params.h_factor),
+                                 wall_layers=params.sph_wall_layers)
     fluid = channel.fluid_positions[channel.fluid_positions[:, 1] < 0.0] + np.array([0.0, h])
     bottom = next(w for w in channel.walls if w.name == "bottom")
     bed = bottom.translated((0.0, h), name="bed")  # with its no-slip surface, now at z = 0

@@ -34,7 +34,7 @@ from ..compare import Metric, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import timed
+from .common import periodic_channel_cells, timed
 
 __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score"]
 
@@ -200,7 +200,7 @@ def _run_sph(params, law, B, times, progress):
 
     b = params.half_width
     n_across = int(round(2 * b / params.dp))
-    channel = poiseuille_channel(n_across, b, length_cells=max(10, math.ceil(6.0 * params.h_factor) + 2),
+    channel = poiseuille_channel(n_across, b, length_cells=periodic_channel_cells(params.h_factor),
                                  wall_layers=max(3, math.ceil(2.0 * params.h_factor)))
     u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=b, rheology=law))
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
