@@ -12,6 +12,8 @@ Modules, one concept each:
 * :mod:`analytic.deposit` -- static deposit front (Coussot, Proust & Ancey 1996);
 * :mod:`analytic.dambreak` -- Ritter, Stoker and Ancey et al. (2008) dam breaks, and the
   loader of the Ancey profiles;
+* :mod:`analytic.gravity_current` -- the similarity solution of a power-law viscous gravity
+  current on a horizontal bed (Huppert 1982 for a Newtonian fluid);
 * :mod:`analytic.startup` -- FiPy start-up from rest of the regularised flows (imports
   FiPy only when called) and the regularised steady profiles.
 """
@@ -40,6 +42,7 @@ from .dambreak import (
     stoker_velocity,
 )
 from .deposit import deposit_dimensionless_thickness, deposit_front_profile
+from .gravity_current import viscous_current_depth, viscous_current_front
 from .poiseuille import (
     poiseuille_flux,
     poiseuille_plug_half_width,
@@ -91,6 +94,9 @@ __all__ = [
     # deposit
     "deposit_dimensionless_thickness",
     "deposit_front_profile",
+    # gravity_current
+    "viscous_current_depth",
+    "viscous_current_front",
     # poiseuille
     "poiseuille_flux",
     "poiseuille_plug_half_width",
