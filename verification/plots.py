@@ -25,6 +25,7 @@ MODEL_STYLE = {
     "sph-eq12": dict(color="tab:red", linestyle="-", linewidth=1.4),
     "sph-eq14": dict(color="tab:orange", linestyle=":", linewidth=1.6),
     "fipy": dict(color="tab:green", linestyle=":", linewidth=1.6),
+    "similarity": dict(color="tab:gray", linestyle="-.", linewidth=1.4),
 }
 
 

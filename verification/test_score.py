@@ -62,7 +62,15 @@ def test_a_front_five_percent_ahead_of_the_data_is_reported(tmp_path, capsys):
     scored = metrics(tmp_path / "out")
     assert scored["exact-copy_front_vs_data"]["value"] == 0.0
     assert scored["ahead_front_vs_data"]["value"] == pytest.approx(0.05, rel=1e-12)
-    assert set(scored) == {"exact-copy_front_vs_data", "ahead_front_vs_data"}
+    # and both against the late-time similarity front, x_N less the 0.2 m lock, over [10, 25] s
+    from analytic import power_law, viscous_current_front
+    late = (t >= 10.0) & (t <= 25.0)
+    x_n = viscous_current_front(t[late], volume=0.2 * 0.084, rho=1391.0, rheology=power_law(15.61, 1.041)) - 0.2
+    for name, factor in (("exact-copy", 1.0), ("ahead", 1.05)):
+        expected = np.max(np.abs(factor * x[late] - x_n) / x_n)
+        assert scored[f"{name}_front_vs_similarity"]["value"] == pytest.approx(expected, rel=1e-12)
+    assert set(scored) == {"exact-copy_front_vs_data", "ahead_front_vs_data",
+                           "exact-copy_front_vs_similarity", "ahead_front_vs_similarity"}
 
 
 def test_a_profile_scaled_by_1_03_is_reported_with_its_order(tmp_path, capsys):

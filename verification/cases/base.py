@@ -43,6 +43,7 @@ MODEL_NAMES = ("analytic", "sw1d", "sph")
 
 OUR_LABELS = {
     "analytic": "analytic", "analytic-regularised": "analytic", "fipy": "analytic", "data": "analytic",
+    "similarity": "analytic",
     "sw1d": "sw1d", "sw1d-exact": "sw1d", "sw1d-coussot": "sw1d",
     "sph": "sph", "sph-eq12": "sph", "sph-eq14": "sph",
 }

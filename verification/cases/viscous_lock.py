@@ -8,6 +8,15 @@ EnKF fit of a Herschel-Bulkley law to this same curve, K = 15.61 Pa s^n, tau_y =
 Pa, n = 1.041: *effective* values of an inertia-free lubrication model, which absorb
 side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the start.
 
+Exact late-time reference: once the current is long and thin (x_N 3 lock lengths at
+``similarity_from`` = 10 s), every model here must approach the similarity solution of a
+power-law viscous gravity current (``analytic.viscous_current_front``; Huppert 1982 at
+n = 1) with the case's K and n (tau_c left out: ~1 % of the bed stress at 25 s). The data
+lie within 1.35 % of it over [10, 25] s (0.28 % at 25 s; derived ``data_vs_similarity``).
+Drawn as model ``similarity``; ``sw1d_front_vs_similarity`` is asserted (sw1d converges to
+it at first order: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm), and
+``sph_front_vs_similarity`` is reported where the SPH run reaches 10 s.
+
 * ``sw1d``: MUSCL/HLL (``sw1d_scheme``; second order in smooth regions, first order at the
   front), exact HB bed stress, cell size dx = dp / sw1d_refinement; front = downstream
   face of the last cell deeper than ``front_threshold`` (0.1 mm by default).
@@ -68,7 +77,8 @@ side-wall drag. Nearly Newtonian (Bingham number ~2e-4), Reynolds ~2 at the star
   Guard: ``sph_max_speed`` asserts that no particle outruns the frictionless (Ritter)
   front speed 2 sqrt(g H) = 1.82 m/s; the unstable modes reached 2.5-9 m/s.
 
-Tables: ``front`` (the data as model ``data``; sw1d at every step, since its metric
+Tables: ``front`` (the data as model ``data``, the similarity front from 1 s as
+``similarity``; sw1d at every step, since its metric
 interpolates onto the data's times; SPH every 0.05 s), ``profiles`` (sw1d at 1, 5, 10 s and
 t_end) and ``diagnostics`` (``max_speed_m_s``: the largest particle speed after the gate
 opens, which ``sph_max_speed`` reads). An outside code is scored like ``sph`` or like
@@ -136,6 +146,9 @@ class ViscousLockParameters(ParameterSet):
     front_threshold: float = parameter(1e-4, unit="m", minimum=0.0, exclusive_minimum=True,
                                        doc="depth that defines the sw1d front")
     compare_from: float = parameter(1.0, unit="s", minimum=0.0, doc="start of the compared window")
+    similarity_from: float = parameter(10.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                       doc="start of the window compared with the lubrication similarity "
+                                           "solution (x_N is 3 lock lengths at 10 s)")
     sph_coarsening: int = parameter(3, unit="-", minimum=1, maximum=20,
                                     doc="SPH spacing = dp * sph_coarsening")
     sph_t_end: float = parameter(3.0, unit="s", minimum=0.0, maximum=1e4, exclusive_minimum=True,
@@ -166,6 +179,8 @@ class ViscousLockParameters(ParameterSet):
     def check_consistency(self):
         if self.compare_from >= self.t_end:
             raise ValueError(f"compare_from = {self.compare_from:g} s must be before t_end = {self.t_end:g} s")
+        if self.similarity_from >= self.t_end:
+            raise ValueError(f"similarity_from = {self.similarity_from:g} s must be before t_end = {self.t_end:g} s")
         if self.sph_compare_from >= self.sph_t_end:
             raise ValueError(f"sph_compare_from = {self.sph_compare_from:g} s must be before "
                              f"sph_t_end = {self.sph_t_end:g} s")
@@ -181,6 +196,8 @@ def simulate(params: ViscousLockParameters, models, progress=False) -> CaseResul
         t_data, x_data = load_front_data()
         keep = t_data <= params.t_end
         result.table("front").extend("data", t_data[keep], x_data[keep])
+        t_similarity = np.linspace(SIMILARITY_DRAWN_FROM, params.t_end, 200)
+        result.table("front").extend("similarity", t_similarity, similarity_front(params, t_similarity))
     if "sw1d" in models:
         result.add_model("sw1d", "sw1d", "sw1d")
         dx = params.dp / params.sw1d_refinement
@@ -194,8 +211,29 @@ def simulate(params: ViscousLockParameters, models, progress=False) -> CaseResul
     return result
 
 
+def similarity_front(params: ViscousLockParameters, t):
+    """Front downstream of the gate [m] of the lubrication similarity solution
+    (:func:`analytic.viscous_current_front`) for the lock's volume and the case's K and n;
+    the yield stress is left out (tau_c / (rho g h |h_x|) ~ 1 % at 25 s)."""
+    from analytic import power_law, viscous_current_front
+
+    law = params.rheology
+    volume = params.reservoir_length * params.gate_depth
+    return viscous_current_front(t, volume=volume, rho=params.rho, rheology=power_law(law.K, law.n),
+                                 g=GRAVITY) - params.reservoir_length
+
+
+def _similarity_reference(params, t_data):
+    """The data's times in [similarity_from, t_end] and the similarity front there."""
+    t_reference = t_data[(t_data >= params.similarity_from) & (t_data <= params.t_end)]
+    return t_reference, similarity_front(params, t_reference)
+
+
 def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
     t_data, x_data = load_front_data()
+    t_similarity, x_similarity = _similarity_reference(params, t_data)
+    if t_similarity.size:  # the data against the late-time limit (1.35 %, 0.28 % at 25 s): no model's metric
+        result.derived["data_vs_similarity"] = max_relative_deviation(t_data, x_data, t_similarity, x_similarity)
     for label in result.labels("sw1d"):
         dx = params.dp / params.sw1d_refinement
         front_times, front_positions = result.series("front", label, "t", "x_front")
@@ -213,6 +251,15 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             "5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards it; the rheology "
             "is the authors' fit to this curve with a lubrication model. First order: 15 % at "
             "dx >= 1.5 mm, 8 % finer; MUSCL (measured 2.2 % at dx = 2 mm): 5 %"), model=label)
+        if t_similarity.size:
+            result.add_metric(Metric(
+                f"{label}_front_vs_similarity",
+                max_relative_deviation(front_times, front_positions, t_similarity, x_similarity),
+                SW1D_SIMILARITY_TOLERANCE, "-",
+                f"max |x_front - x_N| / x_N over the data's times in [{params.similarity_from:g}, "
+                f"{params.t_end:g}] s, x_N the lubrication similarity front, dx = {1e3 * dx:g} mm",
+                SW1D_SIMILARITY_JUSTIFICATION,
+                asserted=params.sw1d_scheme == "muscl" and dx <= SW1D_SIMILARITY_MAX_DX), model=label)
     for label in result.labels("sph"):
         t_sph, x_sph = result.series("front", label, "t", "x_front")
         max_speed = result.diagnostic(label, "max_speed_m_s")
@@ -239,6 +286,15 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
             f"{early_end:g}] s (the slumping phase), dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
             SPH_EARLY_JUSTIFICATION), model=label)
+        t_late, x_late = t_similarity[t_similarity <= params.sph_t_end], x_similarity[t_similarity <= params.sph_t_end]
+        if t_late.size:
+            result.add_metric(Metric(
+                f"{label}_front_vs_similarity", max_relative_deviation(t_sph, x_sph, t_late, x_late),
+                SPH_LATE_TOLERANCE, "-",
+                f"max |x_front(SPH) - x_N| / x_N over the data's times in [{params.similarity_from:g}, "
+                f"{params.sph_t_end:g}] s, x_N the lubrication similarity front, "
+                f"dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
+                SPH_SIMILARITY_JUSTIFICATION, asserted=False), model=label)
         if params.sph_t_end > params.sph_early_until:
             deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
                                                t_min=params.sph_early_until, t_max=params.sph_t_end)
@@ -282,6 +338,22 @@ SPH_LATE_JUSTIFICATION = (
     "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
     "on the paper's wall and is over-braked on 3 dummy rows, and the data lie between the two")
+
+
+SIMILARITY_DRAWN_FROM = 1.0  # [s] the similarity front is drawn from here (compared from similarity_from)
+SW1D_SIMILARITY_TOLERANCE = 0.04
+SW1D_SIMILARITY_MAX_DX = 2.0e-3  # [m] asserted for MUSCL at dx up to this
+SW1D_SIMILARITY_JUSTIFICATION = (
+    "an exact solution of the late-time physics: at small Reynolds number the shallow-water momentum "
+    "balance g h h_x = -tau_b / rho with the exact HB bed stress is the lubrication flux of the similarity "
+    "solution. Measured with MUSCL over [10, 25] s: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm (first order, the order asserted beside it; the front is always ahead); with tau_c = 0.1 Pa left out of sw1d too, 3.0 % at 2 mm. First order: 17.4 / 9.5 % at 2 / 1 mm (not asserted). 4 % at dx <= 2 mm (CI: the measured 2.85 % and a quarter of it), asserted for MUSCL there")
+SPH_SIMILARITY_JUSTIFICATION = (
+    "informational (the CI run stops at 3 s): issue 15's 5 % target against the exact late-time limit. "
+    "Measured to 25 s (--set sph_coarsening=6 / 3 / 2 --set sph_t_end=25): 9.84 / 9.18 / 7.73 % at "
+    "dp = 12 / 6 / 4 mm (order 0.4 from 6 to 4 mm; 647 s of wall at 4 mm), the front always ahead, at "
+    "6 and 4 mm most at 25 s (at 10 s 9.8 / 7.3 / 5.3 %). The data lie within 1.35 % of x_N, so this is "
+    "SPH's error, not the measurement's: the late layer (28 mm deep at the wall at 25 s, 4.6 particles "
+    "at 6 mm) slips on the paper's wall and needs a finer dp")
 
 
 def _sw1d_tolerance(scheme, dx):
@@ -388,9 +460,23 @@ The data: the measured front of MVI_4776 (`muddy_data/birnbaum2021_dambreak_MVI4
 * `MODEL_front_vs_data`: the same over [{params.sph_early_until:g}, {params.sph_t_end:g}] s (only where
   sph_t_end > {params.sph_early_until:g} s); must be <= {SPH_LATE_TOLERANCE:g}.
 
+* `MODEL_front_vs_similarity` (informational): max over the data's times in
+  [{params.similarity_from:g}, sph_t_end] s of |x_front(t) - x_N(t)| / x_N(t), x_N the
+  lubrication similarity front (below); only where sph_t_end >= {params.similarity_from:g} s.
+
 `--as sw1d` (cell size dx = dp / sw1d_refinement = {1e3 * params.dp / params.sw1d_refinement:g} mm):
 * `MODEL_front_vs_data`: the same over [{params.compare_from:g}, {params.t_end:g}] s; must be <= 0.05
   (sw1d_scheme = muscl; first order: 0.15 at dx > 1.5 mm, else 0.08).
+* `MODEL_front_vs_similarity`: max over the data's times in [{params.similarity_from:g}, {params.t_end:g}] s
+  of |x_front(t) - x_N(t)| / x_N(t); must be <= {SW1D_SIMILARITY_TOLERANCE:g} (asserted for MUSCL at
+  dx <= {1e3 * SW1D_SIMILARITY_MAX_DX:g} mm).
+
+x_N(t): the similarity solution of a power-law viscous gravity current (lubrication, no
+inertia) of volume {params.reservoir_length:g} x {params.gate_depth:g} m^2 with K = {params.rheology.K:g} Pa s^n,
+n = {params.rheology.n:g}, tau_c left out (`analytic.viscous_current_front`, Huppert 1982 at n = 1),
+less the lock length {params.reservoir_length:g} m: the late-time limit of the physics. Drawn as
+model `similarity`; the data lie within 1.35 % of it over [10, 25] s (case.json's derived
+`data_vs_similarity`).
 """
 
 
@@ -409,7 +495,12 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("sph_coarsening=6",),), refinement=2.0, metrics=("sph_front_vs_data",), min_order=0.5,
         justification="measured with delta = 0.1 over [1, 3] s: 8.0 -> 3.7 % from dp = 12 to 6 mm (order "
-                      "1.1), 2.2 % at 4 mm"),),
+                      "1.1), 2.2 % at 4 mm"),
+        ConvergenceCheck(
+            coarse=(("dp=0.004",),), refinement=2.0, metrics=("sw1d_front_vs_similarity",), min_order=0.8,
+            models=("analytic", "sw1d"),
+            justification="measured (MUSCL, [10, 25] s): 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm "
+                          "(order 1.0, 0.9, 0.8: first order at the front)")),
     full_overrides=("dp=0.001", "sph_coarsening=6", "sph_t_end=25.0"),
     tables=("front", "profiles", "diagnostics"),
     roles=("sph", "sw1d"),
