@@ -18,7 +18,10 @@ Discretisations (``CONFIGS``):
 * ``dummy-delta``: dummy walls and delta-SPH density diffusion (delta = 0.1);
 * ``delta``: the paper's walls with delta-SPH;
 * ``shift``, ``delta-shift``, ``dummy-delta-shift``: the same with particle shifting
-  (``sph.shifting = 2``, :mod:`sph2d.shifting`); the others have none.
+  (``sph.shifting = 2``, :mod:`sph2d.shifting`); the others have none;
+* ``fit``, ``dummy-fit``: the paper's or dummy walls with the quadratic no-slip fit behind a
+  no-slip surface (``sph.no_slip_extrapolation = "quadratic"``, the channels); the others
+  keep Morris's linear mirror there.
 
     python benchmarks/sph_convergence.py laigle-a --dps 0.008,0.005,0.003 --configs paper,dummy
     python benchmarks/sph_convergence.py open-channel-hb --dps 0.1,0.05,0.025 --set t_end=4
@@ -32,16 +35,22 @@ import time
 
 import numpy as np
 
+_LINEAR = "sph.no_slip_extrapolation=linear"
 CONFIGS = {
     "paper": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0",
-              "sph.initial_density=reference"],
-    "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0"],
-    "dummy-adami": ["sph.wall_model=dummy", "sph.dummy_mirror=adami", "sph.density_diffusion=0", "sph.shifting=0"],
-    "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=0"],
-    "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=0"],
-    "delta-shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=2"],
-    "dummy-delta-shift": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=2"],
-    "shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=2"],
+              "sph.initial_density=reference", _LINEAR],
+    "dummy": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0", _LINEAR],
+    "dummy-adami": ["sph.wall_model=dummy", "sph.dummy_mirror=adami", "sph.density_diffusion=0", "sph.shifting=0",
+                    _LINEAR],
+    "dummy-delta": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=0", _LINEAR],
+    "delta": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=0", _LINEAR],
+    "delta-shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0.1", "sph.shifting=2", _LINEAR],
+    "dummy-delta-shift": ["sph.wall_model=dummy", "sph.density_diffusion=0.1", "sph.shifting=2", _LINEAR],
+    "shift": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=2", _LINEAR],
+    "fit": ["sph.wall_model=repulsive", "sph.density_diffusion=0", "sph.shifting=0",
+            "sph.no_slip_extrapolation=quadratic"],
+    "dummy-fit": ["sph.wall_model=dummy", "sph.density_diffusion=0", "sph.shifting=0",
+                  "sph.no_slip_extrapolation=quadratic"],
 }
 
 RESOLUTION_KEY = {"deposit-slope": "sph_dp", "deposit-slump": "sph_dp"}

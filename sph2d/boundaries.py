@@ -45,8 +45,9 @@ from .kernels import kernel_value
 from .threads import pair_kernel, twin_kernel
 
 __all__ = ["monaghan_kajtar_shape", "no_slip_factor", "wall_velocity_gradient", "wall_gradient_moment",
-           "wall_forces", "dummy_wall_fields", "dummy_wall_pressure", "dummy_wall_continuity",
-           "dummy_wall_density_gradient", "dummy_wall_density_diffusion", "WallSet"]
+           "wall_forces", "quadratic_wall_fields", "wall_stress_from_gradient", "dummy_wall_fields",
+           "dummy_wall_pressure", "dummy_wall_continuity", "dummy_wall_density_gradient",
+           "dummy_wall_density_diffusion", "WallSet"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -221,18 +222,151 @@ def _wall_stress_from_sums(grad, moment, tau_c, K, n, B, wall_tau, wall_eta, wal
         lxy = grad[w, 0] * i1 + grad[w, 1] * i3
         lyx = grad[w, 2] * i0 + grad[w, 3] * i2
         lyy = grad[w, 2] * i1 + grad[w, 3] * i3
-        dxy = 0.5 * (lxy + lyx)
-        rate = math.sqrt(2.0 * (lxx * lxx + 2.0 * dxy * dxy + lyy * lyy))
-        eta = viscosity_scalar(rate, tau_c, K, n, B)
-        iso = -(2.0 / 3.0) * eta * (lxx + lyy)
-        wall_tau[w, 0] = 2.0 * eta * lxx + iso
-        wall_tau[w, 1] = 2.0 * eta * dxy
-        wall_tau[w, 2] = 2.0 * eta * lyy + iso
-        wall_eta[w] = eta
-        wall_grad[w, 0] = lxx
-        wall_grad[w, 1] = lxy
-        wall_grad[w, 2] = lyx
-        wall_grad[w, 3] = lyy
+        _store_wall_stress(w, lxx, lxy, lyx, lyy, tau_c, K, n, B, wall_tau, wall_eta, wall_grad)
+
+
+@numba.njit(cache=True, inline="always")
+def _store_wall_stress(w, lxx, lxy, lyx, lyy, tau_c, K, n, B, wall_tau, wall_eta, wall_grad):
+    """Wall particle w's L_w, eta_w (eq. 16) and deviatoric tau_w from its velocity gradient."""
+    dxy = 0.5 * (lxy + lyx)
+    rate = math.sqrt(2.0 * (lxx * lxx + 2.0 * dxy * dxy + lyy * lyy))
+    eta = viscosity_scalar(rate, tau_c, K, n, B)
+    iso = -(2.0 / 3.0) * eta * (lxx + lyy)
+    wall_tau[w, 0] = 2.0 * eta * lxx + iso
+    wall_tau[w, 1] = 2.0 * eta * dxy
+    wall_tau[w, 2] = 2.0 * eta * lyy + iso
+    wall_eta[w] = eta
+    wall_grad[w, 0] = lxx
+    wall_grad[w, 1] = lxy
+    wall_grad[w, 2] = lyx
+    wall_grad[w, 3] = lyy
+
+
+QUADRATIC_FIT_MIN_DETERMINANT = 1e-6
+"""Below this det / (S2 S4) the distances of a wall particle's fluid neighbours from the
+surface are too few to fit a curvature (one row of fluid): the fit is then linear."""
+
+
+@numba.njit(cache=True, inline="always")
+def _fit_terms(k, first, wall, rx, ry, h, kernel_code, v, wall_v, wall_normal, wall_depth):
+    """Pair k's terms of wall particle w's no-slip fit (see :func:`quadratic_wall_fields`):
+    W s^2, W s^3, W s^4, W s u_x, W s^2 u_x, W s u_y, W s^2 u_y."""
+    i = first[k]
+    w = wall[k]
+    weight = kernel_value(math.sqrt(rx[k] * rx[k] + ry[k] * ry[k]), h, kernel_code)
+    s = rx[k] * wall_normal[w, 0] + ry[k] * wall_normal[w, 1] - wall_depth[w]   # r_iw = x_i - x_w
+    ux = v[i, 0] - wall_v[w, 0]
+    uy = v[i, 1] - wall_v[w, 1]
+    ws = weight * s
+    ws2 = ws * s
+    return ws * s, ws2 * s, ws2 * s * s, ws * ux, ws2 * ux, ws * uy, ws2 * uy
+
+
+@numba.njit(cache=True)
+def _fit_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, wall_v, wall_normal, wall_depth, sums):
+    sums[:, :] = 0.0
+    for k in range(count):
+        terms = _fit_terms(k, first, wall, rx, ry, h, kernel_code, v, wall_v, wall_normal, wall_depth)
+        w = wall[k]
+        for a in range(7):
+            sums[w, a] += terms[a]
+
+
+@numba.njit(cache=True, parallel=True)
+def _fit_gather(row_offsets, row_pair, first, wall, rx, ry, f, h, kernel_code, v, wall_v, wall_normal,
+                wall_depth, sums):
+    for w in prange(sums.shape[0]):
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+        for e in range(row_offsets[w], row_offsets[w + 1]):
+            t = _fit_terms(row_pair[e], first, wall, rx, ry, h, kernel_code, v, wall_v, wall_normal, wall_depth)
+            s0 += t[0]
+            s1 += t[1]
+            s2 += t[2]
+            s3 += t[3]
+            s4 += t[4]
+            s5 += t[5]
+            s6 += t[6]
+        sums[w, 0] = s0
+        sums[w, 1] = s1
+        sums[w, 2] = s2
+        sums[w, 3] = s3
+        sums[w, 4] = s4
+        sums[w, 5] = s5
+        sums[w, 6] = s6
+
+
+_fit_sums = pair_kernel(_fit_scatter, _fit_gather, by="walls")
+
+
+def quadratic_wall_fields(pairs, n_walls, h, kernel_code, v, wall_v, wall_normal, wall_depth,
+                          wall_v_viscous, wall_fit_grad):
+    """No-slip wall particles from a quadratic fit (``SPHParameters.no_slip_extrapolation =
+    "quadratic"``, a departure from Morris et al. 1997's linear mirror).
+
+    For each wall particle w behind a no-slip surface (depth d_w > 0 behind it, normal n into
+    the fluid), the fluid velocity relative to the wall, u = v - v_wall, is fitted as a
+    quadratic in the distance s in front of the surface that vanishes on it (no-slip),
+
+        u(s) = a s + c s^2,   minimising sum_f W_wf |a s_f + c s_f^2 - u_f|^2
+
+    over w's fluid neighbours f (kernel weights W_wf; one 2 x 2 system per velocity
+    component, the moments S_k = sum_f W_wf s_f^k). w then carries the fit's value at its own
+    depth, ``wall_v_viscous`` = v_wall + u(-d_w), and its gradient there, ``wall_fit_grad``
+    L_w = u'(-d_w) (x) n = (a - 2 c d_w) (x) n (xx, xy, yx, yy): a quadratic profile through
+    the surface is continued exactly, where the linear mirror continues only a linear one
+    (an HB channel's shear rate falls from the wall: the mirror under-estimates the wall
+    particles' speed and over-estimates their viscosity). Where w's neighbours lie at fewer
+    than two distances (det / (S2 S4) < ``QUADRATIC_FIT_MIN_DETERMINANT``) the fit is linear,
+    c = 0; with no fluid neighbour w keeps v_wall and L_w = 0. Wall particles without a no-slip
+    surface (d_w = 0) keep v_wall and L_w = 0 (the caller keeps their one-sided stress)."""
+    sums = np.empty((n_walls, 7))
+    _fit_sums(pairs, h, kernel_code, v, wall_v, wall_normal, wall_depth, sums)
+    _fit_from_sums(sums, wall_v, wall_normal, wall_depth, QUADRATIC_FIT_MIN_DETERMINANT, wall_v_viscous,
+                   wall_fit_grad)
+
+
+@twin_kernel
+def _fit_from_sums(sums, wall_v, wall_normal, wall_depth, min_determinant, wall_v_viscous, wall_fit_grad):
+    """Each wall particle's fitted velocity and gradient from its fit sums (see
+    :func:`quadratic_wall_fields`)."""
+    for w in prange(sums.shape[0]):
+        wall_v_viscous[w, 0] = wall_v[w, 0]
+        wall_v_viscous[w, 1] = wall_v[w, 1]
+        for a in range(4):
+            wall_fit_grad[w, a] = 0.0
+        s2, s3, s4 = sums[w, 0], sums[w, 1], sums[w, 2]
+        depth = wall_depth[w]
+        if depth <= 0.0 or s2 <= 0.0:
+            continue
+        det = s2 * s4 - s3 * s3
+        if det > min_determinant * s2 * s4:
+            ax = (sums[w, 3] * s4 - sums[w, 4] * s3) / det
+            cx = (s2 * sums[w, 4] - s3 * sums[w, 3]) / det
+            ay = (sums[w, 5] * s4 - sums[w, 6] * s3) / det
+            cy = (s2 * sums[w, 6] - s3 * sums[w, 5]) / det
+        else:
+            ax = sums[w, 3] / s2
+            ay = sums[w, 5] / s2
+            cx = cy = 0.0
+        wall_v_viscous[w, 0] += (cx * depth - ax) * depth
+        wall_v_viscous[w, 1] += (cy * depth - ay) * depth
+        gx = ax - 2.0 * cx * depth           # du/ds at s = -d_w
+        gy = ay - 2.0 * cy * depth
+        nx, ny = wall_normal[w, 0], wall_normal[w, 1]
+        wall_fit_grad[w, 0] = gx * nx
+        wall_fit_grad[w, 1] = gx * ny
+        wall_fit_grad[w, 2] = gy * nx
+        wall_fit_grad[w, 3] = gy * ny
+
+
+@twin_kernel
+def wall_stress_from_gradient(wall_fit_grad, wall_depth, tau_c, K, n, B, wall_tau, wall_eta, wall_grad):
+    """Overwrite the stress, eta and gradient of the no-slip wall particles (d_w > 0) with
+    those of their fitted gradient (:func:`quadratic_wall_fields`); the others keep theirs."""
+    for w in prange(wall_depth.shape[0]):
+        if wall_depth[w] > 0.0:
+            _store_wall_stress(w, wall_fit_grad[w, 0], wall_fit_grad[w, 1], wall_fit_grad[w, 2],
+                               wall_fit_grad[w, 3], tau_c, K, n, B, wall_tau, wall_eta, wall_grad)
 
 
 @twin_kernel

@@ -262,8 +262,7 @@ class Simulation:
         if wp.count:
             wall_tau, wall_grad = np.zeros((walls.n, 3)), np.zeros((walls.n, 4))
             if stress_form_walls:
-                boundaries.wall_stress(wp, walls.n, v, rho, fluid.mass, wall_v, walls.sorted_normal, wall_depth,
-                                       law.tau_c, law.K, law.n, P.B, wall_tau, wall_eta, wall_grad)
+                self._wall_stress(v, rho, fluid.mass, wall_v, wall_depth, wall_tau, wall_eta, wall_grad)
             dt_boundary, dt_wall_viscous = boundaries.wall_forces(
                 wp.offsets, wp.first, wp.second, wp.rx, wp.ry, wp.f, v, rho, fluid.mass, fluid.eta,
                 fluid.strain_rate, fluid.div_v, stress_inverse, grad_v, P.morris_fraction, wall_tau, wall_eta,
@@ -286,6 +285,17 @@ class Simulation:
             applied["viscous"] = math.inf
         self.binding_limit = min(applied, key=applied.get)
         self.dt_next = integrator.stable_time_step(P.cfl, h, P.sound_speed, applied["viscous"], dt_boundary)
+
+    def _wall_stress(self, v, rho, mass, wall_v, wall_depth, wall_tau, wall_eta, wall_grad):
+        """Each wall particle's deviatoric stress, eta and gradient for eq. (14)'s wall terms:
+        the one-sided estimate of :func:`sph2d.boundaries.wall_stress`, and for the no-slip
+        wall particles of a quadratic fit (see :meth:`_wall_fields`) the fit's gradient."""
+        P, walls, law = self.params, self.walls, self.params.rheology
+        boundaries.wall_stress(self.wall_pairs, walls.n, v, rho, mass, wall_v, walls.sorted_normal, wall_depth,
+                               law.tau_c, law.K, law.n, P.B, wall_tau, wall_eta, wall_grad)
+        if self._wall_fit_grad is not None:
+            boundaries.wall_stress_from_gradient(self._wall_fit_grad, walls.sorted_depth, law.tau_c, law.K,
+                                                 law.n, P.B, wall_tau, wall_eta, wall_grad)
 
     def _implicit_system(self, fluid, rho, stress_inverse, wall_eta, stress_form_walls):
         """Pair tensors, neighbour rows and wall terms of the implicit viscous operator at
@@ -334,9 +344,8 @@ class Simulation:
         stress_form_walls = P.momentum == "eq14" or P.wall_stress_form
         wall_eta = np.zeros(walls.n)
         if wp.count and stress_form_walls:
-            boundaries.wall_stress(wp, walls.n, v, rho, fluid.mass, wall_v, walls.sorted_normal, wall_depth,
-                                   law.tau_c, law.K, law.n, P.B, np.zeros((walls.n, 3)), wall_eta,
-                                   np.zeros((walls.n, 4)))
+            self._wall_stress(v, rho, fluid.mass, wall_v, wall_depth, np.zeros((walls.n, 3)), wall_eta,
+                              np.zeros((walls.n, 4)))
         stress_inverse = self._inverse if P.gradient_correction == "stress" else np.empty((0, 3))
         self._viscous_system = self._implicit_system(corrected, rho, stress_inverse, wall_eta, stress_form_walls)
 
@@ -407,10 +416,23 @@ class Simulation:
     def _wall_fields(self, x, v, rho):
         """(the wall velocities the viscous terms see, the Morris depths): the prescribed
         velocities and depths, or for dummy walls the mirrored velocities of
-        :func:`sph2d.boundaries.dummy_wall_fields` (depth 0: no Morris factor); also stores the
-        dummy walls' pressure and density for the pressure term and continuity."""
+        :func:`sph2d.boundaries.dummy_wall_fields` (depth 0: no Morris factor), or with
+        ``no_slip_extrapolation = "quadratic"`` the fitted velocities of
+        :func:`sph2d.boundaries.quadratic_wall_fields` (depth 0 too; their gradients are kept
+        for :meth:`_wall_stress`); also stores the dummy walls' pressure and density for the
+        pressure term and continuity."""
         P, walls, wp = self.params, self.walls, self.wall_pairs
+        no_slip = walls.sorted_depth > 0.0
+        fitted = P.no_slip_extrapolation == "quadratic" and bool(np.any(no_slip))
+        self._wall_fit_grad = None
+        if fitted:
+            fit_v, self._wall_fit_grad = np.empty((walls.n, 2)), np.empty((walls.n, 4))
+            boundaries.quadratic_wall_fields(wp, walls.n, self.h, self.kernel.code, v, walls.sorted_v,
+                                             walls.sorted_normal, walls.sorted_depth, fit_v, self._wall_fit_grad)
         if P.wall_model != "dummy":
+            if fitted:   # the fitted velocities already continue the profile: no Morris factor on top
+                self._wall_viscous_velocity, self._wall_depth = fit_v, np.zeros(walls.n)
+                return fit_v, self._wall_depth
             self._wall_viscous_velocity, self._wall_depth = walls.sorted_v, walls.sorted_depth
             return walls.sorted_v, walls.sorted_depth
         wall_p, wall_rho, wall_v = np.empty(walls.n), np.empty(walls.n), np.empty((walls.n, 2))
@@ -418,6 +440,8 @@ class Simulation:
         boundaries.dummy_wall_fields(wp, walls.n, self.h, self.kernel.code, v, rho, P.rho0, P.sound_speed,
                                      P.gravity[0], P.gravity[1], walls.sorted_v, walls.sorted_normal, mirror_depth,
                                      wall_p, wall_rho, wall_v)
+        if fitted:       # behind a no-slip surface the fit replaces the mirror; Adami's elsewhere
+            wall_v[no_slip] = fit_v[no_slip]
         self._dummy_walls = (wall_p, wall_rho)
         self._wall_viscous_velocity, self._wall_depth = wall_v, np.zeros(walls.n)
         return wall_v, self._wall_depth

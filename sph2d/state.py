@@ -16,6 +16,7 @@ from .kernels import get_kernel
 
 __all__ = ["SPHParameters", "Wall", "FluidState", "MOMENTUM_FORMS", "GRADIENT_CORRECTIONS",
            "VISCOUS_INTEGRATIONS", "IMPLICIT_SOLVERS", "WALL_MODELS", "DUMMY_MIRRORS", "INITIAL_DENSITIES",
+           "NO_SLIP_EXTRAPOLATIONS",
            "validate_positions"]
 
 MOMENTUM_FORMS = ("eq12", "eq14")
@@ -24,6 +25,7 @@ VISCOUS_INTEGRATIONS = ("explicit", "implicit")
 WALL_MODELS = ("repulsive", "dummy")
 DUMMY_MIRRORS = ("linear", "adami")
 INITIAL_DENSITIES = ("reference", "hydrostatic")
+NO_SLIP_EXTRAPOLATIONS = ("linear", "quadratic")
 IMPLICIT_SOLVERS = ("cg", "pairwise")
 
 
@@ -118,6 +120,15 @@ class SPHParameters:
         has a no-slip surface, each fluid velocity is extrapolated through it by the ratio of
         the distances, so that a linear shear is continued exactly; Adami's elsewhere) or
         ``"adami"`` (Adami et al.'s 2 v_wall - <v_f> everywhere).
+    no_slip_extrapolation : the velocity that the wall particles behind a no-slip surface
+        carry into the viscous terms: ``"linear"`` (default; repulsive walls: Morris et al.
+        1997, each fluid velocity mirrored through the surface by the ratio of the distances,
+        pair by pair, and the wall's stress from a one-sided sum; dummy walls: as
+        ``dummy_mirror``) or ``"quadratic"`` (a departure, both wall models: each wall particle
+        takes the value at its depth, and the gradient there, of a quadratic in the distance
+        from the surface, zero on it, fitted to its fluid neighbours;
+        :func:`sph2d.boundaries.quadratic_wall_fields`). Wall particles without a no-slip
+        surface are not touched.
     density_diffusion : delta of the delta-SPH density diffusion in continuity (Molteni &
         Colagrossi 2009 with Antuono et al. 2010's renormalised density gradients; default 0
         = the paper's eq. 11; 0.1 is the usual value; :func:`sph2d.equations.density_diffusion`).
@@ -164,6 +175,7 @@ class SPHParameters:
     implicit_max_iterations: int = 2000
     wall_model: str = "repulsive"
     dummy_mirror: str = "linear"
+    no_slip_extrapolation: str = "linear"
     density_diffusion: float = 0.0
     shifting: float = 0.0
     initial_density: str = "reference"
@@ -260,6 +272,9 @@ class SPHParameters:
             raise ValueError(f"wall_model must be one of {WALL_MODELS}, got {self.wall_model!r}")
         if self.dummy_mirror not in DUMMY_MIRRORS:
             raise ValueError(f"dummy_mirror must be one of {DUMMY_MIRRORS}, got {self.dummy_mirror!r}")
+        if self.no_slip_extrapolation not in NO_SLIP_EXTRAPOLATIONS:
+            raise ValueError(f"no_slip_extrapolation must be one of {NO_SLIP_EXTRAPOLATIONS}, "
+                             f"got {self.no_slip_extrapolation!r}")
         delta = real_number("density_diffusion", self.density_diffusion)
         if not 0.0 <= delta <= 1.0:
             raise ValueError(f"density_diffusion (delta) must lie in [0, 1], got {self.density_diffusion!r}")

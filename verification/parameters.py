@@ -274,6 +274,11 @@ class SPHNumerics(ParameterSet):
                                   doc="dummy walls' mirrored velocity where a wall has a no-slip surface: "
                                       "extrapolated by the distance ratio (linear) or Adami's 2 v_wall - <v_f> "
                                       "(adami)")
+    no_slip_extrapolation: str = parameter("linear", unit="-", choices=("linear", "quadratic"),
+                                           doc="velocity of the wall particles behind a no-slip surface "
+                                               "(either wall model): the mirror by the distance "
+                                               "ratio (linear) or a no-slip quadratic fitted to the fluid "
+                                               "(quadratic; sph2d.boundaries.quadratic_wall_fields)")
     density_diffusion: float = parameter(0.0, unit="-", minimum=0.0, maximum=1.0,
                                          doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
                                              "0.1 usual)")
@@ -288,5 +293,6 @@ class SPHNumerics(ParameterSet):
     def sph_options(self) -> dict:
         """The matching keyword arguments of ``sph2d.SPHParameters``."""
         return dict(wall_model=self.wall_model, dummy_mirror=self.dummy_mirror,
+                    no_slip_extrapolation=self.no_slip_extrapolation,
                     density_diffusion=self.density_diffusion, shifting=self.shifting,
                     initial_density=self.initial_density)

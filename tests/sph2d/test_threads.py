@@ -3,7 +3,8 @@ on 2 threads is identical, for the explicit and both implicit viscous paths, eq.
 and eq. (14), free surfaces, single-line walls, Morris wall rows, a moving wall and a
 periodic channel, a damped start and a wall removed mid-run (the gate), and the
 departures' own kernels: Adami dummy walls (with the linear mirror where a wall has a
-no-slip surface), delta-SPH density diffusion and particle shifting."""
+no-slip surface), the quadratic no-slip fit, delta-SPH density diffusion and particle
+shifting."""
 import dataclasses
 import math
 
@@ -53,6 +54,13 @@ def dummy_channel(momentum, **options):
     return dataclasses.replace(params, wall_model="dummy"), x, walls, v
 
 
+def fitted_channel(momentum, **options):
+    """The sheared channel with the quadratic no-slip fit (no_slip_extrapolation =
+    "quadratic") on its Morris rows."""
+    params, x, walls, v = sheared_channel(momentum, **options)
+    return dataclasses.replace(params, no_slip_extrapolation="quadratic"), x, walls, v
+
+
 def dummy_column(momentum, **options):
     """A 0.2 m x 0.2 m mud column slumping in a 0.4 m wide box of 3 dummy rows at dp, with
     delta-SPH and particle shifting (wall_model = "dummy", density_diffusion = 0.1,
@@ -90,13 +98,14 @@ COMBINATIONS = [  # every kernel: both momentum forms, Cleary and stress-form wa
     ("sheared-channel", "eq14", 0), ("sheared-channel", "eq12", 1), ("sheared-channel", "eq12", 2),
     ("dummy-column", "eq14", 0), ("dummy-column", "eq14", 1), ("dummy-column", "eq12", 2),
     ("dummy-channel", "eq14", 0), ("dummy-channel", "eq14", 1),
+    ("fitted-channel", "eq14", 0), ("fitted-channel", "eq14", 1),
 ]
 
 
 @pytest.mark.parametrize("case, momentum, path", COMBINATIONS)
 def test_one_and_two_threads_give_the_same_bits(case, momentum, path):
     builder = {"mud-column": mud_column, "sheared-channel": sheared_channel, "dummy-column": dummy_column,
-               "dummy-channel": dummy_channel}[case]
+               "dummy-channel": dummy_channel, "fitted-channel": fitted_channel}[case]
     serial = run(1, builder, momentum, PATHS[path])
     threaded = run(2, builder, momentum, PATHS[path])
     assert serial.keys() == threaded.keys()

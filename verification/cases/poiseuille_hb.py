@@ -15,7 +15,9 @@ References (``analytic``):
 * the start-up transient from rest (``analytic.startup_poiseuille``, FiPy, regularised).
 
 ``sph``: sph2d's channel builder (``sph2d.cases.poiseuille_channel``: 3 rows of wall
-particles per wall, Morris no-slip, eq. 18's repulsion at K_b = ``wall_stiffness`` u_max^2),
+particles per wall behind a no-slip surface, eq. 18's repulsion at K_b = ``wall_stiffness``
+u_max^2), the wall particles' velocity and gradient from a no-slip quadratic fitted to the
+fluid (``sph.no_slip_extrapolation = "quadratic"``; ``linear`` gives Morris et al.'s mirror),
 eq. (14) with the Wendland C2 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
 with both steady profiles (relative L2 over the rows).
@@ -36,11 +38,16 @@ from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import periodic_channel_cells, timed
 
-__all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score"]
+__all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tolerances"]
 
-# relative L2 bounds at the default 20 across (see the metrics' reasons)
-STEADY_TOLERANCE = 0.035
-STARTUP_TOLERANCE = 0.035
+
+def sph_tolerances(params) -> tuple:
+    """(steady, start-up) relative L2 bounds at 20 across, each wall extrapolation's own from
+    its measured convergence (see the metrics' reasons): the quadratic no-slip fit (the
+    default) 1.5 % / 1.1 %, Morris's linear mirror 3.5 % / 3.5 %."""
+    if params.sph.no_slip_extrapolation == "quadratic":
+        return 0.015, 0.011
+    return 0.035, 0.035
 
 
 @dataclass(frozen=True)
@@ -77,7 +84,11 @@ class PoiseuilleParameters(ParameterSet):
                                           "docs/model_guide.md)")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
-    sph: SPHNumerics = parameter(SPHNumerics(), unit="-", doc="SPH walls and density diffusion")
+    sph: SPHNumerics = parameter(SPHNumerics(no_slip_extrapolation="quadratic"), unit="-",
+                                 doc="SPH walls and density diffusion; the quadratic no-slip fit by default "
+                                     "(measured at 10 / 20 / 40 across: 6.38 / 1.16 / 0.83 % steady against "
+                                     "9.05 / 2.70 / 0.26 % with Morris's linear mirror, "
+                                     "sph.no_slip_extrapolation=linear)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -152,18 +163,21 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
         hb_rows = poiseuille_velocity(y_end, G=G, half_width=b, rheology=law)
         n_across = int(round(2 * b / params.dp))
         error_reg = relative_l2_error(u_end, reg_rows)
+        steady_tolerance, startup_tolerance = sph_tolerances(params)
         result.add_metric(Metric(
-            f"{label}_steady_vs_regularised_l2", error_reg, STEADY_TOLERANCE, "-",
+            f"{label}_steady_vs_regularised_l2", error_reg, steady_tolerance, "-",
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
-            "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05): 9.05 / 2.70 / "
-            "0.26 % at 10 / 20 / 40 across on the Morris rows (order 1.7 then 3.4; the cubic spline "
-            "with K_b = u_max^2 10.5 / 3.8 / 0.51 %; dummy walls, cubic, 11.9 / 4.8 / 1.5 %, not "
-            "adopted); 3.5 % at 20 across (CI), the measured 2.7 % and a quarter of it for run-to-run "
-            "changes, the order asserted beside it"), model=label)
+            "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05) on the Morris "
+            "rows with the quadratic no-slip fit (the default): 6.38 / 1.16 / 0.83 % at 10 / 20 / 40 "
+            "across (order 2.5 then 0.5; with the exact profile carried by the wall particles, a "
+            "control: 0.76 / 0.90 % at 20 / 40 across); with Morris's linear mirror 9.05 / 2.70 / "
+            "0.26 % (order 1.7 then 3.4; at 40 across by cancellation against that control). 1.5 % "
+            "at 20 across (CI; 3.5 % with the linear mirror), the measured value and a quarter of it "
+            "for run-to-run changes, the order asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
-            STEADY_TOLERANCE + result.derived["regularised_vs_exact_l2"], "-",
+            steady_tolerance + result.derived["regularised_vs_exact_l2"], "-",
             "relative L2 of the SPH steady profile vs exact (unregularised) HB",
             f"the SPH tolerance above plus the regularisation's own departure, "
             f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"), model=label)
@@ -175,12 +189,13 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 fipy = np.interp(y, y_fipy, u_fipy)
                 worst = max(worst, relative_l2_error(u, fipy))
             result.add_metric(Metric(
-                f"{label}_startup_vs_fipy_l2", worst, STARTUP_TOLERANCE, "-",
+                f"{label}_startup_vs_fipy_l2", worst, startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
-                "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured "
-                "5.96 / 2.06 / 0.53 % at 10 / 20 / 40 across (order 1.5 then 2.0; the cubic spline "
-                "with K_b = u_max^2 6.7 / 2.3 / 0.49 %); as the steady tolerance: 3.5 %"), model=label)
+                "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured with "
+                "the quadratic no-slip fit 3.80 / 0.84 / 0.29 % at 10 / 20 / 40 across (order 2.2 then "
+                "1.5); with the linear mirror 5.96 / 2.06 / 0.53 %. 1.1 % at 20 across (3.5 % with the "
+                "linear mirror), the measured value and a quarter"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 
@@ -246,12 +261,12 @@ def spec(params: PoiseuilleParameters) -> str:
 
 * `MODEL_steady_vs_regularised_l2` = sqrt(sum (u - u_reg)^2 / sum u_reg^2) at t_end over
   your points y, u_reg the steady profile of the regularised law
-  (`analytic.regularised_poiseuille_velocity`); must be <= {STEADY_TOLERANCE:g}.
+  (`analytic.regularised_poiseuille_velocity`); must be <= {sph_tolerances(params)[0]:g}.
 * `MODEL_steady_vs_exact_hb_l2`: the same against the exact HB profile
-  (`analytic.poiseuille_velocity`); must be <= {STEADY_TOLERANCE:g} + the regularisation's own departure.
+  (`analytic.poiseuille_velocity`); must be <= {sph_tolerances(params)[0]:g} + the regularisation's own departure.
 * `MODEL_startup_vs_fipy_l2`: the max over the sample times of the same norm against FiPy's
   regularised start-up (`analytic.startup_poiseuille`, {params.fipy_cells} cells), interpolated
-  onto your y; must be <= {STARTUP_TOLERANCE:g}.
+  onto your y; must be <= {sph_tolerances(params)[1]:g}.
 """
 
 
@@ -274,9 +289,9 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.2",),), refinement=2.0,
         metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
-        justification="measured 9.05 -> 2.70 % (steady) and 5.96 -> 2.06 % (start-up) from 10 to 20 across: "
-                      "orders 1.7 and 1.5 (3.4 and 2.0 from 20 to 40 across); at least first order "
-                      "(the wall rows' O(dp) no-slip surface)"),),
+        justification="measured with the quadratic no-slip fit 6.38 -> 1.16 % (steady) and 3.80 -> 0.84 % "
+                      "(start-up) from 10 to 20 across: orders 2.5 and 2.2 (0.5 and 1.5 from 20 to 40 "
+                      "across); with the linear mirror 1.7 and 1.5; at least first order"),),
     tables=("velocity_profile",),
     roles=("sph",),
     spec=spec,
