@@ -25,6 +25,7 @@ Public API::
                            viscous_corrector=1, implicit_tolerance=1e-6,
                            wall_model="repulsive" | "dummy",  # sph2d.boundaries
                            dummy_mirror="linear" | "adami",   # dummy walls' mirrored velocity
+                           no_slip_extrapolation="linear" | "quadratic",  # behind no-slip surfaces
                            density_diffusion=0.0,             # delta-SPH, sph2d.equations
                            shifting=0.0,                      # particle shifting, sph2d.shifting
                            initial_density="reference" | "hydrostatic")   # where relax() starts
@@ -70,7 +71,10 @@ Issue 15's departures, each off by default here (some cases turn them on, on the
 tables: docs/model_guide.md): Adami et al. (2012) dummy walls (``wall_model="dummy"``; where a
 wall has a no-slip surface their mirrored velocity extrapolates each fluid velocity by the
 ratio of the distances, exact for a linear shear, ``dummy_mirror="linear"``, or is Adami's own,
-``"adami"``),
+``"adami"``), the quadratic no-slip fit (``no_slip_extrapolation="quadratic"``, either wall
+model: each wall particle behind a no-slip surface carries the value and gradient at its depth
+of a quadratic, zero on the surface, fitted to its fluid neighbours, where Morris et al.'s
+mirror continues only a linear shear; :func:`sph2d.boundaries.quadratic_wall_fields`),
 delta-SPH density diffusion (``density_diffusion``), particle shifting (``shifting``,
 Lind et al. 2012 with Skillen et al. 2013's coefficient, not at free surfaces), and the damped
 start from each column's hydrostatic densities (``initial_density="hydrostatic"``,
