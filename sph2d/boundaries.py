@@ -276,23 +276,13 @@ def _fit_scatter(count, first, wall, rx, ry, f, h, kernel_code, v, wall_v, wall_
 def _fit_gather(row_offsets, row_pair, first, wall, rx, ry, f, h, kernel_code, v, wall_v, wall_normal,
                 wall_depth, sums):
     for w in prange(sums.shape[0]):
-        s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
-        for e in range(row_offsets[w], row_offsets[w + 1]):
-            t = _fit_terms(row_pair[e], first, wall, rx, ry, h, kernel_code, v, wall_v, wall_normal, wall_depth)
-            s0 += t[0]
-            s1 += t[1]
-            s2 += t[2]
-            s3 += t[3]
-            s4 += t[4]
-            s5 += t[5]
-            s6 += t[6]
-        sums[w, 0] = s0
-        sums[w, 1] = s1
-        sums[w, 2] = s2
-        sums[w, 3] = s3
-        sums[w, 4] = s4
-        sums[w, 5] = s5
-        sums[w, 6] = s6
+        for a in range(7):
+            sums[w, a] = 0.0
+        for e in range(row_offsets[w], row_offsets[w + 1]):      # the scatter's order: same bits
+            terms = _fit_terms(row_pair[e], first, wall, rx, ry, h, kernel_code, v, wall_v, wall_normal,
+                               wall_depth)
+            for a in range(7):
+                sums[w, a] += terms[a]
 
 
 _fit_sums = pair_kernel(_fit_scatter, _fit_gather, by="walls")
