@@ -286,7 +286,8 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
             f"{early_end:g}] s (the slumping phase), dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
             SPH_EARLY_JUSTIFICATION), model=label)
-        t_late, x_late = t_similarity[t_similarity <= params.sph_t_end], x_similarity[t_similarity <= params.sph_t_end]
+        reached = t_similarity <= params.sph_t_end
+        t_late, x_late = t_similarity[reached], x_similarity[reached]
         if t_late.size:
             result.add_metric(Metric(
                 f"{label}_front_vs_similarity", max_relative_deviation(t_sph, x_sph, t_late, x_late),
@@ -346,7 +347,10 @@ SW1D_SIMILARITY_MAX_DX = 2.0e-3  # [m] asserted for MUSCL at dx up to this
 SW1D_SIMILARITY_JUSTIFICATION = (
     "an exact solution of the late-time physics: at small Reynolds number the shallow-water momentum "
     "balance g h h_x = -tau_b / rho with the exact HB bed stress is the lubrication flux of the similarity "
-    "solution. Measured with MUSCL over [10, 25] s: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm (first order, the order asserted beside it; the front is always ahead); with tau_c = 0.1 Pa left out of sw1d too, 3.0 % at 2 mm. First order: 17.4 / 9.5 % at 2 / 1 mm (not asserted). 4 % at dx <= 2 mm (CI: the measured 2.85 % and a quarter of it), asserted for MUSCL there")
+    "solution. Measured with MUSCL over [10, 25] s: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / "
+    "0.5 mm (first order, the order asserted beside it; the front is always ahead); with tau_c = 0.1 Pa "
+    "left out of sw1d too, 3.0 % at 2 mm. First order: 17.4 / 9.5 % at 2 / 1 mm (not asserted). 4 % at "
+    "dx <= 2 mm (CI: the measured 2.85 % and a quarter of it), asserted for MUSCL there")
 SPH_SIMILARITY_JUSTIFICATION = (
     "informational (the CI run stops at 3 s): issue 15's 5 % target against the exact late-time limit. "
     "Measured to 25 s (--set sph_coarsening=6 / 3 / 2 --set sph_t_end=25): 9.84 / 9.18 / 7.73 % at "
