@@ -13,6 +13,7 @@ import numpy as np
 
 from . import boundaries, equations, implicit, integrator, neighbours, shifting
 from .boundaries import WallSet
+from .cases import hydrostatic_densities
 from .kernels import get_kernel, kernel_value
 from .state import FluidState, SPHParameters, Wall, validate_positions
 
@@ -291,9 +292,11 @@ class Simulation:
         the one-sided estimate of :func:`sph2d.boundaries.wall_stress`, and for the no-slip
         wall particles of a quadratic fit (see :meth:`_wall_fields`) the fit's gradient."""
         P, walls, law = self.params, self.walls, self.params.rheology
-        boundaries.wall_stress(self.wall_pairs, walls.n, v, rho, mass, wall_v, walls.sorted_normal, wall_depth,
-                               law.tau_c, law.K, law.n, P.B, wall_tau, wall_eta, wall_grad)
-        if self._wall_fit_grad is not None:
+        fitted = self._wall_fit_grad is not None
+        if not (fitted and np.all(walls.sorted_depth > 0.0)):    # some wall particle needs its own sum
+            boundaries.wall_stress(self.wall_pairs, walls.n, v, rho, mass, wall_v, walls.sorted_normal,
+                                   wall_depth, law.tau_c, law.K, law.n, P.B, wall_tau, wall_eta, wall_grad)
+        if fitted:
             boundaries.wall_stress_from_gradient(self._wall_fit_grad, walls.sorted_depth, law.tau_c, law.K,
                                                  law.n, P.B, wall_tau, wall_eta, wall_grad)
 
@@ -607,8 +610,6 @@ class Simulation:
         if not 0.0 < damping < 1.0:
             raise ValueError(f"damping must lie in (0, 1), got {damping!r}")
         if self.params.initial_density == "hydrostatic":
-            from .cases import hydrostatic_densities
-
             self.fluid.rho[:] = hydrostatic_densities(self.fluid.x, self.params)
             self._evaluate_state()
         moving = self.walls.moving

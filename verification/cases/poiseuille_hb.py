@@ -74,8 +74,8 @@ class PoiseuilleParameters(ParameterSet):
                                 "weaker repulsion were measured better)")
     h_factor: float = parameter(1.3, unit="-", minimum=1.0, maximum=3.0,
                                 doc="SPH smoothing length h / dp (support 2 h); the wall rows and the periodic "
-                                    "length grow with the support (h = 2 dp at 20 across: steady 7.0 %, "
-                                    "start-up 5.0 %, against 2.7 / 2.1 %)")
+                                    "length grow with the support (h = 2 dp at 20 across, on the linear mirror: "
+                                    "steady 7.0 %, start-up 5.0 %, against 2.7 / 2.1 % at 1.3 dp)")
     wall_stiffness: float = parameter(0.25, unit="-", minimum=0.0, maximum=100.0, exclusive_minimum=True,
                                       doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
                                           "(u_max the exact centreline speed); a stronger one holds the "
