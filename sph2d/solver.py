@@ -115,6 +115,10 @@ class Simulation:
         for wall in walls:
             if not isinstance(wall, Wall):
                 raise ValueError(f"walls must be Wall objects, got {type(wall).__name__}")
+        if params.no_slip_extrapolation == "quadratic" and not any(w.no_slip_surface for w in walls):
+            raise ValueError("no_slip_extrapolation = 'quadratic' fits the velocity behind a wall's "
+                             "no_slip_surface, and no wall here has one: it would change nothing "
+                             "(give the walls a no_slip_surface, or use 'linear')")
         self.walls = WallSet(walls, params.rho0, params.dp, params.beta)
 
         self.kernel = get_kernel(params.kernel)

@@ -273,12 +273,14 @@ class SPHNumerics(ParameterSet):
     dummy_mirror: str = parameter("linear", unit="-", choices=("linear", "adami"),
                                   doc="dummy walls' mirrored velocity where a wall has a no-slip surface: "
                                       "extrapolated by the distance ratio (linear) or Adami's 2 v_wall - <v_f> "
-                                      "(adami)")
+                                      "(adami). The flume cases' dummy walls have no such surface: Adami's "
+                                      "mirror there, whatever this says")
     no_slip_extrapolation: str = parameter("linear", unit="-", choices=("linear", "quadratic"),
                                            doc="velocity of the wall particles behind a no-slip surface "
                                                "(either wall model): the mirror by the distance "
                                                "ratio (linear) or a no-slip quadratic fitted to the fluid "
-                                               "(quadratic; sph2d.boundaries.quadratic_wall_fields)")
+                                               "(quadratic; sph2d.boundaries.quadratic_wall_fields; refused "
+                                               "where no wall has a no-slip surface, as in the flume cases)")
     density_diffusion: float = parameter(0.0, unit="-", minimum=0.0, maximum=1.0,
                                          doc="delta-SPH density diffusion delta (0: the paper's eq. 11; "
                                              "0.1 usual)")

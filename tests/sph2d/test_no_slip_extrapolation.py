@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from analytic import newtonian
-from sph2d import SPHParameters, Simulation
+from sph2d import SPHParameters, Simulation, Wall
 from sph2d.cases import poiseuille_channel
 
 N_ACROSS, B, SLOPE, CURVATURE = 20, 1.0, 0.7, -2.0   # u = 0.7 s - 2 s^2: u' falls by 0.4 per dp
@@ -86,3 +86,16 @@ def test_the_wall_stress_sees_the_curvature_only_with_the_fit(extrapolation):
 def test_a_bad_extrapolation_is_named():
     with pytest.raises(ValueError, match="no_slip_extrapolation must be one of"):
         SPHParameters(dp=DP, rho0=1.0, rheology=newtonian(1.0), sound_speed=10.0, no_slip_extrapolation="cubic")
+
+
+def test_the_fit_without_a_no_slip_surface_is_refused():
+    """Walls without a no-slip surface (the flume's, for example) have no depth to fit at: the
+    option would change nothing, so it is named instead of ignored."""
+    channel = poiseuille_channel(N_ACROSS, B, wall_layers=3)
+    bare = [Wall(w.name, w.positions, particle_volume=w.particle_volume) for w in channel.walls]
+    params = SPHParameters(dp=DP, rho0=1.0, rheology=newtonian(1.0), sound_speed=10.0, gravity=(0.0, 0.0),
+                           momentum="eq14", no_slip_extrapolation="quadratic",
+                           periodic_x=channel.periodic_x, domain=channel.domain)
+    with pytest.raises(ValueError, match="no wall here has one"):
+        Simulation(params, channel.fluid_positions, walls=bare)
+    Simulation(params, channel.fluid_positions, walls=channel.walls)
