@@ -16,7 +16,7 @@ References (``analytic``):
 
 ``sph``: sph2d's channel builder (``sph2d.cases.poiseuille_channel``: 3 rows of wall
 particles per wall behind a no-slip surface, eq. 18's repulsion at K_b = ``wall_stiffness``
-u_max^2), the wall particles' velocity and gradient from a no-slip quadratic fitted to the
+u_max^2 (20 dp / 2b), see :func:`wall_repulsion`), the wall particles' velocity and gradient from a no-slip quadratic fitted to the
 fluid (``sph.no_slip_extrapolation = "quadratic"``; ``linear`` gives Morris et al.'s mirror),
 eq. (14) with the Wendland C2 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
@@ -38,7 +38,7 @@ from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import periodic_channel_cells, timed
 
-__all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tolerances"]
+__all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tolerances", "wall_repulsion"]
 
 
 def sph_tolerances(params) -> tuple:
@@ -78,16 +78,22 @@ class PoiseuilleParameters(ParameterSet):
                                     "steady 7.0 %, start-up 5.0 %, against 2.7 / 2.1 % at 1.3 dp)")
     wall_stiffness: float = parameter(0.25, unit="-", minimum=0.0, maximum=100.0, exclusive_minimum=True,
                                       doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
-                                          "(u_max the exact centreline speed); a stronger one holds the "
-                                          "first row further off the wall and lets it slip (Wendland, 40 "
-                                          "across, a script on sph2d: 0.39 / 2.4 / 11.6 % at 0.25 / 1 / 4; "
-                                          "docs/model_guide.md)")
+                                          "(u_max the exact centreline speed) at 20 across; a stronger one "
+                                          "holds the first row further off the wall and lets it slip "
+                                          "(Wendland, 40 across, a script on sph2d: 0.39 / 2.4 / 11.6 % at "
+                                          "0.25 / 1 / 4; docs/model_guide.md)")
+    wall_stiffness_scaling: str = parameter("dp", unit="-", choices=("dp", "fixed"),
+                                            doc="K_b = wall_stiffness u_max^2 (20 dp / 2b), so that the "
+                                                "first row's gap beyond dp/2 shrinks with dp (dp, the "
+                                                "default since 2026-12-18), or wall_stiffness u_max^2 at "
+                                                "every dp (fixed: a gap of ~0.001 b whatever the dp; "
+                                                "see wall_repulsion)")
     fipy_cells: int = parameter(200, unit="-", minimum=10, maximum=10**5,
                                 doc="FiPy cells across the half gap")
     sph: SPHNumerics = parameter(SPHNumerics(no_slip_extrapolation="quadratic"), unit="-",
                                  doc="SPH walls and density diffusion; the quadratic no-slip fit by default "
-                                     "(measured at 10 / 20 / 40 across: 6.38 / 1.16 / 0.83 % steady against "
-                                     "9.05 / 2.70 / 0.26 % with Morris's linear mirror, "
+                                     "(measured at 10 / 20 / 40 across: 5.78 / 1.16 / 0.42 % steady against "
+                                     "8.45 / 2.70 / 0.22 % with Morris's linear mirror, "
                                      "sph.no_slip_extrapolation=linear)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
@@ -169,10 +175,11 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
             "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05) on the Morris "
-            "rows with the quadratic no-slip fit (the default): 6.38 / 1.16 / 0.83 % at 10 / 20 / 40 "
-            "across (order 2.5 then 0.5; with the exact profile carried by the wall particles, a "
-            "control: 0.76 / 0.90 % at 20 / 40 across); with Morris's linear mirror 9.05 / 2.70 / "
-            "0.26 % (order 1.7 then 3.4; at 40 across by cancellation against that control). 1.5 % "
+            "rows with the quadratic no-slip fit and K_b proportional to dp (the defaults): 5.78 / "
+            "1.16 / 0.42 % at 10 / 20 / 40 across (order 2.3 then 1.5; with the exact profile carried "
+            "by the wall particles, a control at fixed K_b: 0.76 / 0.90 % at 20 / 40 across); with "
+            "Morris's linear mirror 8.45 / 2.70 / 0.22 % (at fixed K_b 9.05 / 2.70 / 0.26 %, at 40 "
+            "across by cancellation against that control). 1.5 % "
             "at 20 across (CI; 3.5 % with the linear mirror), the measured value and a quarter of it "
             "for run-to-run changes, the order asserted beside it"), model=label)
         result.add_metric(Metric(
@@ -193,8 +200,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured with "
-                "the quadratic no-slip fit 3.80 / 0.84 / 0.29 % at 10 / 20 / 40 across (order 2.2 then "
-                "1.5); with the linear mirror 5.96 / 2.06 / 0.53 %. 1.1 % at 20 across (3.5 % with the "
+                "the quadratic no-slip fit and K_b proportional to dp 3.46 / 0.84 / 0.27 % at 10 / 20 / "
+                "40 across (order 2.0 then 1.6); with the linear mirror 5.60 / 2.06 / 0.55 %. 1.1 % at "
+                "20 across (3.5 % with the "
                 "linear mirror), the measured value and a quarter"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
@@ -206,6 +214,34 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
 
     result.figures["velocity_profiles"] = draw
     return result
+
+
+REFERENCE_ACROSS = 20
+"""The resolution at which ``wall_stiffness`` is K_b / u_max^2 (the CI resolution)."""
+
+
+def wall_repulsion(params, u_max: float) -> float:
+    """Eq. (18)'s K_b [m^2/s^2] of the Morris rows: ``wall_stiffness`` u_max^2, scaled by
+    REFERENCE_ACROSS dp / 2b with ``wall_stiffness_scaling = "dp"``.
+
+    Why the scaling (measured 2026-12-18, quadratic fit, h = 1.3 dp, first fluid row's mean
+    distance d_1 from the no-slip surface at t = 8 s). The periodic channel is closed, so
+    the repulsion can hold the first rows off the walls only by compressing the fluid until
+    its pressure c^2 (rho - rho0) balances it: the gap d_1 - dp/2 costs a density rise
+    ~ (d_1 - dp/2) / b, while the repulsion it must balance, K_b / |r| over the same lattice
+    sums, grows as 1 / dp. At a fixed K_b = u_max^2 / 4 the gap is therefore a fixed length,
+    (d_1 - dp/2) / dp = 0.0051 / 0.0104 / 0.0200 at 10 / 20 / 40 across, 0.001 b each time,
+    and the first row slips on it: at 40 across it runs 4.7 % fast and the whole profile
+    0.7-0.9 % (steady error 0.83 % against 1.16 % at 20 across). With K_b proportional to dp
+    the gap shrinks with dp (0.0089 / 0.0104 / 0.0131 dp, still growing at 40 across) and
+    the steady error falls at every step: 5.78 / 1.16 / 0.42 % (start-up 3.46 / 0.84 / 0.27 %)
+    against 6.38 / 1.16 / 0.83 % (3.80 / 0.84 / 0.29 %) at fixed K_b. The gap builds up over
+    the run whatever the start (a start relaxed without the body force reaches the same d_1
+    and error), so it is the equilibrium, not a transient."""
+    scale = 1.0
+    if params.wall_stiffness_scaling == "dp":
+        scale = REFERENCE_ACROSS * params.dp / (2.0 * params.half_width)
+    return params.wall_stiffness * scale * u_max ** 2
 
 
 def _run_sph(params, law, B, times, progress):
@@ -221,7 +257,7 @@ def _run_sph(params, law, B, times, progress):
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
                         kernel=params.kernel, h_factor=params.h_factor,
-                        boundary_stiffness=params.wall_stiffness * u_max ** 2,
+                        boundary_stiffness=wall_repulsion(params, u_max),
                         periodic_x=channel.periodic_x, domain=channel.domain,
                         **params.viscous.sph_options(), **params.sph.sph_options())
     sim = Simulation(sph, channel.fluid_positions, walls=channel.walls)
@@ -289,9 +325,10 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.2",),), refinement=2.0,
         metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
-        justification="measured with the quadratic no-slip fit 6.38 -> 1.16 % (steady) and 3.80 -> 0.84 % "
-                      "(start-up) from 10 to 20 across: orders 2.5 and 2.2 (0.5 and 1.5 from 20 to 40 "
-                      "across); with the linear mirror 1.7 and 1.5; at least first order"),),
+        justification="measured with the quadratic no-slip fit and K_b proportional to dp 5.78 -> 1.16 % "
+                      "(steady) and 3.46 -> 0.84 % (start-up) from 10 to 20 across: orders 2.3 and 2.0 "
+                      "(1.5 and 1.6 from 20 to 40 across); with the linear mirror 1.6 and 1.4; at least "
+                      "first order"),),
     tables=("velocity_profile",),
     roles=("sph",),
     spec=spec,
