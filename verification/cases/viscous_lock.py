@@ -340,7 +340,9 @@ SPH_LATE_JUSTIFICATION = (
     "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s, "
     "more and more: at dp = 6 mm to 25 s (report --full) +4.4 / +6.0 / +8.9 % at 5 / 10 / 25 s, so "
     "over [1, 25] s this metric is 8.9 % and fails; at dp = 4 mm +2.4 / +4.0 / +7.4 % (7.4 % over [1, 25] s: "
-    "falling, order ~0.45). The walls decide its sign: on Adami dummy walls "
+    "falling, order ~0.45). With implicit viscosity (viscous.integration=implicit, to 25 s): 9.01 / "
+    "7.46 / 5.98 / 4.08 % at dp = 6 / 4 / 3 / 2 mm, so the target is met at 2 mm (1,873 s of wall; "
+    "the worst there -4.1 % at 2.64 s, +2.1 % at 20 s). The walls decide its sign: on Adami dummy walls "
     "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
     "on the paper's wall and is over-braked on 3 dummy rows, and the data lie between the two")
@@ -362,7 +364,9 @@ SPH_SIMILARITY_JUSTIFICATION = (
     "dp = 12 / 6 / 4 mm (order 0.4 from 6 to 4 mm; 647 s of wall at 4 mm), the front always ahead, at "
     "6 and 4 mm most at 25 s (at 10 s 9.8 / 7.3 / 5.3 %). The data lie within 1.35 % of x_N, so this is "
     "SPH's error, not the measurement's: the late layer (28 mm deep at the wall at 25 s, 4.6 particles "
-    "at 6 mm) slips on the paper's wall and needs a finer dp")
+    "at 6 mm) slips on the paper's wall and needs a finer dp. With implicit viscosity "
+    "(viscous.integration=implicit): 9.33 / 7.77 / 6.30 / 3.38 % at dp = 6 / 4 / 3 / 2 mm (order 0.45 / "
+    "0.73 / 1.54), within 5 % at 2 mm")
 
 
 FIRST_ORDER_BOUND_AT_1MM = 0.114
