@@ -16,8 +16,9 @@ References (``analytic``):
 
 ``sph``: sph2d's channel builder (``sph2d.cases.poiseuille_channel``: 3 rows of wall
 particles per wall behind a no-slip surface, eq. 18's repulsion at K_b = ``wall_stiffness``
-u_max^2 (20 dp / 2b), see :func:`wall_repulsion`), the wall particles' velocity and gradient from a no-slip quadratic fitted to the
-fluid (``sph.no_slip_extrapolation = "quadratic"``; ``linear`` gives Morris et al.'s mirror),
+u_max^2 (20 dp / 2b), see :func:`wall_repulsion`), the wall particles' velocity and gradient
+from a no-slip quadratic fitted to the fluid (``sph.no_slip_extrapolation = "quadratic"``;
+``linear`` gives Morris et al.'s mirror),
 eq. (14) with the Wendland C2 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
 with both steady profiles (relative L2 over the rows).
@@ -179,9 +180,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             "1.16 / 0.42 % at 10 / 20 / 40 across (order 2.3 then 1.5; with the exact profile carried "
             "by the wall particles, a control at fixed K_b: 0.76 / 0.90 % at 20 / 40 across); with "
             "Morris's linear mirror 8.45 / 2.70 / 0.22 % (at fixed K_b 9.05 / 2.70 / 0.26 %, at 40 "
-            "across by cancellation against that control). 1.5 % "
-            "at 20 across (CI; 3.5 % with the linear mirror), the measured value and a quarter of it "
-            "for run-to-run changes, the order asserted beside it"), model=label)
+            "across by cancellation against that control). 1.5 % at 20 across (CI; 3.5 % with the "
+            "linear mirror), the measured value and a quarter of it for run-to-run changes, the order "
+            "asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             steady_tolerance + result.derived["regularised_vs_exact_l2"], "-",
@@ -202,8 +203,7 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured with "
                 "the quadratic no-slip fit and K_b proportional to dp 3.46 / 0.84 / 0.27 % at 10 / 20 / "
                 "40 across (order 2.0 then 1.6); with the linear mirror 5.60 / 2.06 / 0.55 %. 1.1 % at "
-                "20 across (3.5 % with the "
-                "linear mirror), the measured value and a quarter"), model=label)
+                "20 across (3.5 % with the linear mirror), the measured value and a quarter"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 
@@ -231,8 +231,8 @@ def wall_repulsion(params, u_max: float) -> float:
     ~ (d_1 - dp/2) / b, while the repulsion it must balance, K_b / |r| over the same lattice
     sums, grows as 1 / dp. At a fixed K_b = u_max^2 / 4 the gap is therefore a fixed length,
     (d_1 - dp/2) / dp = 0.0051 / 0.0104 / 0.0200 at 10 / 20 / 40 across, 0.001 b each time,
-    and the first row slips on it: at 40 across it runs 4.7 % fast and the whole profile
-    0.7-0.9 % (steady error 0.83 % against 1.16 % at 20 across). With K_b proportional to dp
+    and the first row runs fast over it: at 40 across by 4.7 %, the whole profile by 0.7-0.9 %
+    (steady error 0.83 % against 1.16 % at 20 across). With K_b proportional to dp
     the gap shrinks with dp (0.0089 / 0.0104 / 0.0131 dp, still growing at 40 across) and
     the steady error falls at every step: 5.78 / 1.16 / 0.42 % (start-up 3.46 / 0.84 / 0.27 %)
     against 6.38 / 1.16 / 0.83 % (3.80 / 0.84 / 0.29 %) at fixed K_b. The gap builds up over
