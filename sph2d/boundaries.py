@@ -40,7 +40,7 @@ from numba import prange
 
 from analytic import viscosity_scalar
 
-from .equations import morris_split
+from .equations import floored_symmetric_inverse, moment_eigenvalue_circle, morris_split
 from .kernels import kernel_value
 from .threads import pair_kernel, twin_kernel
 
@@ -186,6 +186,11 @@ def wall_stress(pairs, n_walls, v, rho, mass, wall_v, wall_normal, wall_depth, t
         L_w = [sum_i V_i beta_iw (v_i - v_w) (x) grad_w W_wi] M_w^-1,
         M_w = sum_i V_i (x_i - x_w) (x) grad_w W_wi,
 
+    with M_w^-1 taken as (M_w^T M_w)^-1 M_w^T, the eigenvalues of M_w^T M_w floored at
+    (WALL_MOMENT_MIN_SINGULAR_RATIO s_max)^2: exact unless M_w is nearly rank one, damping
+    the direction a wall particle with one or two fluid neighbours does not see instead of
+    amplifying it (a departure of ours; :data:`WALL_MOMENT_MIN_SINGULAR_RATIO`),
+
     then D_w = sym(L_w), gamma_dot_w, eta_w from eq. (16) and
     tau_w = 2 eta_w D_w - (2/3) eta_w (div v)_w I, stored as (xx, xy, yy); zero for a wall
     particle without fluid neighbours. Also stores eta_w in ``wall_eta`` and L_w in
@@ -197,13 +202,32 @@ def wall_stress(pairs, n_walls, v, rho, mass, wall_v, wall_normal, wall_depth, t
     _wall_stress_from_sums(sums[:, :4], sums[:, 4:], tau_c, K, n, B, wall_tau, wall_eta, wall_grad)
 
 
+WALL_MOMENT_MIN_SINGULAR_RATIO = 0.05
+"""Floor on the ratio s_min / s_max of the singular values of a wall particle's one-sided
+moment M_w (dimensionless; see :func:`wall_stress`): M_w^-1 is taken as (M_w^T M_w)^-1 M_w^T
+with the eigenvalues s^2 of M_w^T M_w floored at (0.05 s_max)^2, which is the exact inverse
+where s_min >= 0.05 s_max and gives s / (0.05 s_max)^2 < 1 / s below. Measured over the CI runs
+(every 50th evaluation): in viscous-lock (dp = 6 mm, to 3 s) 5.0 % of the wall particles with
+fluid neighbours have a ratio below 0.05 and 2.8 % below 0.02, down to 0: wall particles at the
+tip and the edges of the layer, seeing one or two fluid particles, so that M_w is nearly rank
+one. Inverted as they stood (only an exactly singular M_w was refused), those amplified the
+velocity gradient, and so eq. (14)'s wall stress, without bound; with implicit viscosity, whose
+acoustic step integrates that stress explicitly, a particle there was flung at 4-5 m/s
+(viscous-lock at dp = 6 and 4 mm). A well-covered wall keeps its exact inverse: under the flow of
+viscous-lock s = 0.17-0.55 (ratio ~0.4), and in open-channel-hb's dummy bed, whose deepest row
+sees only a sliver of fluid (s_min = 0.0044), the ratio stays at or above 0.08. An absolute floor
+(s >= 0.1) was tried first and would have changed that deep row: open-channel-hb's steady
+profile went from 1.22 to 2.06 % at 20 layers."""
+
+
 @twin_kernel
 def _wall_stress_from_sums(grad, moment, tau_c, K, n, B, wall_tau, wall_eta, wall_grad):
     """Each wall particle's L_w, eta_w and tau_w from its sums (see :func:`wall_stress`)."""
     n_walls = grad.shape[0]
+    ratio2 = WALL_MOMENT_MIN_SINGULAR_RATIO * WALL_MOMENT_MIN_SINGULAR_RATIO
     for w in prange(n_walls):
-        det = moment[w, 0] * moment[w, 3] - moment[w, 1] * moment[w, 2]
-        if det <= 1e-12 * (moment[w, 0] * moment[w, 0] + moment[w, 3] * moment[w, 3]) or det == 0.0:
+        m0, m1, m2, m3 = moment[w, 0], moment[w, 1], moment[w, 2], moment[w, 3]
+        if m0 == 0.0 and m1 == 0.0 and m2 == 0.0 and m3 == 0.0:     # no fluid neighbour
             wall_tau[w, 0] = 0.0
             wall_tau[w, 1] = 0.0
             wall_tau[w, 2] = 0.0
@@ -213,11 +237,15 @@ def _wall_stress_from_sums(grad, moment, tau_c, K, n, B, wall_tau, wall_eta, wal
             wall_grad[w, 2] = 0.0
             wall_grad[w, 3] = 0.0
             continue
-        # inverse of M = [[m0, m1], [m2, m3]]
-        i0 = moment[w, 3] / det
-        i1 = -moment[w, 1] / det
-        i2 = -moment[w, 2] / det
-        i3 = moment[w, 0] / det
+        # M = [[m0, m1], [m2, m3]]; M^-1 = (M^T M)^-1 M^T with the eigenvalues of M^T M
+        # floored at (WALL_MOMENT_MIN_SINGULAR_RATIO s_max)^2
+        a, b, c = m0 * m0 + m2 * m2, m0 * m1 + m2 * m3, m1 * m1 + m3 * m3
+        mean, radius = moment_eigenvalue_circle(a, b, c)
+        q0, q1, q2 = floored_symmetric_inverse(a, b, c, ratio2 * (mean + radius))
+        i0 = q0 * m0 + q1 * m1
+        i1 = q0 * m2 + q1 * m3
+        i2 = q1 * m0 + q2 * m1
+        i3 = q1 * m2 + q2 * m3
         lxx = grad[w, 0] * i0 + grad[w, 1] * i2
         lxy = grad[w, 0] * i1 + grad[w, 1] * i3
         lyx = grad[w, 2] * i0 + grad[w, 3] * i2

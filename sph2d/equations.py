@@ -49,6 +49,7 @@ __all__ = [
     "velocity_gradient",
     "gradient_moment",
     "floored_inverse_moment",
+    "floored_symmetric_inverse",
     "correct_velocity_gradient",
     "CORRECTION_MIN_EIGENVALUE",
     "particle_fields",
@@ -266,40 +267,41 @@ def moment_eigenvalue_circle(a, b, c):
     return 0.5 * (a + c), math.sqrt(0.25 * (a - c) * (a - c) + b * b)
 
 
+@numba.njit(cache=True, inline="always")
+def floored_symmetric_inverse(a, b, c, min_eigenvalue):
+    """Inverse (xx, xy, yy) of the symmetric 2 x 2 matrix ((a, b), (b, c)) with its
+    eigenvalues floored at ``min_eigenvalue`` > 0 (exact inverse where none is below)."""
+    mean, radius = moment_eigenvalue_circle(a, b, c)
+    if mean - radius >= min_eigenvalue:
+        det = a * c - b * b
+        return c / det, -b / det, a / det
+    # M = l1 e1 e1^T + l2 e2 e2^T with e1 = (ex, ey) for the larger eigenvalue l1,
+    # e2 = (-ey, ex); both eigenvalues floored
+    large = max(mean + radius, min_eigenvalue)
+    small = min_eigenvalue
+    # eigenvector of l1: (l1 - c, b) or (b, l1 - a), whichever is longer (one of them
+    # can vanish by round-off, e.g. a = c +- 1 ulp and b = 0); none: M ~ l I
+    ax_, ay_ = (mean + radius) - c, b
+    bx_, by_ = b, (mean + radius) - a
+    norm_a = math.sqrt(ax_ * ax_ + ay_ * ay_)
+    norm_b = math.sqrt(bx_ * bx_ + by_ * by_)
+    if norm_a >= norm_b and norm_a > 0.0:
+        ex, ey = ax_ / norm_a, ay_ / norm_a
+    elif norm_b > 0.0:
+        ex, ey = bx_ / norm_b, by_ / norm_b
+    else:
+        ex, ey = 1.0, 0.0
+    return (ex * ex / large + ey * ey / small, ex * ey / large - ex * ey / small,
+            ey * ey / large + ex * ex / small)
+
+
 @twin_kernel
 def floored_inverse_moment(moment, min_eigenvalue, inverse):
     """``inverse[i] = M_i^-1`` as (xx, xy, yy), with the eigenvalues of the symmetric M_i
     floored at ``min_eigenvalue`` (see the module docstring)."""
     for i in prange(moment.shape[0]):
-        a = moment[i, 0]
-        b = moment[i, 1]
-        c = moment[i, 2]
-        mean, radius = moment_eigenvalue_circle(a, b, c)
-        if mean - radius >= min_eigenvalue:
-            det = a * c - b * b
-            inverse[i, 0] = c / det
-            inverse[i, 1] = -b / det
-            inverse[i, 2] = a / det
-            continue
-        # M = l1 e1 e1^T + l2 e2 e2^T with e1 = (ex, ey) for the larger eigenvalue l1,
-        # e2 = (-ey, ex); both eigenvalues floored
-        large = max(mean + radius, min_eigenvalue)
-        small = min_eigenvalue
-        # eigenvector of l1: (l1 - c, b) or (b, l1 - a), whichever is longer (one of them
-        # can vanish by round-off, e.g. a = c +- 1 ulp and b = 0); none: M ~ l I
-        ax_, ay_ = (mean + radius) - c, b
-        bx_, by_ = b, (mean + radius) - a
-        norm_a = math.sqrt(ax_ * ax_ + ay_ * ay_)
-        norm_b = math.sqrt(bx_ * bx_ + by_ * by_)
-        if norm_a >= norm_b and norm_a > 0.0:
-            ex, ey = ax_ / norm_a, ay_ / norm_a
-        elif norm_b > 0.0:
-            ex, ey = bx_ / norm_b, by_ / norm_b
-        else:
-            ex, ey = 1.0, 0.0
-        inverse[i, 0] = ex * ex / large + ey * ey / small
-        inverse[i, 1] = ex * ey / large - ex * ey / small
-        inverse[i, 2] = ey * ey / large + ex * ex / small
+        inverse[i, 0], inverse[i, 1], inverse[i, 2] = floored_symmetric_inverse(
+            moment[i, 0], moment[i, 1], moment[i, 2], min_eigenvalue)
 
 
 @twin_kernel

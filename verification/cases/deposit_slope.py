@@ -43,7 +43,7 @@ between the 90 % and the 10 % volume fronts (tail and tip excluded):
   the plug's viscosity B tau_c): SPH may arrest with up to ~h of material too much on top
   of h_c (measured on ``deposit-slump`` with the paper's walls and eq. 11: 1.242 / 1.182 /
   1.084 h_c at dp = 6 / 4 / 3 mm); within 5 % of h_c on dummy walls with delta-SPH at
-  dp <= 4 mm (deposit-slump's default: 1.104 / 1.009 / 0.972 h_c; :func:`body_bounds`);
+  dp <= 4 mm (deposit-slump's default: 1.124 / 1.036 / 0.983 h_c; :func:`body_bounds`);
 * informational: the SPH volume front x_5% vs sw1d's at ``sph_t_end``, and the SPH
   front vs Coussot's profile (the volume thickness behind the point where it falls
   through dp/2, as sw1d's with its threshold).
@@ -347,13 +347,14 @@ def body_bounds(params, h, h_c) -> tuple:
     """(lower, upper, justification) of the SPH deposit body / h_c.
 
     Within 5 % of h_c on dummy walls with delta-SPH at dp <= 4 mm (issue 15's target, met
-    there: measured on deposit-slump 1.104 / 1.009 / 0.972 h_c at dp = 6 / 4 / 3 mm); otherwise
+    there: measured on deposit-slump 1.124 / 1.036 / 0.983 h_c at dp = 6 / 4 / 3 mm); otherwise
     within one smoothing length h of h_c, the resolution of the yielded bed layer."""
     if params.sph.wall_model == "dummy" and params.sph.density_diffusion > 0 and params.sph_dp <= 0.004 + 1e-12:
         return 0.95, 1.05, (
-            "dummy walls with delta-SPH at dp <= 4 mm: measured on deposit-slump 1.104 / 1.009 / 0.972 h_c "
-            "at dp = 6 / 4 / 3 mm (the paper's walls and eq. 11: 1.242 / 1.182 / 1.084; dummy walls "
-            "alone 1.167 / 1.058 / 1.070): within 5 % of h_c, issue 15's target. Below h_c is not "
+            "dummy walls with delta-SPH at dp <= 4 mm: measured on deposit-slump 1.124 / 1.036 / 0.983 h_c "
+            "at dp = 6 / 4 / 3 mm (1.104 / 1.009 / 0.972 before sph2d's wall-moment floor; before it too, "
+            "the paper's walls and eq. 11: 1.242 / 1.182 / 1.084; dummy walls alone 1.167 / 1.058 / "
+            "1.070): within 5 % of h_c, issue 15's target. Below h_c is not "
             "excluded by the physics (an inertial release can thin below it before it stops: sw1d "
             "0.78 h_c), but every SPH deposit measured sits within a smoothing length of it")
     return 1.0 - h / h_c, 1.0 + h / h_c, (

@@ -10,9 +10,11 @@ several smoothing lengths. Implicit viscosity; the run to rest (1.5 s) takes ~27
 
 SPH discretisation: **Adami dummy walls with delta-SPH** (``sph.wall_model = "dummy"``,
 ``sph.density_diffusion = 0.1``), chosen on the measured table (body / h_c at sph_dp = 6 / 4 / 3
-mm; ``benchmarks/sph_convergence.py deposit-slump --dps 0.006,0.004,0.003``): 1.104 / 1.009 /
-0.972 (front shape vs Coussot 0.24 / 0.17 / 0.12), against 1.242 / 1.182 / 1.084 (0.43 / 0.30 /
-0.22) with the paper's walls and eq. (11), and 1.167 / 1.058 / 1.070 on dummy walls alone.
+mm; ``benchmarks/sph_convergence.py deposit-slump --dps 0.006,0.004,0.003``): 1.124 / 1.036 /
+0.983 (front shape vs Coussot 0.253 / 0.175 / 0.120) since sph2d's wall-moment floor
+(2026-12-18; before it 1.104 / 1.009 / 0.972 and 0.24 / 0.17 / 0.12), against, before the
+floor, 1.242 / 1.182 / 1.084 (0.43 / 0.30 / 0.22) with the paper's walls and eq. (11), and
+1.167 / 1.058 / 1.070 on dummy walls alone.
 
 The release is inertial (sw1d: max |u| 0.76 m/s at 0.5 s, at rest by 3 s): the flow
 thins below h_c before it stops (sw1d median 0.78 h_c), so its deposit front is not
@@ -59,8 +61,9 @@ CASE = Case(
     full_overrides=("dp=0.001", "sph_dp=0.003"),
     convergence=(ConvergenceCheck(
         coarse=(("sph_dp=0.006",),), refinement=1.5, metrics=("sph_front_shape",), min_order=0.5,
-        justification="measured on dummy walls with delta-SPH: 0.240 -> 0.166 from sph_dp = 6 to 4 mm "
-                      "(order 0.91), 0.122 at 3 mm"),),
+        justification="measured on dummy walls with delta-SPH: 0.253 -> 0.175 from sph_dp = 6 to 4 mm "
+                      "(order 0.91), 0.120 at 3 mm (before sph2d's wall-moment floor 0.240 -> 0.166, "
+                      "order 0.91, and 0.122)"),),
     tables=DEPOSIT_TABLES,
     roles=("sw1d", "sph"),
     references={"sph": ("sw1d",)},

@@ -36,9 +36,10 @@ it at first order: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm), and
   [``sph_compare_from``, ``sph_early_until``] = [0.3, 1] s (``sph_front_vs_data_early``) and
   [``sph_early_until``, ``sph_t_end``] (``sph_front_vs_data``; default and CI 3 s,
   ``report --full`` 25 s at dp = 6 mm). Their convergence (dp = 12 / 6 / 4 mm, to 3 s), with
-  delta-SPH (``sph.density_diffusion = 0.1``, the default here): early 14.9 / 14.1 / 12.1 %,
-  late 8.0 / 3.7 / 2.2 %; with the paper's eq. (11): early 17.2 / 17.5 / 15.6 / 13.4 % (3 mm
-  too), late 6.8 / 2.4 / 3.0 / 4.4 %. The early lag shrinks only slowly with dp: most of it
+  delta-SPH (``sph.density_diffusion = 0.1``, the default here): early 15.0 / 14.2 / 12.1 %,
+  late 7.8 / 3.4 / 2.2 % (since sph2d's wall-moment floor, 2026-12-18; before it 14.9 / 14.1 /
+  12.1 and 8.0 / 3.7 / 2.2 %); with the paper's eq. (11), before the floor: early 17.2 / 17.5 /
+  15.6 / 13.4 % (3 mm too), late 6.8 / 2.4 / 3.0 / 4.4 %. The early lag shrinks only slowly with dp: most of it
   is the data's clock (see below; the SPH clock shifted by 0.08 s: 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
   at t = 0.34 s (the SPH front lags by up to 17.5 % over [0.3, 1] s, is within 2.4 % over
   [1, 3] s and leads by 1.8-4.4 % over [3, 10] s and 3.5-7.3 % over [10, 25] s). The
@@ -174,9 +175,10 @@ class ViscousLockParameters(ParameterSet):
                                            doc="SPH viscous integration (sph2d.implicit)")
     sph: SPHNumerics = parameter(SPHNumerics(density_diffusion=0.1), unit="-",
                                  doc="SPH walls and density diffusion. delta = 0.1 by default (measured at "
-                                     "dp = 12 / 6 / 4 mm: front vs data over [1, 3] s 8.0 / 3.7 / 2.2 %, "
-                                     "[0.3, 1] s 14.9 / 14.1 / 12.1 %; the paper's eq. 11: 6.8 / 2.4 / 3.0 % "
-                                     "and 17.2 / 17.5 / 15.6 %); sph.density_diffusion=0 gives the paper's")
+                                     "dp = 12 / 6 / 4 mm: front vs data over [1, 3] s 7.8 / 3.4 / 2.2 %, "
+                                     "[0.3, 1] s 15.0 / 14.2 / 12.1 %; the paper's eq. 11, before the "
+                                     "wall-moment floor: 6.8 / 2.4 / 3.0 % and 17.2 / 17.5 / 15.6 %); "
+                                     "sph.density_diffusion=0 gives the paper's")
 
     def check_consistency(self):
         if self.compare_from >= self.t_end:
@@ -328,20 +330,22 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
 SPH_EARLY_TOLERANCE = 0.16
 SPH_EARLY_JUSTIFICATION = (
     "measured (benchmarks/sph_convergence.py viscous-lock --set sph_coarsening=1 --models analytic,sph) "
-    "with delta = 0.1: 14.9 / 14.1 / 12.1 % at dp = 12 / 6 / 4 mm; the paper's eq. 11: 17.2 / 17.5 / 15.6 "
-    "/ 13.4 % at 12 / 6 / 4 / 3 mm. The SPH front lags throughout [0.3, 0.7] s and the lag shrinks only "
+    "with delta = 0.1: 15.0 / 14.2 / 12.1 % at dp = 12 / 6 / 4 mm (14.9 / 14.1 / 12.1 % before sph2d's "
+    "wall-moment floor); the paper's eq. 11, before it: 17.2 / 17.5 / 15.6 / 13.4 % at 12 / 6 / 4 / 3 mm. The SPH front lags throughout [0.3, 0.7] s and the lag shrinks only "
     "slowly with dp: most of it is the clock. The data's first sample is already 25 mm past the gate at "
     "t = 8.6 ms, which the SPH front (gate removed at once) reaches at ~0.09 s; with the SPH clock "
     "shifted by 0.08 s this window is within 3.9 % (dp = 6 mm, paper's eq. 11). 16 % at dp = 6 mm (CI)")
 SPH_LATE_TOLERANCE = 0.05
 SPH_LATE_JUSTIFICATION = (
-    "issue 15's target. Measured over [1, 3] s with delta = 0.1: 8.0 / 3.7 / 2.2 % at dp = 12 / 6 / 4 mm "
-    "(order 1.1 then 1.3, asserted in CI between 12 and 6 mm); the paper's eq. 11: 6.8 / 2.4 / 3.0 / "
-    "4.4 % at 12 / 6 / 4 / 3 mm (not monotone). The SPH front runs ahead of the data after 1 s, "
+    "issue 15's target. Measured over [1, 3] s with delta = 0.1: 7.8 / 3.4 / 2.2 % at dp = 12 / 6 / 4 mm "
+    "(order 1.2 then 1.1, asserted in CI between 12 and 6 mm; before sph2d's wall-moment floor 8.0 / 3.7 "
+    "/ 2.2 %); the paper's eq. 11, before the floor: 6.8 / 2.4 / 3.0 / 4.4 % at 12 / 6 / 4 / 3 mm (not "
+    "monotone). The SPH front runs ahead of the data after 1 s, "
     "more and more: at dp = 6 mm to 25 s (report --full) +4.4 / +6.0 / +8.9 % at 5 / 10 / 25 s, so "
     "over [1, 25] s this metric is 8.9 % and fails; at dp = 4 mm +2.4 / +4.0 / +7.4 % (7.4 % over [1, 25] s: "
-    "falling, order ~0.45). With implicit viscosity (viscous.integration=implicit, to 25 s): 9.01 / "
-    "7.46 / 5.98 / 4.08 % at dp = 6 / 4 / 3 / 2 mm, so the target is met at 2 mm (1,873 s of wall; "
+    "falling, order ~0.45). With implicit viscosity (viscous.integration=implicit, to 25 s): 8.85 / "
+    "7.39 % at dp = 6 / 4 mm (9.01 / 7.46 % before the wall-moment floor, which also ended a particle "
+    "flung there), 5.98 / 4.08 % at 3 / 2 mm (before it), so the target is met at 2 mm (1,873 s of wall; "
     "the worst there -4.1 % at 2.64 s, +2.1 % at 20 s). The walls decide its sign: on Adami dummy walls "
     "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
@@ -516,8 +520,8 @@ CASE = Case(
     score=score,
     convergence=(ConvergenceCheck(
         coarse=(("sph_coarsening=6",),), refinement=2.0, metrics=("sph_front_vs_data",), min_order=0.5,
-        justification="measured with delta = 0.1 over [1, 3] s: 8.0 -> 3.7 % from dp = 12 to 6 mm (order "
-                      "1.1), 2.2 % at 4 mm"),
+        justification="measured with delta = 0.1 over [1, 3] s: 7.8 -> 3.4 % from dp = 12 to 6 mm (order "
+                      "1.2; 8.0 -> 3.7 %, order 1.1, before sph2d's wall-moment floor), 2.2 % at 4 mm"),
         ConvergenceCheck(
             coarse=(("dp=0.004",),), refinement=2.0, metrics=("sw1d_front_vs_similarity",), min_order=0.8,
             models=("analytic", "sw1d"),
