@@ -39,8 +39,8 @@ it at first order: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm), and
   delta-SPH (``sph.density_diffusion = 0.1``, the default here): early 15.0 / 14.2 / 12.1 %,
   late 7.8 / 3.4 / 2.2 % (since sph2d's wall-moment floor, 2026-12-18; before it 14.9 / 14.1 /
   12.1 and 8.0 / 3.7 / 2.2 %); with the paper's eq. (11), before the floor: early 17.2 / 17.5 /
-  15.6 / 13.4 % (3 mm too), late 6.8 / 2.4 / 3.0 / 4.4 %. The early lag shrinks only slowly with dp: most of it
-  is the data's clock (see below; the SPH clock shifted by 0.08 s: 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
+  15.6 / 13.4 % (3 mm too), late 6.8 / 2.4 / 3.0 / 4.4 %. The early lag shrinks only slowly with
+  dp: most of it is the data's clock (see below; the SPH clock shifted by 0.08 s: 3.9 %). Measured at 6 mm to 25 s: max deviation 17.5 %
   at t = 0.34 s (the SPH front lags by up to 17.5 % over [0.3, 1] s, is within 2.4 % over
   [1, 3] s and leads by 1.8-4.4 % over [3, 10] s and 3.5-7.3 % over [10, 25] s). The
   early lag is not explained: the data's first sample is already 25 mm past the gate at
@@ -331,8 +331,8 @@ SPH_EARLY_TOLERANCE = 0.16
 SPH_EARLY_JUSTIFICATION = (
     "measured (benchmarks/sph_convergence.py viscous-lock --set sph_coarsening=1 --models analytic,sph) "
     "with delta = 0.1: 15.0 / 14.2 / 12.1 % at dp = 12 / 6 / 4 mm (14.9 / 14.1 / 12.1 % before sph2d's "
-    "wall-moment floor); the paper's eq. 11, before it: 17.2 / 17.5 / 15.6 / 13.4 % at 12 / 6 / 4 / 3 mm. The SPH front lags throughout [0.3, 0.7] s and the lag shrinks only "
-    "slowly with dp: most of it is the clock. The data's first sample is already 25 mm past the gate at "
+    "wall-moment floor); the paper's eq. 11, before it: 17.2 / 17.5 / 15.6 / 13.4 % at 12 / 6 / 4 / 3 mm. "
+    "The SPH front lags throughout [0.3, 0.7] s and the lag shrinks only slowly with dp: most of it is the clock. The data's first sample is already 25 mm past the gate at "
     "t = 8.6 ms, which the SPH front (gate removed at once) reaches at ~0.09 s; with the SPH clock "
     "shifted by 0.08 s this window is within 3.9 % (dp = 6 mm, paper's eq. 11). 16 % at dp = 6 mm (CI)")
 SPH_LATE_TOLERANCE = 0.05
@@ -345,8 +345,8 @@ SPH_LATE_JUSTIFICATION = (
     "over [1, 25] s this metric is 8.9 % and fails; at dp = 4 mm +2.4 / +4.0 / +7.4 % (7.4 % over [1, 25] s: "
     "falling, order ~0.45). With implicit viscosity (viscous.integration=implicit, to 25 s): 8.85 / "
     "7.39 / 5.92 % at dp = 6 / 4 / 3 mm (9.01 / 7.46 / 5.98 % before the wall-moment floor, which also "
-    "ended a particle flung at 6 and 4 mm), 4.08 % at 2 mm (before it), so the target is met at 2 mm (1,873 s of wall; "
-    "the worst there -4.1 % at 2.64 s, +2.1 % at 20 s). The walls decide its sign: on Adami dummy walls "
+    "ended a particle flung at 6 and 4 mm), 4.08 % at 2 mm (before it), so the target is met at 2 mm "
+    "(1,873 s of wall; the worst there -4.1 % at 2.64 s, +2.1 % at 20 s). The walls decide its sign: on Adami dummy walls "
     "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
     "on the paper's wall and is over-braked on 3 dummy rows, and the data lie between the two")
