@@ -215,12 +215,13 @@ def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "deposit-slope's SPH deposit does not converge to h_c yet: at sph_dp = 2 mm after 4 s its "
-    "body is 1.62 h_c (bound 1 + h / h_c = 1.39) and it still creeps (1.19x the creep bound); at "
-    "1 mm after 16 s 1.40 h_c (bound 1.19). Not the single-line bed alone: on Adami dummy walls "
-    "(sph.wall_model=dummy) at 2 mm after 4 s, 1.48 h_c and creeping at 1.9x the bound (with "
-    "delta-SPH too: 1.50, 1.97x; at 1 mm after 16 s with both, 1.29 h_c and at rest, 0.93x). The "
-    "release's 5.3 mm yielded layer is ~2 smoothing lengths at 2 mm; see verification/cases/deposit_slope.py"))
+    "deposit-slope's SPH deposit stops thick: at sph_dp = 2 mm after 4 s its body is 1.62 h_c "
+    "(bound 1 + h / h_c = 1.39), still creeping at 1.17x the creep bound; on dummy walls 1.48 "
+    "(2.13x), with delta-SPH too 1.50 (1.90x); at 1 mm after 16 s 1.41 h_c (dummy walls and "
+    "delta-SPH: 1.29). Its yielded bed layer is not resolved: a steady 12 mm layer of material A "
+    "carries 0.27 / 0.59 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm "
+    "(h = 1.3 dp); "
+    "see verification/cases/deposit_slope.py"))
 def test_deposit_slope_sph_deposit_at_2mm():
     case = CASES["deposit-slope"]
     params = apply_overrides(case.parameters, ["sph_dp=0.002", "sph_t_end=4"])

@@ -56,17 +56,34 @@ the explicit limit of eq. (19) is 1.25e-6 s at ``sph_dp`` = 1 mm (B tau_c = 190 
 wall on this shared 2-core machine (2,400 particles; at dp = 2 mm to 1 s: 8.2 s against
 407 s explicit, deposit body 1.715 vs 1.720 h_c).
 
-Measured, and not yet meeting the bounds (so the SPH metrics fail; CI keeps a coarse run
-as a strict xfail, ``verification/test_cases.py``): at dp = 1 mm (h_c = 6.7 dp) after 16 s
-the body is 1.40 h_c (bound 1 + h / h_c = 1.19), the deposit still creeps at 1.00 of the
-creep bound, its front is 68 % short of sw1d's and 50 % off Coussot's shape; at dp = 2 mm
-after 4 s 1.62 h_c, creeping at 1.19x the bound. The excess over h_c falls from 0.62 to
-0.40 h_c between 2 and 1 mm (order ~0.6): not the O(h) of an unresolved yielded layer
-alone. The suspect is the paper's single-line bed (eq. 18's repulsion keeps the fluid
-~1.6 dp above it, where the 5.3 mm yielded layer of this release lives): that is the
-subject of the wall-boundary work (Adami et al. 2012 dummy particles), not of the time
-integration (implicit and explicit agree at 2 mm). The SPH deposit is verified on
-``deposit-slump`` (:mod:`verification.cases.deposit_slump`), a release SPH resolves.
+Measured, and not meeting the bounds (so the SPH metrics fail; CI keeps a coarse run as a
+strict xfail, ``verification/test_cases.py``): at dp = 1 mm (h_c = 6.7 dp) after 16 s the
+body is 1.41 h_c on the paper's walls (bound 1 + h / h_c = 1.19; ``report --full``), its
+front 68 % short of sw1d's and 50 % off Coussot's shape, and 1.29 h_c on dummy walls with
+delta-SPH (bound 1.05; its front 58 % short, 1,298 s of wall); at dp = 2 mm after 4 s 1.62 / 1.48 / 1.50 h_c (paper's walls / dummy
+walls / both with delta-SPH; 2026-12-22). The excess falls from 0.62 to 0.41 h_c between 2
+and 1 mm on the paper's walls (order ~0.6).
+
+The cause is the resolution of the yielded bed layer, which better walls do not cure
+(measured 2026-12-22): with n = 1/3 the shear rate goes as the cube of the stress excess, so
+half of the plug's speed is made in the bottom 16 % of the yielded layer, 0.84 mm of the
+lock's 5.3 mm. A steady 12 mm layer of material A on the 21 % slope (``open-channel-hb``
+with this material: dummy walls, the linear mirror, h = 1.3 dp, implicit viscosity; ``python
+-m verification run open-channel-hb --models analytic,sph --set rho=1410 --set
+rheology.tau_c=19 --set rheology.K=3.5 --set rheology.n=0.3333333333333333 --set
+slope_percent=21 --set depth=0.012 --set h_factor=1.3 --set t_end=2 --set
+sample_times=0.5,1.0 --set viscous.integration=implicit --set dp=...``) carries 0.27 / 0.59
+/ 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm (0.13 / 0.36 / 0.69 at
+2 / 1 / 0.5 mm with that case's h = 2 dp). So at the release's resolutions the SPH lock
+spreads at a quarter to three fifths of its rate and misses the fast early spreading through
+which sw1d, carried by inertia, stops below h_c (0.90 h_c at dx = 2 mm). It then reaches
+~1.3-1.4 h_c, where the HB law itself leaves little flow: a 9 mm layer (1.35 h_c) carries
+3.3e-5 m^2/s, 1/36 of the 12 mm layer's (the regularised law 3.7e-5; SPH 0.42 / 0.68 of that
+at dp = 1 / 0.5 mm). The SPH deposit passes the at-rest check (below the regularised creep
+bound) while a uniform HB layer of its thickness would still move (1.41 h_c: 7.6 mm/s at its
+surface). Meeting the 5 % target needs dp ~ 0.25 mm: 16x the particles of 1 mm at 4x the
+steps, at least 60x its 21 minutes. The SPH deposit is verified on ``deposit-slump``
+(:mod:`verification.cases.deposit_slump`), a release whose yielded layer SPH resolves.
 
 Tables: ``profiles`` (sw1d at its output times; the SPH volume thickness at ``sph_t_end``;
 Coussot's profile placed at sw1d's tip as ``analytic``), ``volume_front`` (x_5 % of each

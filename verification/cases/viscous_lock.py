@@ -345,8 +345,9 @@ SPH_LATE_JUSTIFICATION = (
     "over [1, 25] s this metric is 8.9 % and fails; at dp = 4 mm +2.4 / +4.0 / +7.4 % (7.4 % over [1, 25] s: "
     "falling, order ~0.45). With implicit viscosity (viscous.integration=implicit, to 25 s): 8.85 / "
     "7.39 / 5.92 % at dp = 6 / 4 / 3 mm (9.01 / 7.46 / 5.98 % before the wall-moment floor, which also "
-    "ended a particle flung at 6 and 4 mm), 4.08 % at 2 mm (before it), so the target is met at 2 mm "
-    "(1,873 s of wall; the worst there -4.1 % at 2.64 s, +2.1 % at 20 s). The walls decide its sign: on Adami dummy walls "
+    "ended a particle flung at 6 and 4 mm) and 4.21 % at 2 mm (4.08 % before it), so the target is met "
+    "at 2 mm (1,604 s of wall; the worst there -4.2 % at 2.64 s, +2.2 % at 20 s). The walls decide "
+    "its sign: on Adami dummy walls "
     "(a resolved no-slip bed; sph.wall_model=dummy, eq. 11 alone) at dp = 6 mm the front lags instead, "
     "by 3.6-5.2 % from 1.5 to 25 s (6.9 % over [1, 25] s): the late layer, ~5 particles thick, slips "
     "on the paper's wall and is over-braked on 3 dummy rows, and the data lie between the two")
@@ -369,8 +370,9 @@ SPH_SIMILARITY_JUSTIFICATION = (
     "6 and 4 mm most at 25 s (at 10 s 9.8 / 7.3 / 5.3 %). The data lie within 1.35 % of x_N, so this is "
     "SPH's error, not the measurement's: the late layer (28 mm deep at the wall at 25 s, 4.6 particles "
     "at 6 mm) slips on the paper's wall and needs a finer dp. With implicit viscosity "
-    "(viscous.integration=implicit): 9.33 / 7.77 / 6.30 / 3.38 % at dp = 6 / 4 / 3 / 2 mm (order 0.45 / "
-    "0.73 / 1.54), within 5 % at 2 mm")
+    "(viscous.integration=implicit), with sph2d's wall-moment floor: 9.16 / 7.70 / 6.23 / 3.40 % at dp = "
+    "6 / 4 / 3 / 2 mm (order 0.43 / 0.74 / 1.49; before the floor 9.33 / 7.77 / 6.30 / 3.38 %), within "
+    "5 % at 2 mm")
 
 
 FIRST_ORDER_BOUND_AT_1MM = 0.114
