@@ -59,7 +59,7 @@ wall on this shared 2-core machine (2,400 particles; at dp = 2 mm to 1 s: 8.2 s 
 Measured, and not meeting the bounds (so the SPH metrics fail; CI keeps a coarse run as a
 strict xfail, ``verification/test_cases.py``): at dp = 1 mm (h_c = 6.7 dp) after 16 s the
 body is 1.41 h_c on the paper's walls (bound 1 + h / h_c = 1.19; ``report --full``), its
-front 68 % short of sw1d's and 50 % off Coussot's shape, and 1.29 h_c on dummy walls with
+front 68 % short of sw1d's and 49 % off Coussot's shape, and 1.29 h_c on dummy walls with
 delta-SPH (bound 1.05; its front 58 % short, 1,298 s of wall); at dp = 2 mm after 4 s 1.62 / 1.48 / 1.50 h_c (paper's walls / dummy
 walls / both with delta-SPH; 2026-12-22). The excess falls from 0.62 to 0.41 h_c between 2
 and 1 mm on the paper's walls (order ~0.6).
