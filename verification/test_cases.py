@@ -155,6 +155,32 @@ def test_open_channel_newtonian_layer_has_no_slip_at_the_bed():
     assert np.linalg.norm(u - exact) / np.linalg.norm(exact) <= 0.05
 
 
+MATERIAL_A_LAYER = ["rho=1410", "rheology.tau_c=19", "rheology.K=3.5", "rheology.n=0.3333333333333333",
+                    "slope_percent=21", "depth=0.012", "h_factor=1.3", "t_end=2", "sample_times=[0.5, 1.0]",
+                    "viscous.integration=implicit"]
+
+
+def test_open_channel_material_a_layer_converges():
+    """deposit-slope's release as a uniform layer: 12 mm of material A (n = 1/3) on 21 %, whose
+    yielded layer (5.3 mm) makes half of the plug's speed in its bottom 0.84 mm. SPH (the case's
+    dummy walls, h = 1.3 dp) carries too little of the regularised law's steady discharge while
+    that sub-layer is under ~2 dp, and must approach it: observed order >= 0.6 from dp = 2 to 1 mm
+    (measured deficits 0.726 -> 0.411, order 0.82, then 0.121 at 0.5 mm and -0.016 at 0.25 mm: the
+    order grows towards the resolved regime; 0.6 is the measured order less a quarter). This is
+    why deposit-slope's SPH deposit stops thick (its strict xfail below), and that it is a
+    resolution, not a model, error."""
+    import math
+
+    case = CASES["open-channel-hb"]
+    deficits = []
+    for dp in (0.002, 0.001):
+        params = apply_overrides(case.parameters, [*MATERIAL_A_LAYER, f"dp={dp}"])
+        derived = case.run(params, ("analytic", "sph"), progress=False).derived
+        deficits.append(1.0 - derived["sph_discharge_m2_s"] / derived["regularised_discharge_m2_s"])
+    order = math.log(deficits[0] / deficits[1]) / math.log(2.0)
+    assert all(d > 0.0 for d in deficits) and order >= 0.6, (deficits, order)
+
+
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
     "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "

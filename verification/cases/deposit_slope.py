@@ -74,7 +74,8 @@ rheology.tau_c=19 --set rheology.K=3.5 --set rheology.n=0.3333333333333333 --set
 slope_percent=21 --set depth=0.012 --set h_factor=1.3 --set t_end=2 --set
 sample_times=0.5,1.0 --set viscous.integration=implicit --set dp=...``) carries 0.27 / 0.59
 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm (0.13 / 0.36 / 0.69 at
-2 / 1 / 0.5 mm with that case's h = 2 dp). So at the release's resolutions the SPH lock
+2 / 1 / 0.5 mm with that case's h = 2 dp; the order from 2 to 1 mm is a CI test,
+``test_open_channel_material_a_layer_converges``). So at the release's resolutions the SPH lock
 spreads at a quarter to three fifths of its rate and misses the fast early spreading through
 which sw1d, carried by inertia, stops below h_c (0.90 h_c at dx = 2 mm). It then reaches
 ~1.3-1.4 h_c, where the HB law itself leaves little flow: a 9 mm layer (1.35 h_c) carries
