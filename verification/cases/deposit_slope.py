@@ -60,9 +60,9 @@ Measured, and not meeting the bounds (so the SPH metrics fail; CI keeps a coarse
 strict xfail, ``verification/test_cases.py``): at dp = 1 mm (h_c = 6.7 dp) after 16 s the
 body is 1.41 h_c on the paper's walls (bound 1 + h / h_c = 1.19; ``report --full``), its
 front 68 % short of sw1d's and 49 % off Coussot's shape, and 1.29 h_c on dummy walls with
-delta-SPH (bound 1.05; its front 58 % short, 1,298 s of wall); at dp = 2 mm after 4 s 1.62 / 1.48 / 1.50 h_c (paper's walls / dummy
-walls / both with delta-SPH; 2026-12-22). The excess falls from 0.62 to 0.41 h_c between 2
-and 1 mm on the paper's walls (order ~0.6).
+delta-SPH (bound 1.05; its front 58 % short, 1,298 s of wall); at dp = 2 mm after 4 s 1.62 /
+1.48 / 1.50 h_c (paper's walls / dummy walls / both with delta-SPH; 2026-12-22). The excess
+falls from 0.62 to 0.41 h_c between 2 and 1 mm on the paper's walls (order ~0.6).
 
 The cause is the resolution of the yielded bed layer, which better walls do not cure
 (measured 2026-12-22): with n = 1/3 the shear rate goes as the cube of the stress excess, so
@@ -75,16 +75,20 @@ slope_percent=21 --set depth=0.012 --set h_factor=1.3 --set t_end=2 --set
 sample_times=0.5,1.0 --set viscous.integration=implicit --set dp=...``) carries 0.27 / 0.59
 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm (0.13 / 0.36 / 0.69 at
 2 / 1 / 0.5 mm with that case's h = 2 dp; the order from 2 to 1 mm is a CI test,
-``test_open_channel_material_a_layer_converges``). So at the release's resolutions the SPH lock
-spreads at a quarter to three fifths of its rate and misses the fast early spreading through
-which sw1d, carried by inertia, stops below h_c (0.90 h_c at dx = 2 mm). It then reaches
-~1.3-1.4 h_c, where the HB law itself leaves little flow: a 9 mm layer (1.35 h_c) carries
-3.3e-5 m^2/s, 1/36 of the 12 mm layer's (the regularised law 3.7e-5; SPH 0.42 / 0.68 of that
-at dp = 1 / 0.5 mm). The SPH deposit passes the at-rest check (below the regularised creep
-bound) while a uniform HB layer of its thickness would still move (1.41 h_c: 7.6 mm/s at its
-surface). Meeting the 5 % target needs dp ~ 0.25 mm: 16x the particles of 1 mm at 4x the
-steps, at least 60x its 21 minutes. The SPH deposit is verified on ``deposit-slump``
-(:mod:`verification.cases.deposit_slump`), a release whose yielded layer SPH resolves.
+``test_open_channel_material_a_layer_converges``). So at the release's resolutions the SPH
+lock spreads at a quarter to three fifths of its rate and misses the fast early spreading
+through which sw1d, carried by inertia, stops below h_c (0.90 h_c at dx = 2 mm). It then
+reaches ~1.3-1.4 h_c, where the HB law itself leaves little flow: a 9 mm layer (1.35 h_c)
+carries 3.3e-5 m^2/s, 1/36 of the 12 mm layer's (the regularised law 3.7e-5; SPH 0.42 / 0.68
+of that at dp = 1 / 0.5 mm). The SPH deposit passes the at-rest check (below the regularised
+creep bound) while a uniform HB layer of its thickness would still move (1.41 h_c: 7.6 mm/s
+at its surface). Meeting the 5 % target needs dp ~ 0.25 mm: 16x the particles of 1 mm at 4x
+the steps, at least 60x its 21 minutes. SPH itself converges towards sw1d: at t = 4 s on
+dummy walls with delta-SPH its volume front x_5% is 34 / 47 / 57 mm at dp = 2 / 1 / 0.5 mm
+against sw1d's 93 mm (0.64 / 0.50 / 0.39 short; over the three Richardson's order 0.33 and
+limit -0.05: sw1d's front within the extrapolation's error; 2,970 s of wall at 0.5 mm). The
+SPH deposit is verified on ``deposit-slump`` (:mod:`verification.cases.deposit_slump`), a
+release whose yielded layer SPH resolves.
 
 Tables: ``profiles`` (sw1d at its output times; the SPH volume thickness at ``sph_t_end``;
 Coussot's profile placed at sw1d's tip as ``analytic``), ``volume_front`` (x_5 % of each
