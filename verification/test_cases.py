@@ -166,9 +166,9 @@ def test_open_channel_material_a_layer_converges():
     dummy walls, h = 1.3 dp) carries too little of the regularised law's steady discharge while
     that sub-layer is under ~2 dp, and must approach it: observed order >= 0.6 from dp = 2 to 1 mm
     (measured deficits 0.726 -> 0.411, order 0.82, then 0.121 at 0.5 mm and -0.016 at 0.25 mm: the
-    order grows towards the resolved regime; 0.6 is the measured order less a quarter). This is
-    why deposit-slope's SPH deposit stops thick (its strict xfail below), and that it is a
-    resolution, not a model, error."""
+    order grows towards the resolved regime; 0.6 is the measured order less a quarter). It is why
+    deposit-slope's SPH deposit stops thick (its strict xfail below), and it shows that this is
+    an error of resolution, not a model difference."""
     import math
 
     case = CASES["open-channel-hb"]
@@ -246,8 +246,7 @@ def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
     "(2.13x), with delta-SPH too 1.50 (1.90x); at 1 mm after 16 s 1.41 h_c (dummy walls and "
     "delta-SPH: 1.29). Its yielded bed layer is not resolved: a steady 12 mm layer of material A "
     "carries 0.27 / 0.59 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm "
-    "(h = 1.3 dp); "
-    "see verification/cases/deposit_slope.py"))
+    "(h = 1.3 dp); see verification/cases/deposit_slope.py"))
 def test_deposit_slope_sph_deposit_at_2mm():
     case = CASES["deposit-slope"]
     params = apply_overrides(case.parameters, ["sph_dp=0.002", "sph_t_end=4"])
