@@ -169,16 +169,18 @@ def test_open_channel_material_a_layer_converges():
     order grows towards the resolved regime; 0.6 is the measured order less a quarter). It is why
     deposit-slope's SPH deposit stops thick (its strict xfail below), and it shows that this is
     an error of resolution, not a model difference."""
-    import math
+    from verification.compare import observed_order
 
     case = CASES["open-channel-hb"]
+    dps = (0.002, 0.001)
     deficits = []
-    for dp in (0.002, 0.001):
+    for dp in dps:
         params = apply_overrides(case.parameters, [*MATERIAL_A_LAYER, f"dp={dp}"])
         derived = case.run(params, ("analytic", "sph"), progress=False).derived
         deficits.append(1.0 - derived["sph_discharge_m2_s"] / derived["regularised_discharge_m2_s"])
-    order = math.log(deficits[0] / deficits[1]) / math.log(2.0)
-    assert all(d > 0.0 for d in deficits) and order >= 0.6, (deficits, order)
+    assert all(d > 0.0 for d in deficits), deficits
+    order = observed_order(dps, deficits)
+    assert order >= 0.6, (deficits, order)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
