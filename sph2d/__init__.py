@@ -14,7 +14,7 @@ Public API::
     params = SPHParameters(dp=0.003, rho0=1410.0, rheology=HerschelBulkley(19.0, 3.5, 1/3),
                            B=10.0, u_ref=2.3, mach=0.2,      # or sound_speed=c
                            gravity=(gx, gy), momentum="eq12" | "eq14",
-                           kernel="wendland_c2" | "cubic_spline", h_factor=1.3, cfl=0.5,
+                           kernel="wendland_c2" | "wendland_c4" | "cubic_spline", h_factor=1.3, cfl=0.5,
                            beta=3.0, boundary_stiffness=K_b,
                            periodic_x=None | (x0, x1), periodic_y=None | (y0, y1),
                            domain=(xmin, xmax, ymin, ymax) | None,

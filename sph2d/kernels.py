@@ -6,7 +6,7 @@ position of particle i,
 
     grad_i W_ij = dW/dr (r_ij / |r_ij|) = F(r, h) r_ij,     F = (dW/dr) / r,
 
-where ``r_ij = r_i - r_j``. Storing ``F`` (finite at r = 0 for both kernels) makes
+where ``r_ij = r_i - r_j``. Storing ``F`` (finite at r = 0 for every kernel here) makes
 ``grad_i W_ij = -grad_j W_ij`` exact by construction: it is the same number times
 ``r_ij`` or ``r_ji = -r_ij``.
 
@@ -15,7 +15,17 @@ Entries:
 * ``wendland_c2`` (default, as in the paper's code family; Wendland 1995,
   Dehnen & Aly 2012): ``w = (1 - q/2)^4 (2 q + 1)``, ``sigma = 7 / (4 pi)``;
 * ``cubic_spline`` (Monaghan & Lattanzio 1985): ``w = 1 - 1.5 q^2 + 0.75 q^3`` for
-  ``q < 1``, ``0.25 (2 - q)^3`` for ``1 <= q < 2``, ``sigma = 10 / (7 pi)``.
+  ``q < 1``, ``0.25 (2 - q)^3`` for ``1 <= q < 2``, ``sigma = 10 / (7 pi)``;
+* ``wendland_c4`` (Wendland 1995, Dehnen & Aly 2012):
+  ``w = (1 - q/2)^6 (35/12 q^2 + 3 q + 1)``, ``sigma = 9 / (4 pi)``. At the same h it
+  is more peaked than C2: its second moment ``int r^2 W dA`` is 0.424 h^2 against C2's
+  0.556 h^2 (the cubic spline's 0.633 h^2), so it smooths a field over a narrower width,
+  and the smoothing error of a sheared layer, which goes as that moment times the
+  field's curvature, is ~24 % smaller (``poiseuille-hb``'s default since 2026-12-23;
+  measured in the model guide, section 5).
+
+The paper does not name its kernel (it asks only for a bell-shaped, even kernel of compact
+support, eqs. 7-10), so none of these is a departure; the cases choose one by name.
 
 Inside numba the kernel is selected by its integer ``code`` (a branch the CPU predicts
 perfectly); the Python registry :data:`KERNELS` maps names to :class:`Kernel` entries.
@@ -32,9 +42,11 @@ __all__ = ["Kernel", "KERNELS", "get_kernel", "kernel_value", "kernel_gradient_f
 
 WENDLAND_C2 = 0
 CUBIC_SPLINE = 1
+WENDLAND_C4 = 2
 
 _SIGMA_WENDLAND_C2 = 7.0 / (4.0 * math.pi)
 _SIGMA_CUBIC_SPLINE = 10.0 / (7.0 * math.pi)
+_SIGMA_WENDLAND_C4 = 9.0 / (4.0 * math.pi)
 
 
 @numba.njit(cache=True, inline="always")
@@ -46,6 +58,10 @@ def kernel_value(r, h, code):
     if code == WENDLAND_C2:
         a = 1.0 - 0.5 * q
         return _SIGMA_WENDLAND_C2 / (h * h) * a * a * a * a * (2.0 * q + 1.0)
+    if code == WENDLAND_C4:
+        a = 1.0 - 0.5 * q
+        a3 = a * a * a
+        return _SIGMA_WENDLAND_C4 / (h * h) * a3 * a3 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0)
     if q < 1.0:
         return _SIGMA_CUBIC_SPLINE / (h * h) * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
     b = 2.0 - q
@@ -66,6 +82,9 @@ def kernel_gradient_factor(r, h, code):
     if code == WENDLAND_C2:
         a = 1.0 - 0.5 * q
         return -5.0 * _SIGMA_WENDLAND_C2 * a * a * a / h4
+    if code == WENDLAND_C4:
+        a = 1.0 - 0.5 * q
+        return -14.0 / 3.0 * _SIGMA_WENDLAND_C4 * a * a * a * a * a * (1.0 + 2.5 * q) / h4
     if q < 1.0:
         return _SIGMA_CUBIC_SPLINE * (-3.0 + 2.25 * q) / h4
     b = 2.0 - q
@@ -98,6 +117,7 @@ class Kernel:
 KERNELS: dict[str, Kernel] = {
     "wendland_c2": Kernel("wendland_c2", WENDLAND_C2),
     "cubic_spline": Kernel("cubic_spline", CUBIC_SPLINE),
+    "wendland_c4": Kernel("wendland_c4", WENDLAND_C4),
 }
 
 

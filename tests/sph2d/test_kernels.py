@@ -1,9 +1,10 @@
 """Kernel moments (hypothesis properties over h/dp and lattice jitter), for every kernel.
 
 Tolerances: the continuous normalisation is exact up to quadrature (1e-10). Lattice sums
-are not exact at finite h/dp: for h/dp in [1.2, 2.0] both kernels' sum_j V_j W_ij and
-sum_j V_j (x_j - x_i) (x) grad_i W_ij deviate from 1 and I by at most ~3 % on a square
-lattice (measured: Wendland C2 1.8 % at h/dp = 1.2, 1.05 % at 1.3; cubic spline < 0.5 %);
+are not exact at finite h/dp: for h/dp in [1.2, 2.0] every kernel's sum_j V_j W_ij and
+sum_j V_j (x_j - x_i) (x) grad_i W_ij deviate from 1 and I by at most ~4 % on a square
+lattice (measured, the first: Wendland C2 1.8 % at h/dp = 1.2, 1.05 % at 1.3; Wendland C4
+1.3 / 0.85 %; cubic spline < 0.5 %; the second: C2 3.6 / 2.6 %, C4 2.2 / 1.6 %);
 5 % is the bound. A jitter of amplitude a dp moves them by O(a): 5 % + 2 a bounds it.
 """
 import math

@@ -116,9 +116,11 @@ class OpenChannelParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "cubic_spline"),
-                            doc="SPH kernel (the cubic spline: steady 7.8 / 5.1 / 3.9 % at 10 / 20 / 40 "
-                                "layers, against 5.4 / 1.9 / 1.3 %)")
+    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "wendland_c4", "cubic_spline"),
+                            doc="SPH kernel (at h = 1.3 dp the cubic spline: steady 7.8 / 5.1 / 3.9 % at 10 "
+                                "/ 20 / 40 layers, against 5.4 / 1.9 / 1.3 %; at h = 2 dp Wendland C4: 5.46 / "
+                                "0.45 / 1.55 % against 7.49 / 1.22 / 1.24 %, the rows 1.5 % fast at 40 layers: "
+                                "not better where it converges, see docs/model_guide.md)")
     h_factor: float = parameter(2.0, unit="-", minimum=1.0, maximum=3.0,
                                 doc="SPH smoothing length h / dp (support 2 h; the paper's 1.3: steady 1.3 / 2.2 %, "
                                     "start-up 3.1 / 3.3 % at 20 / 40 layers, against 1.22 / 1.24 and 0.87 / "

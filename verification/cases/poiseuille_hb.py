@@ -19,7 +19,7 @@ particles per wall behind a no-slip surface, eq. 18's repulsion at K_b = ``wall_
 u_max^2 (20 dp / 2b), see :func:`wall_repulsion`), the wall particles' velocity and gradient
 from a no-slip quadratic fitted to the fluid (``sph.no_slip_extrapolation = "quadratic"``;
 ``linear`` gives Morris et al.'s mirror),
-eq. (14) with the Wendland C2 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
+eq. (14) with the Wendland C4 kernel at h = 1.3 dp, started from rest; velocity profile = mean u_x of
 the particles in each lattice row, compared at ``sample_times`` with FiPy and at t_end
 with both steady profiles (relative L2 over the rows).
 
@@ -43,12 +43,15 @@ __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tole
 
 
 def sph_tolerances(params) -> tuple:
-    """(steady, start-up) relative L2 bounds at 20 across, each wall extrapolation's own from
-    its measured convergence (see the metrics' reasons): the quadratic no-slip fit (the
-    default) 1.5 % / 1.1 %, Morris's linear mirror 3.5 % / 3.5 %."""
-    if params.sph.no_slip_extrapolation == "quadratic":
-        return 0.015, 0.011
-    return 0.035, 0.035
+    """(steady, start-up) relative L2 bounds at 20 across, each discretisation's own from its
+    measured convergence (see the metrics' reasons): the quadratic no-slip fit with the
+    Wendland C4 kernel (the defaults) 0.9 % / 0.8 %, the fit with Wendland C2 1.5 % / 1.1 %,
+    Morris's linear mirror 3.5 % / 3.5 %."""
+    if params.sph.no_slip_extrapolation != "quadratic":
+        return 0.035, 0.035
+    if params.kernel == "wendland_c4":
+        return 0.009, 0.008
+    return 0.015, 0.011
 
 
 @dataclass(frozen=True)
@@ -69,10 +72,11 @@ class PoiseuilleParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "cubic_spline"),
-                            doc="SPH kernel (the cubic spline: 10.5 / 3.8 / 0.51 % at 10 / 20 / 40 across "
-                                "with wall_stiffness = 1, its default until the Wendland kernel and the "
-                                "weaker repulsion were measured better)")
+    kernel: str = parameter("wendland_c4", unit="-", choices=("wendland_c4", "wendland_c2", "cubic_spline"),
+                            doc="SPH kernel (steady error at 10 / 20 / 40 across: Wendland C4 4.18 / 0.72 / "
+                                "0.40 %, the default since 2026-12-23; Wendland C2 5.78 / 1.16 / 0.42 %; "
+                                "the cubic spline 10.5 / 3.8 / 0.51 % with wall_stiffness = 1, its default "
+                                "until the Wendland kernel and the weaker repulsion were measured better)")
     h_factor: float = parameter(1.3, unit="-", minimum=1.0, maximum=3.0,
                                 doc="SPH smoothing length h / dp (support 2 h); the wall rows and the periodic "
                                     "length grow with the support (h = 2 dp at 20 across, on the linear mirror: "
@@ -81,7 +85,7 @@ class PoiseuilleParameters(ParameterSet):
                                       doc="the Morris rows' eq. (18) repulsion K_b in units of u_max^2 "
                                           "(u_max the exact centreline speed) at 20 across; a stronger one "
                                           "holds the first row further off the wall and lets it slip "
-                                          "(Wendland, 40 across, a script on sph2d: 0.39 / 2.4 / 11.6 % at "
+                                          "(Wendland C2, 40 across, a script on sph2d: 0.39 / 2.4 / 11.6 % at "
                                           "0.25 / 1 / 4; docs/model_guide.md)")
     wall_stiffness_scaling: str = parameter("dp", unit="-", choices=("dp", "fixed"),
                                             doc="K_b = wall_stiffness u_max^2 (20 dp / 2b), so that the "
@@ -176,13 +180,13 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"relative L2 of the SPH row velocities at t_end vs the regularised steady profile, "
             f"{n_across} particles across",
             "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05) on the Morris "
-            "rows with the quadratic no-slip fit and K_b proportional to dp (the defaults): 5.78 / "
-            "1.16 / 0.42 % at 10 / 20 / 40 across (order 2.3 then 1.5; with the exact profile carried "
-            "by the wall particles, a control at fixed K_b: 0.76 / 0.90 % at 20 / 40 across); with "
-            "Morris's linear mirror 8.45 / 2.70 / 0.22 % (at fixed K_b 9.05 / 2.70 / 0.26 %, at 40 "
-            "across by cancellation against that control). 1.5 % at 20 across (CI; 3.5 % with the "
-            "linear mirror), the measured value and a quarter of it for run-to-run changes, the order "
-            "asserted beside it"), model=label)
+            "rows with the quadratic no-slip fit, K_b proportional to dp and the Wendland C4 kernel "
+            "(the defaults): 4.18 / 0.72 / 0.40 % at 10 / 20 / 40 across (order 2.5 then 0.85: every row "
+            "0.3-0.9 % slow at 20 across, 0.2-0.5 % fast at 40); with Wendland C2 5.78 / 1.16 / 0.42 % "
+            "(with the exact profile carried by the wall particles, a control at fixed K_b: 0.76 / "
+            "0.90 % at 20 / 40 across); with Morris's linear mirror (C2) 8.45 / 2.70 / 0.22 %. 0.9 % "
+            "at 20 across (CI; 1.5 % with C2, 3.5 % with the linear mirror), the measured value and a "
+            "quarter of it for run-to-run changes, the order asserted beside it"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             steady_tolerance + result.derived["regularised_vs_exact_l2"], "-",
@@ -201,9 +205,10 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured with "
-                "the quadratic no-slip fit and K_b proportional to dp 3.46 / 0.84 / 0.27 % at 10 / 20 / "
-                "40 across (order 2.0 then 1.6); with the linear mirror 5.60 / 2.06 / 0.55 %. 1.1 % at "
-                "20 across (3.5 % with the linear mirror), the measured value and a quarter"), model=label)
+                "the quadratic no-slip fit, K_b proportional to dp and Wendland C4 2.43 / 0.62 / 0.26 % "
+                "at 10 / 20 / 40 across (order 2.0 then 1.3); with Wendland C2 3.46 / 0.84 / 0.27 %; with "
+                "the linear mirror (C2) 5.60 / 2.06 / 0.55 %. 0.8 % at 20 across (1.1 % with C2, 3.5 % "
+                "with the linear mirror), the measured value and a quarter"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 
@@ -224,7 +229,7 @@ def wall_repulsion(params, u_max: float) -> float:
     """Eq. (18)'s K_b [m^2/s^2] of the Morris rows: ``wall_stiffness`` u_max^2, scaled by
     REFERENCE_ACROSS dp / 2b with ``wall_stiffness_scaling = "dp"``.
 
-    Why the scaling (measured 2026-12-18, quadratic fit, h = 1.3 dp, first fluid row's mean
+    Why the scaling (measured 2026-12-18, quadratic fit, Wendland C2 at h = 1.3 dp, first fluid row's mean
     distance d_1 from the no-slip surface at t = 8 s). The periodic channel is closed, so
     the repulsion can hold the first rows off the walls only by compressing the fluid until
     its pressure c^2 (rho - rho0) balances it: the gap d_1 - dp/2 costs a density rise
@@ -325,10 +330,11 @@ CASE = Case(
     convergence=(ConvergenceCheck(
         coarse=(("dp=0.2",),), refinement=2.0,
         metrics=("sph_steady_vs_regularised_l2", "sph_startup_vs_fipy_l2"), min_order=1.0,
-        justification="measured with the quadratic no-slip fit and K_b proportional to dp 5.78 -> 1.16 % "
-                      "(steady) and 3.46 -> 0.84 % (start-up) from 10 to 20 across: orders 2.3 and 2.0 "
-                      "(1.5 and 1.6 from 20 to 40 across); with the linear mirror 1.6 and 1.4; at least "
-                      "first order"),),
+        justification="measured with the defaults (the quadratic no-slip fit, K_b proportional to dp, "
+                      "Wendland C4) 4.18 -> 0.72 % (steady) and 2.43 -> 0.62 % (start-up) from 10 to 20 "
+                      "across: orders 2.5 and 2.0 (0.85 and 1.3 from 20 to 40 across, where the rows turn "
+                      "0.2-0.5 % fast); with Wendland C2 2.3 and 2.0; with the linear mirror 1.6 and 1.4; "
+                      "at least first order"),),
     tables=("velocity_profile",),
     roles=("sph",),
     spec=spec,
