@@ -97,9 +97,10 @@ class PoiseuilleParameters(ParameterSet):
                                 doc="FiPy cells across the half gap")
     sph: SPHNumerics = parameter(SPHNumerics(no_slip_extrapolation="quadratic"), unit="-",
                                  doc="SPH walls and density diffusion; the quadratic no-slip fit by default "
-                                     "(measured at 10 / 20 / 40 across: 5.78 / 1.16 / 0.42 % steady against "
-                                     "8.45 / 2.70 / 0.22 % with Morris's linear mirror, "
-                                     "sph.no_slip_extrapolation=linear)")
+                                     "(measured at 10 / 20 / 40 across with Wendland C4: 4.18 / 0.72 / 0.40 % "
+                                     "steady against 6.62 / 2.05 / 0.19 % with Morris's linear mirror, "
+                                     "sph.no_slip_extrapolation=linear; with C2 5.78 / 1.16 / 0.42 against "
+                                     "8.45 / 2.70 / 0.22 %)")
     viscous: ViscousParameters = parameter(ViscousParameters(), unit="-",
                                            doc="SPH viscous integration (sph2d.implicit)")
 
@@ -250,7 +251,6 @@ def wall_repulsion(params, u_max: float) -> float:
 
 
 def _run_sph(params, law, B, times, progress):
-    from analytic import poiseuille_velocity
     from sph2d import SPHParameters, Simulation
     from sph2d.cases import poiseuille_channel
 
@@ -258,7 +258,7 @@ def _run_sph(params, law, B, times, progress):
     n_across = int(round(2 * b / params.dp))
     channel = poiseuille_channel(n_across, b, length_cells=periodic_channel_cells(params.h_factor),
                                  wall_layers=max(3, math.ceil(2.0 * params.h_factor)))
-    u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=b, rheology=law))
+    u_max = scales(params)["speed"]                 # the exact centreline speed
     sph = SPHParameters(dp=params.dp, rho0=params.rho, rheology=law, B=B, sound_speed=10.0 * u_max,
                         gravity=(params.body_force, 0.0), momentum=params.momentum,
                         kernel=params.kernel, h_factor=params.h_factor,
@@ -312,6 +312,7 @@ def spec(params: PoiseuilleParameters) -> str:
 
 
 def scales(params: PoiseuilleParameters) -> dict:
+    """Height, speed and time scales: b, the exact (unregularised) centreline speed u_max, t_end."""
     from analytic import poiseuille_velocity
 
     u_max = float(poiseuille_velocity(0.0, G=params.rho * params.body_force, half_width=params.half_width,
