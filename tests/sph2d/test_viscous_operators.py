@@ -7,7 +7,9 @@ pressure). On a square lattice each SPH operator returns c * (exact) where c is 
 sum that tends to 1 only as h/dp grows (at fixed h/dp it does NOT converge with dp):
 
 * eq. (12), Cleary/Monaghan term: c = sum_j V_j 8 (y_j^2/2) x_ij^2 F_ij / (r^2 + 0.01 h^2)
-  (the term applied to u = -y^2/2 at the origin): 0.80 for Wendland C2 at h = 1.3 dp;
+  (the term applied to u = -y^2/2 at the origin): 0.80 / 0.95 for Wendland C2 at h = 1.3 /
+  2 dp, 0.86 / 0.96 for the cubic spline, 0.69 / 0.93 for Wendland C4 (narrower at the same
+  h: its second moment is 0.76 of C2's, so it needs a wider h for the same lattice sums);
 * eq. (14), gradient then divergence: c = M_yy^2 with M_yy = sum_j V_j (y_j - y_i) dW/dy_i
   for the paper's plain sums (``gradient_correction="off"``); c = M_yy with the
   Bonet-Lok corrected strain rate only (``"strain_rate"``: the first pass is exact, the
@@ -18,7 +20,8 @@ sum that tends to 1 only as h/dp grows (at fixed h/dp it does NOT converge with 
 The wave's own smoothing error is O((k h)^2) (k h = 0.10-0.16): measured at most
 0.32 (k h)^2 (eq. 14, whose two passes smooth twice; eq. 12 below 0.1 %), so the solver
 must match the lattice prediction to 0.2 % + 0.5 (k h)^2; and at h = 2 dp
-every operator must be within 6 % of the exact Laplacian (measured 0.8-5.3 %).
+every operator must be within 6 % of the exact Laplacian (measured 0.8-5.3 %), eq. (12) with
+Wendland C4 within 8 % (its lattice factor there is 0.926; eq. 14 with C4 within 0.3 %).
 """
 import math
 
@@ -33,6 +36,9 @@ from sph2d.kernels import KERNELS
 N, L = 80, 1.0
 DP = L / N
 K = 2.0 * math.pi / L
+WIDE_KERNEL_BOUND = {"wendland_c4": 0.08}
+"""At h = 2 dp, |c - 1| <= 6 % for every kernel and operator except those named here, whose
+eq. (12) lattice factor is further from 1 at that h (see the module docstring)."""
 
 
 def lattice_prediction(kernel, momentum, h_factor, gradient_correction="off"):
@@ -75,4 +81,5 @@ def test_shear_wave_viscous_acceleration(kernel, momentum, h_factor, gradient_co
     kh = K * h_factor * DP
     assert abs(ratio - lattice_prediction(kernel, momentum, h_factor, gradient_correction)) < 0.002 + 0.5 * kh ** 2
     if h_factor == 2.0:
-        assert abs(ratio - 1.0) < 0.06
+        bound = WIDE_KERNEL_BOUND.get(kernel, 0.06) if momentum == "eq12" else 0.06
+        assert abs(ratio - 1.0) < bound
