@@ -182,8 +182,9 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"{n_across} particles across",
             "measured (python -m verification run poiseuille-hb --dp 0.2 / 0.1 / 0.05) on the Morris "
             "rows with the quadratic no-slip fit, K_b proportional to dp and the Wendland C4 kernel "
-            "(the defaults): 4.18 / 0.72 / 0.40 % at 10 / 20 / 40 across (order 2.5 then 0.85: every row "
-            "0.3-0.9 % slow at 20 across, 0.2-0.5 % fast at 40); with Wendland C2 5.78 / 1.16 / 0.42 % "
+            "(the defaults): 4.18 / 0.72 / 0.40 % at 10 / 20 / 40 across (order 2.5 then 0.85: the rows "
+            "0.3-0.9 % slow at 20 across, the wall row +0.3 %, all 0.2-0.5 % fast at 40); with Wendland "
+            "C2 5.78 / 1.16 / 0.42 % "
             "(with the exact profile carried by the wall particles, a control at fixed K_b: 0.76 / "
             "0.90 % at 20 / 40 across); with Morris's linear mirror (C2) 8.45 / 2.70 / 0.22 %. 0.9 % "
             "at 20 across (CI; 1.5 % with C2, 3.5 % with the linear mirror), the measured value and a "
