@@ -21,7 +21,8 @@ The wave's own smoothing error is O((k h)^2) (k h = 0.10-0.16): measured at most
 0.32 (k h)^2 (eq. 14, whose two passes smooth twice; eq. 12 below 0.1 %), so the solver
 must match the lattice prediction to 0.2 % + 0.5 (k h)^2; and at h = 2 dp
 every operator must be within 6 % of the exact Laplacian (measured 0.8-5.3 %), eq. (12) with
-Wendland C4 within 8 % (its lattice factor there is 0.926; eq. 14 with C4 within 0.3 %).
+Wendland C4 within 8 % (its lattice factor there is 0.926, measured 0.925; eq. 14 with C4
+0.1-0.8 % off).
 """
 import math
 
