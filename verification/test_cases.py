@@ -291,3 +291,12 @@ def test_convergence_check_reads_order_and_limit_exactly():
     assert two.assess([0.02, 0.0])[2] is not None
     with pytest.raises(ValueError):
         ConvergenceCheck(coarse=(), refinement=2.0, metrics=("e",), min_order=0.5, justification="-")
+
+
+def test_the_cases_kernel_choices_are_sph2d_kernels():
+    """The channel cases' ``kernel`` choices (``verification.cases.common.SPH_KERNELS``, written
+    out so that the cases import without sph2d) name exactly sph2d's kernel registry."""
+    from sph2d.kernels import KERNELS
+    from verification.cases.common import SPH_KERNELS
+
+    assert sorted(SPH_KERNELS) == sorted(KERNELS)

@@ -5,10 +5,14 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["timed", "add_sw1d_run", "resample", "caption", "periodic_channel_cells", "GRAVITY"]
+__all__ = ["timed", "add_sw1d_run", "resample", "caption", "periodic_channel_cells", "GRAVITY", "SPH_KERNELS"]
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2] used by every case and passed to every model."""
+
+SPH_KERNELS = ("wendland_c2", "wendland_c4", "cubic_spline")
+"""The names of ``sph2d.kernels.KERNELS``, the choices of a case's ``kernel`` parameter; written
+out so that importing the cases does not import sph2d (and numba). A test keeps the two equal."""
 
 
 def periodic_channel_cells(h_factor: float) -> int:

@@ -92,7 +92,7 @@ from ..compare import Metric, relative_error, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import GRAVITY, periodic_channel_cells, timed
+from .common import GRAVITY, SPH_KERNELS, periodic_channel_cells, timed
 from .poiseuille_hb import _row_profile
 
 __all__ = ["OpenChannelParameters", "CASE", "run", "simulate", "score"]
@@ -116,7 +116,7 @@ class OpenChannelParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("wendland_c2", unit="-", choices=("wendland_c2", "wendland_c4", "cubic_spline"),
+    kernel: str = parameter("wendland_c2", unit="-", choices=SPH_KERNELS,
                             doc="SPH kernel (at h = 1.3 dp the cubic spline: steady 7.8 / 5.1 / 3.9 % at 10 "
                                 "/ 20 / 40 layers, against 5.4 / 1.9 / 1.3 %; at h = 2 dp Wendland C4: 5.46 / "
                                 "0.45 / 1.55 % against 7.49 / 1.22 / 1.24 %, the rows 1.5 % fast at 40 layers: "

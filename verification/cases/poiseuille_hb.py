@@ -37,7 +37,7 @@ from ..compare import Metric, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import periodic_channel_cells, timed
+from .common import SPH_KERNELS, periodic_channel_cells, timed
 
 __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tolerances", "wall_repulsion"]
 
@@ -72,7 +72,7 @@ class PoiseuilleParameters(ParameterSet):
                                                 exclusive_minimum=True,
                                                 doc="start-up comparison times (later ones dropped)")
     momentum: str = parameter("eq14", unit="-", choices=("eq12", "eq14"), doc="SPH momentum form")
-    kernel: str = parameter("wendland_c4", unit="-", choices=("wendland_c4", "wendland_c2", "cubic_spline"),
+    kernel: str = parameter("wendland_c4", unit="-", choices=SPH_KERNELS,
                             doc="SPH kernel (steady error at 10 / 20 / 40 across: Wendland C4 4.18 / 0.72 / "
                                 "0.40 %, the default since 2026-12-23; Wendland C2 5.78 / 1.16 / 0.42 %; "
                                 "the cubic spline 10.5 / 3.8 / 0.51 % with wall_stiffness = 1, its default "
