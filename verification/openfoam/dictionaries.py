@@ -1,0 +1,345 @@
+"""The OpenFOAM case folder of a :class:`~verification.openfoam.setup.FlowSetup`, as text.
+
+:func:`write_case` writes ``system/`` (blockMeshDict, controlDict, fvSchemes, fvSolution,
+decomposeParDict), ``constant/`` (g, transportProperties, turbulenceProperties and, for a
+periodic layer, fvOptions) and ``0/`` (U, p_rgh and alpha.water with the exact initial
+fractions). The numerics follow the interFoam/laminar/damBreak tutorial (MULES, vanLeer on
+alpha, PIMPLE with 3 pressure correctors) with two changes for a viscoplastic mud: the
+momentum predictor is on, so the large capped viscosity is implicit, and U is solved with
+PBiCGStab (a diffusion-dominated system).
+
+The mud is the phase ``water`` (so its fraction is ``alpha.water``) with interFoam's
+``HerschelBulkley`` viscosity, nu = min(nu0, (tau0 + k gamma_dot^n) / gamma_dot), kinematic
+tau0 = tau_c / rho and k = K / rho; the air is Newtonian. No surface tension.
+
+A periodic layer cannot carry the along-slope gravity in ``g``: interFoam's p_rgh = p - rho
+g.x would then grow along x and not be periodic. There g = (0, -g cos(theta), 0) and the
+drive rho g sin(theta) is a momentum source (vectorSemiImplicitSource) in each phase's cell
+zone (the mesh's lower block is the mud, the upper the air: a flat interface that stays flat).
+"""
+from pathlib import Path
+
+import numpy as np
+
+from .setup import AIR_VISCOSITY, FlowSetup
+
+__all__ = ["write_case", "case_files", "sampling_step"]
+
+_HEADER = """\
+FoamFile
+{{
+    version     2.0;
+    format      ascii;
+    class       {cls};
+    location    "{location}";
+    object      {name};
+}}
+"""
+
+
+def _file(cls, location, name, body) -> str:
+    return _HEADER.format(cls=cls, location=location, name=name) + "\n" + body.strip() + "\n"
+
+
+def _num(value) -> str:
+    return repr(float(value))
+
+
+def sampling_step(times) -> float:
+    """The largest interval [s] (a whole number of microseconds) of which every time is a multiple."""
+    from math import gcd
+
+    ticks = [int(round(t * 1e6)) for t in times if t > 0.0]
+    step = 0
+    for tick in ticks:
+        step = gcd(step, tick)
+    if step == 0:
+        raise ValueError(f"no positive sample time in {times}")
+    return step * 1e-6
+
+
+def _mud_rows(setup: FlowSetup) -> int:
+    """Periodic layer: the number of full mud rows at the bottom (the lower block)."""
+    full = np.all(setup.alpha0 >= 1.0 - 1e-12, axis=1)
+    rows = int(np.argmin(full)) if not full.all() else setup.ny
+    if not (np.all(setup.alpha0[:rows] >= 1.0 - 1e-12) and np.all(setup.alpha0[rows:] <= 1e-12)):
+        raise ValueError("a periodic layer must fill whole rows of cells from the bed up")
+    return rows
+
+
+def block_mesh_dict(setup: FlowSetup) -> str:
+    x0, x1, y1, dz = setup.x0, setup.x1, setup.y1, setup.cell
+    if setup.boundaries == "periodic":
+        ym = _mud_rows(setup) * setup.cell
+        ny_mud = _mud_rows(setup)
+        vertices = [(x0, 0, 0), (x1, 0, 0), (x1, ym, 0), (x0, ym, 0),
+                    (x0, 0, dz), (x1, 0, dz), (x1, ym, dz), (x0, ym, dz),
+                    (x1, y1, 0), (x0, y1, 0), (x1, y1, dz), (x0, y1, dz)]
+        blocks = (f"    hex (0 1 2 3 4 5 6 7) mud ({setup.nx} {ny_mud} 1) simpleGrading (1 1 1)\n"
+                  f"    hex (3 2 8 9 7 6 10 11) air ({setup.nx} {setup.ny - ny_mud} 1) simpleGrading (1 1 1)")
+        boundary = """\
+    bed { type wall; faces ((0 1 5 4)); }
+    left { type cyclic; neighbourPatch right; faces ((0 4 7 3) (3 7 11 9)); }
+    right { type cyclic; neighbourPatch left; faces ((1 2 6 5) (2 8 10 6)); }
+    atmosphere { type patch; faces ((9 11 10 8)); }
+    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7) (3 9 8 2) (7 6 10 11)); }"""
+    else:
+        vertices = [(x0, 0, 0), (x1, 0, 0), (x1, y1, 0), (x0, y1, 0),
+                    (x0, 0, dz), (x1, 0, dz), (x1, y1, dz), (x0, y1, dz)]
+        blocks = f"    hex (0 1 2 3 4 5 6 7) ({setup.nx} {setup.ny} 1) simpleGrading (1 1 1)"
+        boundary = """\
+    bed { type wall; faces ((0 1 5 4)); }
+    upstream { type wall; faces ((0 4 7 3)); }
+    atmosphere { type patch; faces ((3 7 6 2) (1 2 6 5)); }
+    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
+    points = "\n".join(f"    ({_num(x)} {_num(y)} {_num(z)})" for x, y, z in vertices)
+    body = f"""\
+scale 1;
+
+vertices
+(
+{points}
+);
+
+blocks
+(
+{blocks}
+);
+
+boundary
+(
+{boundary}
+);
+"""
+    return _file("dictionary", "system", "blockMeshDict", body)
+
+
+def control_dict(setup: FlowSetup) -> str:
+    step = sampling_step(setup.sample_times)
+    fields = " ".join(setup.fields)
+    body = f"""\
+application     interFoam;
+startFrom       startTime;
+startTime       0;
+stopAt          endTime;
+endTime         {_num(setup.t_end)};
+deltaT          {_num(min(1e-4, setup.max_delta_t))};
+writeControl    adjustableRunTime;
+writeInterval   {_num(setup.t_end)};
+purgeWrite      0;
+writeFormat     ascii;
+writePrecision  10;
+writeCompression off;
+timeFormat      general;
+timePrecision   10;
+runTimeModifiable no;
+adjustTimeStep  yes;
+maxCo           {_num(setup.max_courant)};
+maxAlphaCo      {_num(setup.max_courant)};
+maxDeltaT       {_num(min(setup.max_delta_t, step))};
+
+functions
+{{
+    samples
+    {{
+        type            writeObjects;
+        libs            (utilityFunctionObjects);
+        objects         ({fields});
+        writeOption     anyWrite;
+        writeControl    adjustableRunTime;
+        writeInterval   {_num(step)};
+    }}
+}}
+"""
+    return _file("dictionary", "system", "controlDict", body)
+
+
+def fv_schemes() -> str:
+    body = """\
+ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; }
+divSchemes
+{
+    div(rhoPhi,U)   Gauss linearUpwind grad(U);
+    div(phi,alpha)  Gauss vanLeer;
+    div(phirb,alpha) Gauss linear;
+    div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
+}
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+"""
+    return _file("dictionary", "system", "fvSchemes", body)
+
+
+def fv_solution() -> str:
+    body = """\
+solvers
+{
+    "alpha.water.*"
+    {
+        nAlphaCorr      2;
+        nAlphaSubCycles 1;
+        cAlpha          1;
+        MULESCorr       yes;
+        nLimiterIter    5;
+        solver          smoothSolver;
+        smoother        symGaussSeidel;
+        tolerance       1e-8;
+        relTol          0;
+    }
+    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
+    p_rgh { solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }
+    p_rghFinal { $p_rgh; relTol 0; }
+    "U.*" { solver PBiCGStab; preconditioner DILU; tolerance 1e-8; relTol 0; }
+}
+
+PIMPLE
+{
+    momentumPredictor   yes;
+    nOuterCorrectors    1;
+    nCorrectors         3;
+    nNonOrthogonalCorrectors 0;
+}
+
+relaxationFactors { equations { ".*" 1; } }
+"""
+    return _file("dictionary", "system", "fvSolution", body)
+
+
+def decompose_par_dict(setup: FlowSetup, processes: int) -> str:
+    split = f"({processes} 1 1)" if setup.boundaries == "flume" else f"(1 {processes} 1)"
+    body = f"""\
+numberOfSubdomains {processes};
+method          simple;
+coeffs
+{{
+    n           {split};
+}}
+"""
+    return _file("dictionary", "system", "decomposeParDict", body)
+
+
+def gravity_field(setup: FlowSetup) -> str:
+    gx, gy, gz = setup.gravity
+    if setup.boundaries == "periodic":
+        gx = 0.0          # the along-slope drive is a momentum source (module doc)
+    body = f"dimensions      [0 1 -2 0 0 0 0];\nvalue           ({_num(gx)} {_num(gy)} {_num(gz)});\n"
+    return _file("uniformDimensionedVectorField", "constant", "g", body)
+
+
+def transport_properties(setup: FlowSetup) -> str:
+    body = f"""\
+phases (water air);
+
+water
+{{
+    transportModel  HerschelBulkley;
+    HerschelBulkleyCoeffs
+    {{
+        k       [0 2 -1 0 0 0 0] {_num(setup.k)};
+        n       [0 0 0 0 0 0 0] {_num(setup.n)};
+        tau0    [0 2 -2 0 0 0 0] {_num(setup.tau0)};
+        nu0     [0 2 -1 0 0 0 0] {_num(setup.nu0)};
+    }}
+    rho     [1 -3 0 0 0 0 0] {_num(setup.rho)};
+}}
+
+air
+{{
+    transportModel  Newtonian;
+    nu      [0 2 -1 0 0 0 0] {_num(AIR_VISCOSITY)};
+    rho     [1 -3 0 0 0 0 0] {_num(setup.rho_air)};
+}}
+
+sigma   [1 0 -2 0 0 0 0] 0;
+"""
+    return _file("dictionary", "constant", "transportProperties", body)
+
+
+def fv_options(setup: FlowSetup) -> str:
+    """Periodic layer: rho g sin(theta) [N/m^3] along x in the mud zone, rho_air g sin(theta) in the air."""
+    gx = setup.gravity[0]
+    sources = []
+    for zone, rho in (("mud", setup.rho), ("air", setup.rho_air)):
+        sources.append(f"""\
+{zone}Drive
+{{
+    type            vectorSemiImplicitSource;
+    active          yes;
+    selectionMode   cellZone;
+    cellZone        {zone};
+    volumeMode      specific;
+    injectionRateSuSp
+    {{
+        U           (({_num(rho * gx)} 0 0) 0);
+    }}
+}}
+""")
+    return _file("dictionary", "constant", "fvOptions", "\n".join(sources))
+
+
+def _patches(setup: FlowSetup, kind: str) -> str:
+    """The boundaryField of field ``kind`` (U, p_rgh or alpha)."""
+    walls = ("bed",) if setup.boundaries == "periodic" else ("bed", "upstream")
+    wall = {"U": "type noSlip;", "p_rgh": "type fixedFluxPressure; value uniform 0;",
+            "alpha": "type zeroGradient;"}[kind]
+    atmosphere = {"U": "type pressureInletOutletVelocity; value uniform (0 0 0);",
+                  "p_rgh": "type totalPressure; p0 uniform 0; value uniform 0;",
+                  "alpha": "type inletOutlet; inletValue uniform 0; value uniform 0;"}[kind]
+    lines = [f"    {name} {{ {wall} }}" for name in walls]
+    lines.append(f"    atmosphere {{ {atmosphere} }}")
+    if setup.boundaries == "periodic":
+        lines += ["    left { type cyclic; }", "    right { type cyclic; }"]
+    lines.append("    frontAndBack { type empty; }")
+    return "boundaryField\n{\n" + "\n".join(lines) + "\n}\n"
+
+
+def alpha_field(setup: FlowSetup) -> str:
+    values = np.clip(np.asarray(setup.alpha0, float).ravel(), 0.0, 1.0)   # cell i + nx j
+    listing = "\n".join(repr(float(v)) if 0.0 < v < 1.0 else str(int(v)) for v in values)
+    body = (f"dimensions      [0 0 0 0 0 0 0];\n\n"
+            f"internalField   nonuniform List<scalar>\n{values.size}\n(\n{listing}\n)\n;\n\n"
+            + _patches(setup, "alpha"))
+    return _file("volScalarField", "0", "alpha.water", body)
+
+
+def velocity_field(setup: FlowSetup) -> str:
+    body = "dimensions      [0 1 -1 0 0 0 0];\n\ninternalField   uniform (0 0 0);\n\n" + _patches(setup, "U")
+    return _file("volVectorField", "0", "U", body)
+
+
+def pressure_field(setup: FlowSetup) -> str:
+    body = "dimensions      [1 -1 -2 0 0 0 0];\n\ninternalField   uniform 0;\n\n" + _patches(setup, "p_rgh")
+    return _file("volScalarField", "0", "p_rgh", body)
+
+
+def case_files(setup: FlowSetup, processes: int = 1) -> dict:
+    """{relative path: text} of the whole case folder."""
+    files = {
+        "system/blockMeshDict": block_mesh_dict(setup),
+        "system/controlDict": control_dict(setup),
+        "system/fvSchemes": fv_schemes(),
+        "system/fvSolution": fv_solution(),
+        "system/decomposeParDict": decompose_par_dict(setup, processes),
+        "constant/g": gravity_field(setup),
+        "constant/transportProperties": transport_properties(setup),
+        "constant/turbulenceProperties": _file("dictionary", "constant", "turbulenceProperties",
+                                               "simulationType  laminar;"),
+        "0/U": velocity_field(setup),
+        "0/p_rgh": pressure_field(setup),
+        "0/alpha.water": alpha_field(setup),
+    }
+    if setup.boundaries == "periodic":
+        files["constant/fvOptions"] = fv_options(setup)
+    return files
+
+
+def write_case(folder, setup: FlowSetup, processes: int = 1) -> Path:
+    """Write the case folder (created if needed) and return it."""
+    folder = Path(folder)
+    for relative, text in case_files(setup, processes).items():
+        path = folder / relative
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return folder

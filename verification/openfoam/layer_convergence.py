@@ -1,0 +1,79 @@
+"""Mesh convergence of interFoam's HB layer (open-channel-hb) against exact steady profiles.
+
+``python -m verification.openfoam.layer_convergence [--cells 0.1,0.05,0.025] [--t-end 16]``
+runs the periodic layer at each cell size (one after the other, one core) and prints the
+relative L2 error of u(z) at t_end against
+
+* the exact steady profile of interFoam's own capped law
+  (:func:`~verification.openfoam.biviscous.biviscous_open_channel_velocity`): the
+  discretisation error, which must fall with the cell size;
+* the exact Herschel-Bulkley profile (``analytic.open_channel_velocity``): that error plus
+  the cap's model difference (3.6 % at nu0 = B tau_c / rho = 3 m^2/s),
+
+and the observed order between successive meshes. The test's tolerances come from it.
+"""
+import argparse
+import math
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["layer_errors", "main"]
+
+
+def layer_errors(folder, t=None) -> dict:
+    """{"biviscous", "exact", "t", "cells_across"} of an open-channel-hb results folder of the adapter."""
+    import json
+
+    from analytic import open_channel_velocity
+
+    from ..casefile import load_case_file
+    from ..compare import relative_l2_error
+    from ..tables import read_table
+    from .biviscous import biviscous_open_channel_velocity
+
+    folder = Path(folder)
+    params = load_case_file(folder / "case.toml").parameters
+    nu0 = json.loads((folder / "openfoam.json").read_text())["nu0_m2_s"]
+    rows = read_table(folder / "velocity_profile.csv").rows
+    t = max(r[1] for r in rows) if t is None else t
+    z = np.array([r[2] for r in rows if r[1] == t])
+    u = np.array([r[3] for r in rows if r[1] == t])
+    law, theta = params.rheology.law(), math.atan(params.slope_percent / 100.0)
+    capped = biviscous_open_channel_velocity(z, depth=params.depth, slope=theta, rho=params.rho, tau_c=law.tau_c,
+                                             K=law.K, n=law.n, nu0=nu0)
+    exact = open_channel_velocity(z, depth=params.depth, slope=theta, rho=params.rho, rheology=law)
+    return {"biviscous": relative_l2_error(u, capped), "exact": relative_l2_error(u, exact), "t": t,
+            "cells_across": z.size}
+
+
+def main(argv=None) -> int:
+    from .adapter import run_case
+    from .errors import AdapterError
+
+    parser = argparse.ArgumentParser(prog="python -m verification.openfoam.layer_convergence")
+    parser.add_argument("--cells", default="0.1,0.05,0.025", help="cell sizes [m], coarsest first")
+    parser.add_argument("--t-end", type=float, default=16.0, help="end time [s] (steady to ~0.1 %% by 16 s)")
+    args = parser.parse_args(argv)
+    cells = [float(c) for c in args.cells.split(",")]
+    previous = None
+    print("cell [m]  cells across  L2 vs capped-HB exact  L2 vs HB exact  order")
+    with tempfile.TemporaryDirectory() as work:
+        for cell in cells:
+            try:
+                folder = run_case("open-channel-hb", Path(work) / f"c{cell:g}", overrides=[f"t_end={args.t_end!r}"],
+                                  cell=cell, progress=False, log=lambda *a, **k: None)
+            except AdapterError as error:
+                print(f"error: {error}", file=sys.stderr)
+                return 2
+            e = layer_errors(folder)
+            order = "" if previous is None else f"{math.log(previous[1] / e['biviscous']) / math.log(previous[0] / cell):.2f}"
+            print(f"{cell:<9g} {e['cells_across']:<13d} {e['biviscous']:<22.4%} {e['exact']:<15.4%} {order}")
+            previous = (cell, e["biviscous"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,357 @@
+"""The OpenFOAM adapter (verification.openfoam): its dictionaries, its converter, its errors,
+and real interFoam runs through the adapter and the scorer.
+
+The unit tests need no OpenFOAM. The real runs need interFoam on PATH (Debian: apt-get install
+openfoam): without it they are skipped, or fail when MUDDY_REQUIRE_OPENFOAM=1 (a CI that
+installs OpenFOAM must not skip them silently).
+"""
+import json
+import math
+import os
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from verification.cases import CASES
+from verification.overrides import apply_overrides
+from verification.openfoam import cases as of_cases
+from verification.openfoam.adapter import resolve
+from verification.openfoam.biviscous import biviscous_open_channel_velocity, crossover_shear_rate
+from verification.openfoam.convert import (MODEL, column_depths, flume_tables, read_internal_field,
+                                           time_folders)
+from verification.openfoam.dictionaries import case_files, sampling_step, write_case
+from verification.openfoam.errors import INSTALL_HINT, AdapterError
+from verification.openfoam.fill import cell_fractions, clip_to_box, polygon_area
+from verification.openfoam.settings import OpenFOAMSettings, papanastasiou_plateau
+
+LAIGLE = CASES["laigle-a"]
+LAYER = CASES["open-channel-hb"]
+
+
+def _laigle(cell=0.02, *overrides):
+    return resolve("laigle-a", ["t_end=0.5", *overrides], cell=cell)[3]
+
+
+# ----------------------------------------------------------------------------- settings
+def test_settings_are_validated_with_a_clear_message():
+    assert OpenFOAMSettings(cell=0.01).threads == 1
+    for kwargs, words in ((dict(cell=0.0), "cell"), (dict(cell=0.01, max_courant=2.0), "max_courant"),
+                          (dict(cell=0.01, threads=0), "threads"), (dict(cell=0.01, nu0_cap=-1.0), "nu0_cap")):
+        with pytest.raises(ValueError, match=words):
+            OpenFOAMSettings(**kwargs)
+
+
+def test_the_default_cap_is_the_papanastasiou_plateau_of_material_a():
+    assert papanastasiou_plateau(19.0, 1410.0, 10.0) == pytest.approx(190.0 / 1410.0, rel=1e-15)
+    assert _laigle().setup.nu0 == pytest.approx(0.134751773, rel=1e-8)
+    assert resolve("laigle-a", ["t_end=0.5"], cell=0.02, nu0_cap=1.0)[3].setup.nu0 == 1.0
+
+
+def test_gravity_constant_matches_the_cases():
+    from verification.cases.common import GRAVITY
+
+    assert of_cases.GRAVITY == GRAVITY
+
+
+# ----------------------------------------------------------------------------- fill
+def test_cell_fractions_integrate_a_triangle_exactly():
+    triangle = [(-0.681, 0.0), (0.0, 0.0), (0.0, 0.143)]
+    x = np.linspace(-0.7, 0.05, 38)
+    y = np.linspace(0.0, 0.2, 11)
+    alpha = cell_fractions(triangle, x, y)
+    assert alpha.min() >= 0.0 and alpha.max() <= 1.0
+    area = float(np.sum(alpha * np.outer(np.diff(y), np.diff(x))))
+    assert area == pytest.approx(0.5 * 0.681 * 0.143, rel=1e-12)
+    assert polygon_area(clip_to_box(triangle, -1, 1, -1, 1)) == pytest.approx(0.5 * 0.681 * 0.143, rel=1e-14)
+    assert clip_to_box(triangle, 0.1, 0.2, 0.0, 1.0) == []
+
+
+# ----------------------------------------------------------------------------- dictionaries
+def test_transport_properties_hold_the_kinematic_herschel_bulkley_law():
+    expressed = _laigle()
+    text = case_files(expressed.setup)["constant/transportProperties"]
+    law = expressed.params.rheology
+    assert "transportModel  HerschelBulkley;" in text
+
+    def value(name):
+        line = next(l for l in text.splitlines() if l.strip().startswith(name + " "))
+        return float(line.split("]")[1].strip(" ;"))
+
+    assert value("tau0") == pytest.approx(law.tau_c / 1410.0, rel=1e-15)
+    assert value("k") == pytest.approx(law.K / 1410.0, rel=1e-15)
+    assert value("n") == pytest.approx(1.0 / 3.0, rel=1e-15)
+    assert value("nu0") == pytest.approx(190.0 / 1410.0, rel=1e-15)
+    assert "sigma   [1 0 -2 0 0 0 0] 0;" in text
+
+
+def _vector(text, key):
+    line = next(l for l in text.splitlines() if l.strip().startswith(key))
+    return [float(v) for v in line.split("(")[1].split(")")[0].split()]
+
+
+def test_gravity_is_tilted_into_the_bed_frame():
+    expressed = _laigle()
+    theta = math.atan(0.21)
+    g = _vector(case_files(expressed.setup)["constant/g"], "value")
+    assert g == pytest.approx([9.81 * math.sin(theta), -9.81 * math.cos(theta), 0.0], rel=1e-15)
+
+
+def test_periodic_layer_drives_each_phase_with_its_own_weight():
+    expressed = resolve("open-channel-hb", [], cell=0.1)[3]
+    files = case_files(expressed.setup)
+    theta = math.atan(0.1025)
+    assert _vector(files["constant/g"], "value") == pytest.approx([0.0, -9.81 * math.cos(theta), 0.0])
+    options = files["constant/fvOptions"]
+    drives = [float(l.split("((")[1].split()[0]) for l in options.splitlines() if "((" in l]
+    assert drives == pytest.approx([9.81 * math.sin(theta), 1e-3 * 9.81 * math.sin(theta)], rel=1e-14)
+    mesh = files["system/blockMeshDict"]
+    assert "mud (4 10 1)" in mesh and "air (4 3 1)" in mesh and "cyclic" in mesh
+
+
+def test_mesh_and_control_dictionaries():
+    expressed = _laigle(0.02)
+    setup = expressed.setup
+    files = case_files(setup, processes=2)
+    assert setup.x0 <= -0.681 < setup.x0 + setup.cell and setup.x1 == pytest.approx(4.0)
+    assert f"({setup.nx} {setup.ny} 1)" in files["system/blockMeshDict"]
+    control = files["system/controlDict"]
+    for line in ("writeFormat     ascii;", "endTime         0.5;", "writeInterval   0.01;", "objects         (alpha.water);",
+                 "adjustTimeStep  yes;", "maxCo           0.5;"):
+        assert line in control
+    assert "numberOfSubdomains 2;" in files["system/decomposeParDict"]
+    assert "momentumPredictor   yes;" in files["system/fvSolution"]
+    assert sampling_step([0.0, 0.5, 1.0, 2.0, 8.0]) == pytest.approx(0.5)
+    assert sampling_step(setup.sample_times) == pytest.approx(0.01)
+
+
+def test_alpha_field_reads_back_to_the_exact_wedge(tmp_path):
+    expressed = _laigle(0.02)
+    setup = expressed.setup
+    write_case(tmp_path, setup)
+    alpha = read_internal_field(tmp_path / "0" / "alpha.water", setup.n_cells)
+    assert alpha == pytest.approx(setup.alpha0.ravel(), abs=1e-15)
+    volume = float(column_depths(alpha, setup).sum() * setup.cell)
+    assert volume == pytest.approx(0.5 * (0.14 / math.sin(math.atan(0.21))) * (0.14 / math.cos(math.atan(0.21))),
+                                   rel=1e-12)
+
+
+# ----------------------------------------------------------------------------- converter
+def _foam_field(values, vector=False):
+    kind = "vector" if vector else "scalar"
+    body = "\n".join(f"({v[0]!r} {v[1]!r} {v[2]!r})" if vector else repr(float(v)) for v in values)
+    return (f"FoamFile\n{{\n    format ascii;\n    class vol{kind.title()}Field;\n}}\n"
+            f"dimensions [0 0 0 0 0 0 0];\n\ninternalField   nonuniform List<{kind}> \n{len(values)}\n(\n{body}\n)\n;\n\n"
+            "boundaryField\n{\n    bed { type zeroGradient; }\n}\n")
+
+
+def test_read_internal_field_forms(tmp_path):
+    import gzip
+
+    (tmp_path / "a").write_text(_foam_field([0.0, 0.25, 1.0]))
+    assert read_internal_field(tmp_path / "a", 3) == pytest.approx([0.0, 0.25, 1.0])
+    (tmp_path / "U").write_text(_foam_field([(1.0, -2e-3, 0.0), (0.5, 1e-7, 0.0)], vector=True))
+    assert read_internal_field(tmp_path / "U", 2) == pytest.approx(np.array([[1.0, -2e-3, 0.0], [0.5, 1e-7, 0.0]]))
+    (tmp_path / "u0").write_text("internalField   uniform (0 0 0);\nboundaryField { }\n")
+    assert read_internal_field(tmp_path / "u0", 4).shape == (4, 3)
+    (tmp_path / "p").write_text("internalField   uniform 2.5;\nboundaryField { }\n")
+    assert read_internal_field(tmp_path / "p", 2) == pytest.approx([2.5, 2.5])
+    with gzip.open(tmp_path / "z.gz", "wt") as handle:
+        handle.write(_foam_field([0.5, 0.5]))
+    assert read_internal_field(tmp_path / "z", 2) == pytest.approx([0.5, 0.5])
+    with pytest.raises(ValueError, match="3 values"):
+        read_internal_field(tmp_path / "a", 5)
+
+
+def test_converter_on_a_synthetic_layer_of_known_integral(tmp_path):
+    """alpha: full cells up to row m_i and a fraction f_i above, so h_i = (m_i + f_i) dy exactly;
+    the tables read the fields from disk as interFoam writes them."""
+    expressed = _laigle(0.02)
+    setup = expressed.setup
+    params = expressed.params
+    x = setup.x_centres
+    exact = np.clip(0.06 - 0.02 * np.abs(x - 0.8), 0.0, None)       # a hat of mud, 6 cm at x = 0.8 m
+    alpha = np.zeros((setup.ny, setup.nx))
+    for i, h in enumerate(exact):
+        full, part = divmod(h / setup.cell, 1.0)
+        alpha[:int(full), i] = 1.0
+        if part > 0.0:
+            alpha[int(full), i] = part
+    for t in setup.sample_times:
+        folder = tmp_path / f"{t:g}"
+        folder.mkdir()
+        (folder / "alpha.water").write_text(_foam_field((alpha if t > 0 else setup.alpha0).ravel()))
+    assert len(time_folders(tmp_path)) == len(setup.sample_times)
+    from verification.openfoam.convert import fields_at
+
+    result = flume_tables(expressed, fields_at(tmp_path, setup, "alpha.water"))
+    t_end = params.t_end
+    _, h = result.curve_at("profiles", MODEL, t_end)
+    assert h == pytest.approx(exact, abs=1e-15)
+    # gauges: the hat is linear between column centres, so the interpolated depth is exact
+    for k, station in enumerate(params.gauges):
+        _, gauge = result.series("gauges", MODEL, "t", "h", gauge=k)
+        assert gauge[-1] == pytest.approx(max(0.0, 0.06 - 0.02 * abs(station - 0.8)), abs=1e-12)
+    # volume front: 5 % of the hat's volume lies beyond x_q, with the columns' piecewise-constant depth
+    _, fronts = result.series("volume_front", MODEL, "t", "x_front")
+    faces = setup.x_faces
+    volumes = exact * setup.cell
+    beyond = np.array([volumes[faces[:-1] >= f].sum() for f in faces[:-1]])
+    k = np.nonzero(beyond >= 0.05 * volumes.sum())[0][-1]
+    assert faces[k] <= fronts[-1] <= faces[k + 1]
+    # at t = 0 the wedge's exact volume front L (sqrt(1 - q) - 1)
+    length = 0.14 / math.sin(math.atan(0.21))
+    assert fronts[0] == pytest.approx(length * (math.sqrt(0.95) - 1.0), abs=1e-4)
+    _, thickness_front = result.series("front", MODEL, "t", "x_front")
+    wet = exact > params.front_threshold
+    assert thickness_front[-1] == pytest.approx(faces[np.nonzero(wet)[0][-1] + 1])
+    assert result.diagnostic(MODEL, "volume_t_end_m2") == pytest.approx(volumes.sum(), rel=1e-12)
+
+
+def test_biviscous_profile_tends_to_the_exact_herschel_bulkley_one():
+    from analytic import open_channel_velocity
+
+    params = LAYER.parameters
+    law, theta = params.rheology.law(), math.atan(params.slope_percent / 100.0)
+    z = np.linspace(0.0, 1.0, 21)
+    exact = open_channel_velocity(z, depth=1.0, slope=theta, rho=1.0, rheology=law, g=9.81)
+    for nu0, bound in ((3.0, 0.08), (3e3, 2e-4), (3e6, 2e-7)):
+        capped = biviscous_open_channel_velocity(z, depth=1.0, slope=theta, rho=1.0, tau_c=law.tau_c, K=law.K,
+                                                 n=law.n, nu0=nu0)
+        assert np.max(np.abs(capped - exact)) / exact.max() < bound
+    gamma_c = crossover_shear_rate(3.0, 0.3, 0.5, 0.5)
+    assert 3.0 * gamma_c == pytest.approx(0.3 + 0.5 * math.sqrt(gamma_c), rel=1e-12)
+
+
+# ----------------------------------------------------------------------------- errors
+def test_cases_the_adapter_cannot_express():
+    with pytest.raises(AdapterError, match="cannot express case 'ritter'"):
+        resolve("ritter", [], cell=0.01)
+    with pytest.raises(AdapterError, match="at least 4"):
+        resolve("laigle-a", [], cell=0.05)
+    with pytest.raises(AdapterError, match="whole rows"):
+        resolve("open-channel-hb", [], cell=0.03)
+    with pytest.raises(AdapterError, match="unknown case"):
+        resolve("laigle", [], cell=0.01)
+    with pytest.raises(AdapterError, match="t_end"):
+        resolve("laigle-a", ["t_end=-1"], cell=0.01)
+
+
+def _main(argv, capsys):
+    from verification.openfoam.__main__ import main
+
+    code = main(argv)
+    return code, capsys.readouterr().err.strip().splitlines()
+
+
+def test_missing_interfoam_is_one_line_naming_the_package(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("PATH", str(tmp_path))
+    code, err = _main(["run", "laigle-a", "--cell", "0.02", "--out", str(tmp_path / "out")], capsys)
+    assert code == 2 and len(err) == 1 and INSTALL_HINT in err[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_inexpressible_case_and_coarse_mesh_exit_2(tmp_path, capsys):
+    code, err = _main(["run", "ritter", "--out", str(tmp_path / "o")], capsys)
+    assert code == 2 and len(err) == 1 and "cannot express" in err[0]
+    code, err = _main(["run", "laigle-a", "--cell", "0.06", "--out", str(tmp_path / "o")], capsys)
+    assert code == 2 and len(err) == 1 and "cells across" in err[0]
+
+
+def test_a_failed_interfoam_run_quotes_its_log_and_leaves_no_results(tmp_path, monkeypatch, capsys):
+    """Fake OpenFOAM tools: blockMesh succeeds, interFoam dies with a FATAL ERROR."""
+    bin_dir, project = tmp_path / "bin", tmp_path / "project"
+    bin_dir.mkdir()
+    (project / "etc").mkdir(parents=True)
+    (project / "etc" / "controlDict").write_text("")
+    (bin_dir / "blockMesh").write_text("#!/bin/sh\necho End\n")
+    (bin_dir / "interFoam").write_text("#!/bin/sh\necho 'Time = 0.001'\necho '--> FOAM FATAL ERROR: '\n"
+                                       "echo 'Maximum number of iterations exceeded'\nexit 1\n")
+    for tool in bin_dir.iterdir():
+        tool.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}")
+    monkeypatch.setenv("WM_PROJECT_DIR", str(project))
+    out = tmp_path / "out"
+    code, err = _main(["run", "laigle-a", "--cell", "0.02", "--set", "t_end=0.1", "--quiet", "--out", str(out)],
+                      capsys)
+    assert code == 2 and len(err) == 1
+    assert "interFoam failed (exit 1)" in err[0] and "Maximum number of iterations exceeded" in err[0]
+    assert not out.exists()
+    assert (tmp_path / "out.failed" / "openfoam" / "log.interFoam").is_file()
+    assert not list(tmp_path.glob(".out.partial-*"))
+
+
+# ----------------------------------------------------------------------------- real interFoam runs
+def _require_openfoam():
+    if shutil.which("interFoam") is None:
+        message = f"interFoam is not on PATH (install OpenFOAM: {INSTALL_HINT})"
+        if os.environ.get("MUDDY_REQUIRE_OPENFOAM") == "1":
+            pytest.fail(message + "; MUDDY_REQUIRE_OPENFOAM=1 requires it")
+        pytest.skip(message)
+
+
+def _run(tmp_path, name, *argv):
+    from verification.openfoam.__main__ import main
+
+    out = tmp_path / name
+    assert main(["run", *argv, "--quiet", "--out", str(out)]) == 0
+    return out
+
+
+def _score(tmp_path, case, folder):
+    from verification.__main__ import main
+
+    out = tmp_path / f"{folder.name}-score"
+    code = main(["score", case, str(folder), "--as", "sph", "--no-figures", "--quiet", "--out", str(out)])
+    metrics = {m["name"]: m for m in json.loads((out / "metrics.json").read_text())}
+    return code, metrics
+
+
+# Measured (python -m verification.openfoam run open-channel-hb --cell C --set t_end=16, relative L2 of
+# u at t_end against biviscous_open_channel_velocity at nu0 = B tau_c / rho = 3 m^2/s): 0.681 % at
+# 10 cells across (0.1 m), 0.246 % at 20 (0.05 m): order 1.47. At t_end = 8 s the layer is not yet
+# steady to this level (0.719 / 0.378 / 0.226 % at 10 / 20 / 40 cells), so the test runs to 16 s.
+LAYER_TOLERANCES = {0.1: 0.010, 0.05: 0.004}
+"""The measured errors and about half of them again (the run is deterministic; a change of
+scheme or solver that loses accuracy fails)."""
+
+
+def test_interfoam_layer_converges_to_the_exact_capped_herschel_bulkley_profile(tmp_path):
+    """open-channel-hb at 10 and 20 cells across to t = 16 s (about 10 s of one core): the error
+    against the exact steady profile of interFoam's own law falls at order >= 1.2 and is within
+    the measured tolerance; against the exact (uncapped) HB profile it is the cap's model
+    difference, 3.7 % (biviscous_open_channel_velocity at nu0 = 3 m^2/s is 3.6 % from it). The
+    scorer reads the folder as an outside 2D code."""
+    _require_openfoam()
+    from verification.compare import observed_order
+    from verification.openfoam.layer_convergence import layer_errors
+
+    errors = {}
+    for cell, tolerance in LAYER_TOLERANCES.items():
+        folder = _run(tmp_path, f"layer-{cell:g}", "open-channel-hb", "--cell", str(cell), "--set", "t_end=16")
+        measured = layer_errors(folder, t=16.0)
+        assert measured["cells_across"] == round(1.0 / cell)
+        errors[cell] = measured["biviscous"]
+        assert errors[cell] <= tolerance, f"cell {cell}: {errors[cell]:.4%} > {tolerance:.2%}"
+        assert 0.025 < measured["exact"] < 0.05
+    assert observed_order(list(errors), list(errors.values())) >= 1.2
+    code, metrics = _score(tmp_path, "open-channel-hb", folder)
+    steady = metrics["openfoam_steady_vs_regularised_l2"]["value"]
+    assert code == 1 and 0.015 < steady < 0.035   # the two regularisations differ by ~2.5 % (module doc)
+
+
+def test_interfoam_laigle_a_tiny_through_the_scorer(tmp_path):
+    """laigle-a at 10 mm cells (14 across the gate) to 1 s, the CI's t_end (about 12 s of one core):
+    the chain writes what the scorer reads, and every asserted metric of the case passes as an
+    outside 2D code (measured: initial volume front 0.015 mm from the exact wedge's, volume front
+    0.78 % from sw1d-exact over [0.5, 1] s, gauge peaks 0.9 / 4.0 % from sw1d's)."""
+    _require_openfoam()
+    folder = _run(tmp_path, "laigle", "laigle-a", "--cell", "0.01", "--set", "t_end=1.0")
+    summary = json.loads((folder / "openfoam.json").read_text())
+    assert summary["cells"] == [69 + 400, 22]     # ceil(L / cell) + flume_length / cell, ceil(1.5 h_g / cell)
+    code, metrics = _score(tmp_path, "laigle-a", folder)
+    assert code == 0, [m["name"] for m in metrics.values() if m.get("asserted") and not m["passed"]]
+    assert metrics["openfoam_initial_volume_front"]["value"] < 1e-4
+    assert metrics["openfoam_vs_sw1d_volume_front"]["value"] < 0.03
