@@ -42,7 +42,7 @@ from .cases import CASES
 from .parameters import (ParameterSet, check_value, describe_range, flatten, from_nested_dict,
                          parameter, parameter_fields)
 
-__all__ = ["CaseFileError", "OutputOptions", "CaseFile", "SECTIONS", "section_of", "load_case_file",
+__all__ = ["CaseFileError", "OutputOptions", "CaseFile", "SECTIONS", "section_of", "file_path_of", "load_case_file",
            "case_file_text", "is_case_file"]
 
 SECTIONS = ("geometry", "material", "numerics", "gauges", "output")
@@ -101,6 +101,12 @@ def section_of(key: str) -> str:
 
 def _file_key(key: str) -> str:
     return _FILE_NAME.get(key, key)
+
+
+def file_path_of(key: str) -> str:
+    """Where a case parameter stands in a case file, as one dotted path: its section, then
+    its key there (``viscous.integration`` -> ``numerics.viscous.integration``)."""
+    return f"{section_of(key)}.{_file_key(key)}"
 
 
 def is_case_file(argument: str) -> bool:

@@ -19,6 +19,7 @@ __all__ = [
     "observed_order",
     "richardson_limit",
     "front_position",
+    "worst",
 ]
 
 
@@ -64,6 +65,16 @@ class Metric:
         return (f"[{flag}] {self.name}: {self.value:.4g} (must be {self.comparison} "
                 f"{self.tolerance:.3g} {self.unit})"
                 f" - {self.description}")
+
+
+def worst(values) -> float:
+    """The largest of ``values``, NaN if any is NaN (or there are none): Python's ``max``
+    keeps whichever comes first of NaN and a number, so a metric that could not be
+    computed at one gauge or time could vanish behind the others."""
+    values = np.asarray(list(values), float)
+    if values.size == 0 or np.isnan(values).any():
+        return math.nan
+    return float(values.max())
 
 
 def _trapezoid(y, x):

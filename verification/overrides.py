@@ -4,7 +4,8 @@
 parameter set; the original is frozen and untouched. Every override is
 
 1. split at the first ``=`` (``key=value``; spaces around either side are ignored);
-2. looked up among the dotted keys of the case (an unknown key raises
+2. looked up among the dotted keys of the case, or as ``show`` writes them
+   (``numerics.viscous.integration`` for ``viscous.integration``; an unknown key raises
    :class:`OverrideError` with a "did you mean" suggestion from :mod:`difflib`);
 3. parsed with the field's type: numbers with ``float()``/``int()``, booleans as
    ``true``/``false``, lists of numbers as ``0.5,1,2`` or ``[0.5, 1, 2]``;
@@ -97,6 +98,15 @@ def set_value(params: ParameterSet, dotted_key: str, value) -> ParameterSet:
     return dataclasses.replace(params, **{head: value})
 
 
+def _case_file_path_to_key(known) -> dict:
+    """The keys as ``show`` writes them (``numerics.viscous.integration``, ``gauges.stations``:
+    section, table, key) -> the parameter's own dotted key (``viscous.integration``, ``gauges``),
+    so that a key copied from ``show`` is taken as it is."""
+    from .casefile import file_path_of
+
+    return {file_path_of(key): key for key in known}
+
+
 def apply_overrides(params: ParameterSet, overrides) -> ParameterSet:
     """Apply ``key=value`` strings; raise :class:`OverrideError` on the first bad one.
 
@@ -109,6 +119,7 @@ def apply_overrides(params: ParameterSet, overrides) -> ParameterSet:
     applied = []
     for text in overrides:
         key, raw = parse_override(text)
+        key = _case_file_path_to_key(known).get(key, key)
         if key not in known:
             raise OverrideError(f"unknown parameter {key!r} for this case{_suggest(key, known)} "
                                 f"(see `python -m verification show CASE`)")

@@ -9,7 +9,7 @@ from hypothesis import example, given, settings, strategies as st
 
 import verification.__main__ as cli
 from verification.casefile import (SECTIONS, CaseFileError, OutputOptions, case_file_text,
-                                   load_case_file, parse_case_text, section_of)
+                                   file_path_of, load_case_file, parse_case_text, section_of)
 from verification.cases import CASES
 from verification.parameters import flatten
 
@@ -26,6 +26,40 @@ def test_every_shipped_case_round_trips_through_its_file(name, tmp_path):
     assert loaded.output == OutputOptions() and loaded.models == CASES[name].models[:1]
     for key in flatten(CASES[name].parameters):
         assert section_of(key) in SECTIONS[:-1]
+
+
+@pytest.mark.parametrize("name", CASE_NAMES)
+def test_every_key_show_writes_is_a_set_key(name):
+    """`show` writes ``[numerics.viscous] integration = ...``: ``--set
+    numerics.viscous.integration=...`` (the path a user reads there) sets the same parameter as
+    ``--set viscous.integration=...``, for every parameter of every case, with its value
+    changed to prove it was applied."""
+    from verification.overrides import apply_overrides
+
+    case = CASES[name]
+    text = case_file_text(case)
+    section, paths = None, []
+    for line in text.splitlines():
+        header = re.fullmatch(r"\[([\w.]+)\]", line.strip())
+        if header:
+            section = header.group(1)
+        elif section and section != "output" and re.match(r"\w+ = ", line):
+            paths.append(f"{section}.{line.split(' = ', 1)[0]}")
+    values = flatten(case.parameters)
+    assert sorted(paths) == sorted(file_path_of(key) for key in values)
+    for key, value in values.items():
+        if isinstance(value, (bool, str, list, tuple)):
+            written = str(value).lower() if isinstance(value, bool) else (
+                ",".join(repr(float(v)) for v in value) if isinstance(value, (list, tuple)) else value)
+            assert flatten(apply_overrides(case.parameters, [f"{file_path_of(key)}={written}"])) == values
+            continue
+        changed = type(value)(value * 0.9) if value != 0 else type(value)(1)
+        try:
+            by_key = flatten(apply_overrides(case.parameters, [f"{key}={changed}"]))
+        except ValueError:
+            continue            # a value the case's range or cross-field checks refuse
+        assert by_key != values
+        assert flatten(apply_overrides(case.parameters, [f"{file_path_of(key)}={changed}"])) == by_key, key
 
 
 def test_omitted_keys_keep_the_defaults_and_sections_override():
@@ -122,7 +156,7 @@ def malformed_case_files(draw):
     return "\n".join(lines) + "\n"
 
 
-@settings(max_examples=150)
+@settings(max_examples=15 * settings.default.max_examples // 4)  # cheap: several times the profile's budget
 @given(text=malformed_case_files())
 @example(text='case = "laigle-a"\n[numerics]\ndp = 1e999\n')
 @example(text='case = "laigle-a"\n[output]\nsnapshot_interval = -1\n')

@@ -5,8 +5,9 @@ Each case runs exactly as ``python -m verification run CASE --ci`` does (the sam
 tolerances live with the metrics in the case modules, each with its justification
 (resolution, expected order, known model differences); this file never loosens them.
 
-Known disagreements are kept visible as strict xfails: if a model improves and the
-comparison starts to pass, the xfail fails and the marker must be removed.
+Known disagreements are pinned from both sides (``assert_fails_exactly``): exactly the named
+metrics fail, each within a bracket, so a model that improves past its tolerance, or gets
+worse, fails the test. Each case's asserted metric names are pinned too (``ASSERTED_AT_CI``).
 
 Each CI run is also written to a run folder and scored from its CSVs alone
 (``python -m verification score``'s code path): the metrics must come back exactly, bit
@@ -72,13 +73,55 @@ def assert_scoring_the_csvs_reproduces_the_run(name, result, folder):
         assert pattern in spec, f"spec {name} does not describe {metric.name} ({pattern})"
 
 
-@pytest.mark.parametrize("name", ["ritter", "ideal-dambreak-slope", "viscous-lock", "deposit-slope",
-                                  "deposit-slump", "laigle-a", "poiseuille-hb"])
+ASSERTED_AT_CI = {
+    "ritter": {"sph_front", "sph_l1_h_body", "sw1d_front_t_end", "sw1d_l1_h_t_end", "sw1d_l1_order"},
+    "ideal-dambreak-slope": {"sph_front", "sph_l1_h_t2T", "sph_max_l1_h", "sw1d_front", "sw1d_max_l1_h"},
+    "viscous-lock": {"sph_front_vs_data", "sph_front_vs_data_early", "sph_max_speed", "sw1d_front_vs_data",
+                     "sw1d_front_vs_similarity"},
+    "deposit-slope": {"sw1d_at_rest", "sw1d_front_shape", "sw1d_max_thickness_over_arrest_depth",
+                      "sw1d_median_thickness_over_arrest_depth"},
+    "deposit-slump": {"sph_at_rest", "sph_body_thickness_over_arrest_depth",
+                      "sph_body_thickness_over_arrest_depth_from_below", "sw1d_at_rest",
+                      "sw1d_max_thickness_over_arrest_depth"},
+    "laigle-a": {"sph-eq14_initial_volume_front", "sph-eq14_relaxed_hydrostatic_pressure", "sph-eq14_stays_in_flume",
+                 "sph-eq14_vs_sw1d_arrival_gauge1", "sph-eq14_vs_sw1d_arrival_gauge2", "sph-eq14_vs_sw1d_peak_gauge1",
+                 "sph-eq14_vs_sw1d_peak_gauge2", "sph-eq14_dry_gauge3", "sph-eq14_vs_sw1d_volume_front",
+                 "sph-eq14_vs_sw1d_front_max_over_time", "sw1d-coussot_outflow", "sw1d-coussot_volume_balance",
+                 "sw1d-exact_initial_volume_front", "sw1d-exact_outflow", "sw1d-exact_volume_balance",
+                 "sw1d_coussot_vs_exact_arrival", "sw1d_coussot_vs_exact_front",
+                 "sw1d_coussot_vs_exact_peak_thickness"},
+    "poiseuille-hb": {"sph_startup_vs_fipy_l2", "sph_steady_vs_exact_hb_l2", "sph_steady_vs_regularised_l2"},
+}
+"""The asserted metrics of each case's CI run, pinned: a metric that stops being computed (or
+turns informational) fails the agreement test instead of passing by its absence."""
+
+
+def assert_asserted_set(result, expected):
+    asserted = {m.name for m in result.metrics if m.asserted}
+    assert asserted == expected, (f"asserted metrics changed: missing {sorted(expected - asserted)}, "
+                                  f"new {sorted(asserted - expected)}")
+
+
+@pytest.mark.parametrize("name", sorted(ASSERTED_AT_CI))
 def test_case_agrees_at_ci_resolution(name, tmp_path):
     result = run_ci(name)
-    assert result.metrics, f"{name} produced no metric"
+    assert_asserted_set(result, ASSERTED_AT_CI[name])
     assert_scoring_the_csvs_reproduces_the_run(name, result, tmp_path)
     assert_passed(result)
+
+
+def assert_fails_exactly(result, brackets):
+    """A known disagreement, pinned from both sides: exactly the metrics of ``brackets`` fail,
+    each with its value inside its (low, high] bracket, and every other asserted metric
+    passes. low is the tolerance (the metric must still fail); high is a regression guard,
+    the value measured on 2026-12-24 (written beside each) and a margin, so a result that gets
+    worse fails too."""
+    failed = {m.name: m for m in result.failures()}
+    assert set(failed) == set(brackets), (f"failing metrics {sorted(failed)}, expected {sorted(brackets)}:\n"
+                                          + "\n".join(m.line() for m in result.metrics))
+    for name, (low, high) in brackets.items():
+        value = failed[name].value
+        assert low < value <= high, f"{failed[name].line()}: outside its known-failure bracket ({low}, {high}]"
 
 
 @pytest.mark.parametrize("name", sorted(name for name, case in CASES.items() if case.convergence))
@@ -105,6 +148,7 @@ def test_sph_error_falls_with_resolution(name):
 
 def test_open_channel_sw1d_uniform_discharge(tmp_path):
     result = run_ci("open-channel-hb", models=("analytic", "sw1d"))
+    assert_asserted_set(result, {"sw1d_uniform_discharge"})
     assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
 
@@ -114,6 +158,8 @@ def test_open_channel_sph_layer(tmp_path):
     from 10 layers is the case's ConvergenceCheck (``test_sph_error_falls_with_resolution``
     reuses this run)."""
     result = run_ci("open-channel-hb", models=("analytic", "sph"))
+    assert_asserted_set(result, {"sph_discharge_vs_regularised", "sph_startup_vs_fipy_l2",
+                                 "sph_steady_vs_regularised_l2"})
     assert_scoring_the_csvs_reproduces_the_run("open-channel-hb", result, tmp_path)
     assert_passed(result)
 
@@ -167,7 +213,7 @@ def test_open_channel_material_a_layer_converges():
     that sub-layer is under ~2 dp, and must approach it: observed order >= 0.6 from dp = 2 to 1 mm
     (measured deficits 0.726 -> 0.411, order 0.82, then 0.121 at 0.5 mm and -0.016 at 0.25 mm: the
     order grows towards the resolved regime; 0.6 is the measured order less a quarter). It is why
-    deposit-slope's SPH deposit stops thick (its strict xfail below), and it shows that this is
+    deposit-slope's SPH deposit stops thick (its known failure below), and it shows that this is
     an error of resolution, not a model difference."""
     from verification.compare import observed_order
 
@@ -183,39 +229,37 @@ def test_open_channel_material_a_layer_converges():
     assert order >= 0.6, (deficits, order)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "the paper's discretisation (eq. 12, single wall line at dp/3) of the free-surface HB "
-    "layer does not converge: 20 layers, steady profile 13.7 % off the regularised one "
-    "(tolerance 12 %), discharge 10.4 % above the regularised one (15.0 % above the exact HB one); "
-    "10 layers 10.1 / 2.3 % (the discharge against the exact one): the single line's "
-    "bed drag (O(dp)) and eq. (12)'s Cleary viscous term (a shear Laplacian x ~0.81 at "
-    "h = 1.3 dp, fixed in dp) err in opposite directions; see verification/cases/open_channel_hb.py"))
-def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line():
+def test_open_channel_sph_layer_with_the_paper_eq12_and_wall_line_fails_by_a_known_amount():
+    """A known failure: the paper's discretisation (eq. 12, single wall line at dp/3) of the
+    free-surface HB layer does not converge. At 20 layers the steady profile is 13.7 % off the
+    regularised one (tolerance 12 %); its discharge 10.4 % above (tolerance 15 %). The single
+    line's bed drag (O(dp)) and eq. (12)'s Cleary viscous term (a shear Laplacian x ~0.81 at
+    h = 1.3 dp, fixed in dp) err in opposite directions (model guide)."""
     case = CASES["open-channel-hb"]
     params = apply_overrides(case.parameters, ["momentum=eq12", "sph_wall_layers=0", "sph.wall_model=repulsive",
                                                "kernel=cubic_spline", "sph.initial_density=reference", "h_factor=1.3"])
-    assert_passed(case.run(params, ("analytic", "sph"), progress=False))
+    result = case.run(params, ("analytic", "sph"), progress=False)
+    assert_fails_exactly(result, {"sph_steady_vs_regularised_l2": (0.12, 0.17)})     # measured 0.1366
 
 
-def test_laigle_sph_eq12_runs_and_agrees_with_sw1d_at_ci_time():
+def test_laigle_sph_eq12_agrees_with_sw1d_at_ci_time_but_its_sheet_wets_a_dry_gauge():
     """The other momentum form (eq. 12; the case default is eq. 14, the paper's choice for
     laigle-a) on the paper's case, sw1d as the reference. Up to the CI end time (1 s) the
     eq. (12) sheet has not yet run far ahead (10.3 % over [0.5, 1] s at dp = 8 mm; at 1.5 s
-    it leads sw1d's volume front by ~23 %, see the case docstring), so the asserted metrics
-    pass here."""
+    it leads sw1d's volume front by ~21 %, the test after next), so its fronts, peaks and
+    arrivals pass, but the sheet's tip, one particle thick (8.6 mm measured), already stands
+    at the 2 m gauge that sw1d leaves dry: a known failure, pinned from both sides."""
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq12",
                                                                          "viscous.integration=explicit"])
     result = case.run(params, ("sw1d", "sph"), progress=False)
     for metric in result.metrics:
         print(metric.line())
-    # the asserted front is the volume front, checked at t = 0 against the exact wedge for
-    # both models (issue 5); the 1-dp thickness front is informational
     asserted = {m.name for m in result.metrics if m.asserted}
     assert {"sph-eq12_vs_sw1d_volume_front", "sph-eq12_initial_volume_front",
             "sw1d-exact_initial_volume_front"} <= asserted
-    assert "sph-eq12_vs_sw1d_front" not in asserted
-    assert_passed(result)
+    assert "sph-eq12_vs_sw1d_front" not in asserted     # the 1-dp thickness front is informational
+    assert_fails_exactly(result, {"sph-eq12_dry_gauge3": (0.004, 0.011)})     # measured 0.00858
 
 
 LAIGLE_EQ12_TO_1_5_S = ["dp=0.008", "t_end=1.5", "relax_steps=1000", "momentum=eq12",
@@ -231,28 +275,28 @@ def test_laigle_eq12_with_the_stress_form_wall_term_agrees_at_1_5_s():
     assert_passed(case.run(params, ("sw1d", "sph"), progress=False))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "the paper's eq. (12) with its Cleary wall term: the leading 5 % of the volume is a sheet "
-    "one particle thick floating ~1.6 dp above the bed line that receives only ~0.18 of the "
-    "wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over [0.75, 1.5] s at "
-    "dp = 8 mm (tolerance 13 %); see verification/cases/laigle_a.py"))
 def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
+    """A known failure: the paper's eq. (12) with its Cleary wall term. The leading 5 % of the
+    volume is a sheet one particle thick floating ~1.6 dp above the bed line that receives only
+    ~0.18 of the wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over
+    [0.75, 1.5] s at dp = 8 mm (tolerance 13 %); everything else passes."""
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S)
-    assert_passed(case.run(params, ("sw1d", "sph"), progress=False))
+    result = case.run(params, ("sw1d", "sph"), progress=False)
+    assert_fails_exactly(result, {"sph-eq12_vs_sw1d_volume_front": (0.13, 0.26)})   # measured 0.2106
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "deposit-slope's SPH deposit stops thick: at sph_dp = 2 mm after 4 s its body is 1.62 h_c "
-    "(bound 1 + h / h_c = 1.39), still creeping at 1.17x the creep bound; on dummy walls 1.48 "
-    "(2.13x), with delta-SPH too 1.50 (1.90x); at 1 mm after 16 s 1.41 h_c (dummy walls and "
-    "delta-SPH: 1.29). Its yielded bed layer is not resolved: a steady 12 mm layer of material A "
-    "carries 0.27 / 0.59 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 / 0.25 mm "
-    "(h = 1.3 dp); see verification/cases/deposit_slope.py"))
-def test_deposit_slope_sph_deposit_at_2mm():
+def test_deposit_slope_sph_deposit_at_2mm_stops_thick_by_a_known_amount():
+    """A known failure, the SPH side of deposit-slope in CI: at sph_dp = 2 mm after 4 s the
+    deposit body is 1.62 h_c (bound 1 + h / h_c = 1.39; from below 0.61 passes) and still creeps
+    at 1.17x the creep bound. Its yielded bed layer is not resolved: a steady 12 mm layer of
+    material A carries 0.27 / 0.59 / 0.88 / 1.02 of the exact HB discharge at dp = 2 / 1 / 0.5 /
+    0.25 mm (h = 1.3 dp; the material-A layer test above). The sw1d metrics pass."""
     case = CASES["deposit-slope"]
     params = apply_overrides(case.parameters, ["sph_dp=0.002", "sph_t_end=4"])
-    assert_passed(case.run(params, ("analytic", "sw1d", "sph"), progress=False))
+    result = case.run(params, ("analytic", "sw1d", "sph"), progress=False)
+    assert_fails_exactly(result, {"sph_body_thickness_over_arrest_depth": (1.39, 1.8),   # measured 1.617
+                                  "sph_at_rest": (1.0, 1.47)})                            # measured 1.173
 
 
 def test_laigle_a_dry_sph_gauge_fails():

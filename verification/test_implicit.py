@@ -72,4 +72,4 @@ def test_laigle_implicit_agrees_with_explicit_at_ci_resolution():
           f"steps {sim_i.step_count} vs {sim_e.step_count}")
     assert front < 0.02
     assert abs(peak) < 0.02
-    assert max(abs(a) for a in arrivals) < 0.02
+    assert np.all(np.abs(arrivals) < 0.02), arrivals     # NaN (a gauge never reached) fails

@@ -230,3 +230,113 @@ def test_scoring_the_folder_of_a_sw1d_run_reproduces_its_metrics_json_byte_for_b
     assert (score_dir / "metrics.json").read_bytes() == (run_dir / "metrics.json").read_bytes()
     assert digest(run_dir) == before
     assert "parameters from" in (score_dir / "score.md").read_text()
+
+
+# ----------------------------------------------------------------------------- missing inputs fail
+_COARSE_LAIGLE = ["dp=0.02", "t_end=0.6", "relax_steps=300", "gauges=[0.3, 0.5]"]
+
+
+@pytest.fixture(scope="module")
+def coarse_laigle_run(tmp_path_factory):
+    """A coarse laigle-a run (dp = 2 cm to 0.6 s, SPH and sw1d) written as `run` writes it."""
+    from verification.output import write_results
+    from verification.overrides import apply_overrides
+
+    case = CASES["laigle-a"]
+    params = apply_overrides(case.parameters, _COARSE_LAIGLE)
+    result = case.run(params, ("sw1d", "sph"), progress=False)
+    folder = tmp_path_factory.mktemp("laigle-coarse")
+    write_results(folder, case, params, ("sw1d", "sph"), result, draw_figures=False)
+    return params, result, folder
+
+
+def _edit_csv(source: Path, target: Path, keep_row):
+    """Copy a run folder's CSVs into ``target``, keeping only the data rows ``keep_row`` accepts
+    (called with the file stem and the row's fields), and its case.toml."""
+    target.mkdir()
+    for path in source.iterdir():
+        if path.suffix not in (".csv", ".toml"):
+            continue
+        lines = path.read_text().splitlines()
+        if path.suffix == ".csv":
+            lines = lines[:1] + [line for line in lines[1:] if keep_row(path.stem, line.split(","))]
+        (target / path.name).write_text("\n".join(lines) + "\n")
+
+
+def test_a_deleted_gauge_fails_run_and_score_with_its_reason(coarse_laigle_run, tmp_path, capsys):
+    """Issue 27: SPH's rows of gauge 0 deleted. In memory (what `run` asserts) and from the CSVs
+    (`score`), its peak and arrival metrics fail, value NaN, 'not computed: no gauges.csv rows of
+    gauge 0', instead of vanishing; score exits 1."""
+    params, result, folder = coarse_laigle_run
+    case = CASES["laigle-a"]
+    label = "sph-eq14"
+    assert result.table("gauges").select(model="sw1d-exact", gauge=0)[-1][4] > params.front_threshold
+    expected = {f"{label}_vs_sw1d_peak_gauge1", f"{label}_vs_sw1d_arrival_gauge1"}
+    assert expected <= {m.name for m in result.metrics if m.asserted and m.passed}   # there before
+
+    from copy import deepcopy
+    edited = deepcopy(result)
+    gauges = edited.table("gauges")
+    gauges.rows = [row for row in gauges.rows if not (row[0] == label and row[1] == 0)]
+    edited.metrics, edited.metric_models, edited.unscored = [], {}, []
+    case.score(params, edited)
+    failed = {m.name: m for m in edited.failures()}
+    assert expected <= set(failed)
+    for name in expected:
+        assert math.isnan(failed[name].value)
+        assert failed[name].description == "not computed: no gauges.csv rows of gauge 0"
+
+    _edit_csv(folder, tmp_path / "res", lambda stem, row: not (stem == "gauges" and row[:2] == [label, "0"]))
+    code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--out", str(tmp_path / "out"),
+                              "--no-figures", "--quiet"], capsys)
+    assert code == 1, (out, err)
+    scored = metrics(tmp_path / "out")
+    for name in expected:
+        assert scored[name]["passed"] is False and scored[name]["value"] == "nan"
+
+
+def test_a_nan_front_fails_run_and_score(coarse_laigle_run, tmp_path, capsys):
+    """Issue 27: NaN written into SPH's front. In memory the front metrics fail (NaN is never a
+    pass); in a CSV it is refused with one line and exit status 2."""
+    params, result, folder = coarse_laigle_run
+    case = CASES["laigle-a"]
+    label = "sph-eq14"
+    from copy import deepcopy
+    edited = deepcopy(result)
+    front = edited.table("front")
+    front.rows = [(*row[:2], math.nan) if row[0] == label else row for row in front.rows]
+    edited.metrics, edited.metric_models, edited.unscored = [], {}, []
+    case.score(params, edited)
+    failed = {m.name for m in edited.failures()}
+    assert f"{label}_vs_sw1d_front_max_over_time" in failed
+
+    _edit_csv(folder, tmp_path / "res", lambda stem, row: True)
+    path = tmp_path / "res" / "front.csv"
+    lines = path.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith(label + ","))
+    lines[k] = ",".join(lines[k].split(",")[:2] + ["nan"])
+    path.write_text("\n".join(lines) + "\n")
+    code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--out", str(tmp_path / "out"),
+                              "--quiet"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "nan" in err.lower(), err
+
+
+def test_a_gauge_an_outside_code_leaves_out_fails(coarse_laigle_run, tmp_path, capsys):
+    """An outside code's gauges.csv without its first station: that gauge's metrics fail (they
+    used to be skipped, and the rest passed); its optional diagnostics are listed as not scored."""
+    params, result, folder = coarse_laigle_run
+    label = "sph-eq14"
+    _edit_csv(folder, tmp_path / "res",
+              lambda stem, row: row[0] == "mine" or (row[0] == label and not (stem == "gauges" and row[1] == "0")))
+    for path in (tmp_path / "res").glob("*.csv"):
+        lines = path.read_text().splitlines()
+        path.write_text("\n".join(lines[:1] + [line.replace(label + ",", "mine,", 1) for line in lines[1:]]) + "\n")
+    (tmp_path / "res" / "diagnostics.csv").unlink()
+    code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--as", "sph", "--out",
+                              str(tmp_path / "out"), "--no-figures", "--quiet"], capsys)
+    assert code == 1, (out, err)
+    scored = metrics(tmp_path / "out")
+    assert scored["mine_vs_sw1d_peak_gauge1"]["passed"] is False
+    assert scored["mine_vs_sw1d_peak_gauge2"]["passed"] is True
+    summary = json.loads((tmp_path / "out" / "score.json").read_text())
+    assert ["mine", "mine_stays_in_flume", "no diagnostics.csv quantity max_x_t_end_m"] in summary["unscored"]

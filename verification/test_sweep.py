@@ -375,7 +375,7 @@ def malformed_specs(draw):
     return "\n".join(lines) + "\n"
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=15 * settings.default.max_examples // 4)  # cheap: several times the profile's budget
 @given(text=malformed_specs())
 @example(text='case = "laigle-a"\n[grid]\ndp = [1e999]\n')
 @example(text="\x00")

@@ -42,7 +42,7 @@ def _derivative(function, at, step):
             - (function(at + 2.0 * step) - function(at - 2.0 * step))) / (12.0 * step)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=3 * settings.default.max_examples // 4)  # a share of the profile's budget
 @given(n=flow_indices, volume=volumes, K=consistencies, t=times,
        fraction=st.floats(0.05, 0.8))
 def test_solves_the_lubrication_equation(n, volume, K, t, fraction):

@@ -85,3 +85,44 @@ def test_invalid_parameters_raise_value_error_naming_field(kwargs, field):
 def test_invalid_B_raises():
     with pytest.raises(ValueError, match="B"):
         HerschelBulkley(1.0, 1.0, 1.0).viscosity(1.0, B=-1.0)
+
+
+def _regularised_stress(rate, tau_c, K, n, B):
+    """eta_B(gamma_dot) gamma_dot, the stress SPH feels (eq. 16), through the numba scalar."""
+    return viscosity_scalar(rate, tau_c, K, n, B) * rate
+
+
+@given(tau_c=yield_stresses, K=consistencies, n=flow_indices, B=st.floats(1e-2, 1e3),
+       rate=shear_rates, factor=st.floats(1.001, 10.0))
+def test_stress_rises_with_the_shear_rate_and_with_tau_c_K_and_B(tau_c, K, n, B, rate, factor):
+    """Monotonicity, the property every flow argument leans on: the exact stress (eq. 5) and
+    the regularised one (eq. 16) rise with the shear rate, with tau_c and with K; the
+    regularised one rises with B (1 - exp(-B gamma_dot) does). A rise of the argument by a
+    factor 1.001-10 never lowers the stress (>=: a small rise can be lost to round-off, or to
+    exp's underflow, but never turn into a fall).
+    The regularised law rises in tau_c on tau_c > 0 only: at tau_c = 0 it is the unregularised
+    power law (``HerschelBulkley.viscosity``), and any yield stress switches eq. (16)'s factor
+    1 - exp(-B gamma_dot) on, lowering the stress below B^-1-ish rates."""
+    exact = HerschelBulkley(tau_c, K, n)
+    assert exact.stress(factor * rate) >= exact.stress(rate)
+    assert HerschelBulkley(tau_c * factor + 1e-3, K, n).stress(rate) >= exact.stress(rate)
+    assert HerschelBulkley(tau_c, K * factor, n).stress(rate) >= exact.stress(rate)
+    base = _regularised_stress(rate, tau_c, K, n, B)
+    assert _regularised_stress(factor * rate, tau_c, K, n, B) >= base
+    if tau_c > 0.0:
+        assert _regularised_stress(rate, tau_c * factor, K, n, B) >= base
+    assert _regularised_stress(rate, tau_c, K * factor, n, B) >= base
+    assert _regularised_stress(rate, tau_c, K, n, B * factor) >= base
+
+
+@given(tau_c=yield_stresses, K=consistencies, n=flow_indices, log_rate=st.floats(-4.0, 4.0),
+       step=st.floats(0.01, 1.0))
+def test_stress_rises_with_n_above_unit_shear_rate_and_falls_below(tau_c, K, n, log_rate, step):
+    """K gamma_dot^n rises with n where gamma_dot > 1 s^-1 and falls where gamma_dot < 1
+    (equal at 1): the flow index sharpens the law about the unit rate, it does not scale it."""
+    rate = 10.0 ** log_rate
+    lower, higher = HerschelBulkley(tau_c, K, n).stress(rate), HerschelBulkley(tau_c, K, n + step).stress(rate)
+    if rate > 1.0:
+        assert higher >= lower
+    elif rate < 1.0:
+        assert higher <= lower

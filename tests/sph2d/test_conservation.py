@@ -35,7 +35,8 @@ def run_and_check_periodic_box(x, v, rho, mass, length, steps, **options):
     """Run the cloud ``steps`` steps in a periodic box (no gravity) with ``options`` of
     SPHParameters, and assert mass (each particle's, exactly; the total to summation order)
     and linear momentum (1e-12 of sum m |v| per step). Returns the simulation."""
-    params = SPHParameters(dp=0.01, rho0=1000.0, B=10.0, sound_speed=5.0, gravity=(0.0, 0.0),
+    options = {"gravity": (0.0, 0.0), **options}
+    params = SPHParameters(dp=0.01, rho0=1000.0, B=10.0, sound_speed=5.0,
                            periodic_x=(0.0, length), periodic_y=(0.0, length), max_density_deviation=1.0,
                            **options)
     sim = Simulation(params, x, fluid_velocities=v, fluid_densities=rho, fluid_masses=mass)
@@ -60,7 +61,7 @@ VISCOUS_PATHS = [{"viscous_integration": "explicit"},
 @pytest.mark.parametrize("viscous", VISCOUS_PATHS, ids=["explicit", "implicit-cg", "implicit-pairwise"])
 @pytest.mark.parametrize("momentum", ["eq12", "eq14"])
 @pytest.mark.parametrize("gradient_correction, morris_fraction", [("off", 0.0), ("stress", 1.0)])
-@settings(max_examples=10)
+@settings(max_examples=settings.default.max_examples // 4)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**20), law=rheologies)
 def test_linear_momentum_and_mass_periodic_box(viscous, momentum, gradient_correction, morris_fraction, seed, law):
     """Both the paper's sums and the default corrected / Morris-split ones (whose pair
@@ -73,7 +74,20 @@ def test_linear_momentum_and_mass_periodic_box(viscous, momentum, gradient_corre
                                gradient_correction=gradient_correction, morris_fraction=morris_fraction, **viscous)
 
 
-@settings(max_examples=8, deadline=None)
+def test_the_momentum_check_catches_a_net_force_far_below_one_pair_term():
+    """Control: the same check fails when a net force acts. A body force of 1e-8 m/s^2 (1e-9 g)
+    on the 144-particle cloud gives an impulse sum m g t about 100x the check's round-off
+    allowance over 40 steps, while one pair force of this cloud is ~1e4x that allowance (the
+    module docstring): a single term that broke antisymmetry would be caught with room."""
+    dp, n_side = 0.01, 12
+    x, v, rho, mass = random_cloud(3, n_side, dp)
+    law = HerschelBulkley(1.0, 1.0, 1.0)
+    run_and_check_periodic_box(x, v, rho, mass, n_side * dp, 40, rheology=law)   # passes without
+    with pytest.raises(AssertionError):
+        run_and_check_periodic_box(x, v, rho, mass, n_side * dp, 40, rheology=law, gravity=(1e-8, 0.0))
+
+
+@settings(max_examples=settings.default.max_examples // 5)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**20), law=rheologies, coefficient=st.floats(0.5, 6.0),
        delta=st.sampled_from([0.0, 0.1]), momentum=st.sampled_from(["eq12", "eq14"]))
 def test_particle_shifting_keeps_mass_and_linear_momentum(seed, law, coefficient, delta, momentum):
@@ -92,7 +106,7 @@ def test_particle_shifting_keeps_mass_and_linear_momentum(seed, law, coefficient
     assert np.max(np.minimum(moved, L - moved)) > 1e-4 * dp
 
 
-@settings(max_examples=10)
+@settings(max_examples=settings.default.max_examples // 4)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**20), law=rheologies)
 def test_angular_momentum_free_cluster_eq12(seed, law):
     dp, n_side, steps = 0.01, 10, 40
@@ -134,7 +148,7 @@ def test_eq14_does_not_conserve_angular_momentum_exactly():
 
 @pytest.mark.parametrize("solver", ["cg", "pairwise"])
 @pytest.mark.parametrize("momentum", ["eq12", "eq14"])
-@settings(max_examples=15)
+@settings(max_examples=3 * settings.default.max_examples // 8)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**20), law=rheologies, log_stiffness=st.floats(-3.0, 4.0),
        with_walls=st.booleans())
 def test_the_implicit_viscous_step_never_raises_the_kinetic_energy(solver, momentum, seed, law, log_stiffness,

@@ -27,7 +27,7 @@ def strain_of(sim):
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
-@settings(max_examples=10)
+@settings(max_examples=settings.default.max_examples // 4)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**20), A=st.lists(st.floats(-2.0, 2.0), min_size=4, max_size=4))
 def test_linear_field_exact_on_jittered_cloud(kernel, seed, A):
     """v = A x on a jittered cluster: interior particles (full support) get D = sym(A) to
@@ -79,7 +79,6 @@ def random_symmetric(seed, low, high):
     return R @ np.diag(rng.uniform(low, high, size=2)) @ R.T
 
 
-@settings(max_examples=40)
 @given(seed=st.integers(0, 2**20), low=st.floats(0.01, 1.5), spread=st.floats(0.0, 1.0))
 def test_correction_matches_floored_inverse(seed, low, spread):
     """L M^-1 with M's eigenvalues floored at CORRECTION_MIN_EIGENVALUE, against numpy."""

@@ -79,7 +79,7 @@ def test_lattice_moments(name, h_over_dp, jitter, seed):
 
 
 @pytest.mark.parametrize("name", KERNEL_NAMES)
-@settings(max_examples=10)
+@settings(max_examples=settings.default.max_examples // 4)  # a share of the profile's budget
 @given(seed=st.integers(0, 2**16), h_factor=st.floats(1.0, 2.0), periodic=st.booleans())
 def test_the_solver_pair_list_gradients_are_antisymmetric(name, seed, h_factor, periodic):
     """The pair list a Simulation builds: for each stored pair (i, j), r_ij is x_i - x_j (the

@@ -7,6 +7,7 @@ no-slip surface), the quadratic no-slip fit, delta-SPH density diffusion and par
 shifting."""
 import dataclasses
 import math
+import os
 
 import numba
 import numpy as np
@@ -16,7 +17,13 @@ from analytic import HerschelBulkley
 from sph2d import SPHParameters, Simulation, Wall, threads
 from sph2d.cases import dam_break_tank, lattice_in_box, poiseuille_channel, wall_segment
 
-pytestmark = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="numba has a single thread here")
+if numba.config.NUMBA_NUM_THREADS < 2:
+    # A 1-core machine cannot run two threads; CI (.ci/run sets NUMBA_NUM_THREADS=2) must.
+    if os.environ.get("CI"):
+        raise RuntimeError("CI runs the thread tests: set NUMBA_NUM_THREADS=2 (numba has "
+                           f"{numba.config.NUMBA_NUM_THREADS} thread here)")
+    pytestmark = pytest.mark.skip(reason="numba has a single thread here (NUMBA_NUM_THREADS < 2); "
+                                         "CI fails instead")
 
 MUD = HerschelBulkley(19.0, 3.5, 1.0 / 3.0)
 PATHS = [dict(viscous_integration="explicit"),

@@ -19,7 +19,7 @@ FRICTIONS = [None, Friction(analytic.HerschelBulkley(19.0, 3.5, 1.0 / 3.0)),
              Friction(analytic.newtonian(0.5))]
 
 
-@settings(max_examples=25)
+@settings(max_examples=5 * settings.default.max_examples // 8)  # a share of the profile's budget
 @given(
     seed=st.integers(0, 2**32 - 1),
     scheme=st.sampled_from(["first", "muscl"]),

@@ -199,9 +199,26 @@ class CaseResult:
         if model is not None:
             self.metric_models[metric.name] = model
 
-    def skip(self, model: str, metric: str, reason: str) -> None:
-        """A metric ``score`` could not compute for ``model`` from its files."""
-        self.unscored.append((model, metric, reason))
+    def missing(self, model: str, metric: str, reason: str, optional: bool = False,
+                asserted: bool = True) -> None:
+        """A metric that cannot be computed for ``model`` from its tables (a missing table or
+        row, a dry gauge, a front that never formed): a failure, value NaN, with ``reason``.
+
+        ``optional``: the case's spec lets an outside code leave this input out (a quantity
+        only some codes have); for such a code the metric is listed as not scored instead.
+        Our own models always write every input, so for them it fails all the same.
+        ``asserted=False``: an informational metric, shown as not computed."""
+        if optional and model not in OUR_LABELS:
+            self.unscored.append((model, metric, reason))
+            return
+        self.add_metric(Metric(metric, math.nan, math.nan, "-", f"not computed: {reason}",
+                               "an asserted metric whose inputs are missing fails; it is never skipped",
+                               asserted=asserted), model=model)
+
+    def not_applicable(self, model: str, metric: str, reason: str) -> None:
+        """A metric the case declares undefined at these parameters (not a missing input):
+        listed with its reason, for every model alike."""
+        self.unscored.append((model, metric, f"not applicable here: {reason}"))
 
     def labels(self, role: str) -> list:
         """The model labels scored in ``role``, in the order they were added."""

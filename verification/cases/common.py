@@ -5,7 +5,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-__all__ = ["timed", "add_sw1d_run", "resample", "caption", "periodic_channel_cells", "GRAVITY", "SPH_KERNELS"]
+__all__ = ["timed", "add_sw1d_run", "resample", "caption", "periodic_channel_cells", "startup_error_vs_fipy",
+           "GRAVITY", "SPH_KERNELS"]
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2] used by every case and passed to every model."""
@@ -68,6 +69,19 @@ def add_sw1d_run(result, model: str, run, x_offset: float = 0.0, n_samples: int 
     elif np.count_nonzero(keep) > 1:
         times, fronts = resample(np.asarray(run.front_times, float)[keep], positions[keep], n_samples)
         result.table("front").extend(model, times, fronts + x_offset)
+
+
+def startup_error_vs_fipy(result, label: str, times) -> float:
+    """max over ``times`` of the relative L2 difference between ``label``'s velocity profile
+    and the FiPy start-up reference (interpolated onto the model's heights); NaN propagates."""
+    from ..compare import relative_l2_error, worst
+
+    errors = []
+    for t in times:
+        y, u = result.curve_at("velocity_profile", label, t, "velocity profile")
+        y_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
+        errors.append(relative_l2_error(u, np.interp(y, y_fipy, u_fipy)))
+    return worst(errors)
 
 
 def caption(case_name: str, params, models) -> str:

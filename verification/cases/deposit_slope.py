@@ -308,7 +308,7 @@ def score(params: DepositParameters, result: CaseResult, case_name="deposit-slop
         x, h_final = result.curve_at("profiles", label, params.t_end)
         max_speed = result.diagnostic(label, "max_speed_t_end_m_s")
         if max_speed is None:
-            result.skip(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
+            result.missing(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
         else:
             result.add_metric(Metric(
                 f"{label}_at_rest", max_speed, params.rest_speed, "m/s", "max |u| at t_end",
@@ -405,7 +405,7 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
                            f"{label}_body_thickness_m": body, f"{label}_body_from_m": rear,
                            f"{label}_body_to_m": tip, f"{label}_max_thickness_m": float(thickness.max())})
     if max_speed is None:
-        result.skip(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
+        result.missing(label, f"{label}_at_rest", "no diagnostics.csv quantity max_speed_t_end_m_s")
     else:
         result.add_metric(Metric(
             f"{label}_at_rest", max_speed / creep_speed, 1.0, "-",
@@ -439,7 +439,7 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
     t_sph, x_sph = result.series("volume_front", label, "t", "x_front")
     match = result.matching_time("volume_front", label, params.sph_t_end)
     if t_sw.size == 0 or match is None:
-        result.skip(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv row at sph_t_end")
+        result.missing(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv row at sph_t_end", optional=True)
         return
     k = int(np.argmin(np.abs(t_sw - params.sph_t_end)))
     sw_front = float(x_sw[k])

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compare import Metric, relative_l1_error
+from ..compare import Metric, relative_l1_error, worst
 from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
@@ -146,14 +146,13 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
     for label in result.labels("sw1d"):
         dx = params.dp / params.sw1d_refinement
         errors = compare_profiles(label)
-        worst = max(errors.values())
         result.add_metric(Metric(
-            f"{label}_max_l1_h", worst, SW1D_MAX_L1_TOLERANCE, "-",
+            f"{label}_max_l1_h", worst(errors.values()), SW1D_MAX_L1_TOLERANCE, "-",
             f"max over Ancey times t/T in {times} of the relative L1 error of h, dx = {1e3 * dx:g} mm",
             SW1D_MAX_L1_JUSTIFICATION), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
-            result.skip(label, f"{label}_front", "no front.csv rows")
+            result.missing(label, f"{label}_front", "no front.csv rows")
             continue
         front = float(np.interp(t_last, front_times, front_positions))
         exact = _threshold_position(profiles[times[-1]], params.front_threshold / scales.depth)
@@ -172,7 +171,7 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         thin = [t for t in times if t > 1.0]
         if thick:
             result.add_metric(Metric(
-                f"{label}_max_l1_h", max(errors[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
+                f"{label}_max_l1_h", worst(errors[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
                 f"max over the Ancey times t/T in {thick} of the relative L1 error of the SPH "
                 "column thickness", SPH_MAX_L1_JUSTIFICATION), model=label)
         fine = params.dp <= 0.005 + 1e-12
@@ -188,10 +187,10 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
                 asserted=fine), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
-            result.skip(label, f"{label}_front", "no front.csv rows")
+            result.missing(label, f"{label}_front", "no front.csv rows")
             continue
         if not np.any(profiles[times[-1]].h >= params.dp / scales.depth):
-            result.skip(label, f"{label}_front", f"the exact layer at t/T = {times[-1]:g} is thinner than "
+            result.not_applicable(label, f"{label}_front", f"the exact layer at t/T = {times[-1]:g} is thinner than "
                         f"dp = {params.dp:g} m everywhere: no position where h = dp to compare with")
             continue
         front_sph = float(np.interp(t_last, front_times, front_positions))

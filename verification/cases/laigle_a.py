@@ -92,7 +92,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compare import Metric, arrival_time, relative_error
+from ..compare import Metric, arrival_time, relative_error, worst
 from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import LOGGER
 from .base import Case, CaseResult
@@ -303,7 +303,7 @@ def _wedge_volume_front(geometry, fraction):
 def _add_initial_volume_front_metric(params, geometry, result, model, spacing, what):
     t, x_q = _volume_front_series(result, model)
     if t.size == 0 or abs(t[0]) > 1e-6:
-        result.skip(model, f"{model}_initial_volume_front", "no volume_front.csv row at t = 0")
+        result.missing(model, f"{model}_initial_volume_front", "no volume_front.csv row at t = 0")
         return
     exact = _wedge_volume_front(geometry, params.front_volume_fraction)
     result.add_metric(Metric(
@@ -337,8 +337,8 @@ def _sw1d_metrics(params, geometry, result):
         volume1 = result.diagnostic(label, "volume_t_end_m2")
         outflow = result.diagnostic(label, "outflow_m2")
         if None in (volume0, volume1, outflow):
-            result.skip(label, f"{label}_volume_balance", "no diagnostics.csv quantities volume_t0_m2, "
-                        "volume_t_end_m2, outflow_m2")
+            result.missing(label, f"{label}_volume_balance", "no diagnostics.csv quantities volume_t0_m2, "
+                        "volume_t_end_m2, outflow_m2", optional=True)
             continue
         reference = mass0 if mass0 is not None else volume0
         balance = abs(volume1 + outflow - reference) / reference
@@ -360,16 +360,17 @@ def _sw1d_metrics(params, geometry, result):
             justification = ("an independent solver of the same shallow-water equations should agree "
                              "with sw1d-exact within the 5 % the Coussot (1994) fit is allowed")
         name = label.replace("-", "_")
-        peak_deviation, arrival_deviation = 0.0, 0.0
+        peaks, arrivals = [], []      # over the gauges sw1d-exact wets; NaN where label has none
         for gauge in range(len(params.gauges)):
             t_e, h_e = _gauge_series(result, "sw1d-exact", gauge)
             t_c, h_c = _gauge_series(result, label, gauge)
-            if h_e.max() <= params.front_threshold or h_c.size == 0:
+            if h_e.max() <= params.front_threshold:
                 continue
-            peak_deviation = max(peak_deviation, relative_error(h_c.max(), h_e.max()))
+            peaks.append(relative_error(h_c.max(), h_e.max()) if h_c.size else math.nan)
             arrival_e = arrival_time(t_e, h_e, params.front_threshold)
-            arrival_c = arrival_time(t_c, h_c, params.front_threshold)
-            arrival_deviation = max(arrival_deviation, abs(arrival_c - arrival_e) / arrival_e)
+            arrival_c = arrival_time(t_c, h_c, params.front_threshold) if h_c.size else math.nan
+            arrivals.append(abs(arrival_c - arrival_e) / arrival_e)     # NaN if label never arrives
+        peak_deviation, arrival_deviation = worst(peaks), worst(arrivals)
         if result.has("gauges", label):
             who = "Coussot" if label == "sw1d-coussot" else label
             result.add_metric(Metric(f"{name}_vs_exact_peak_thickness", peak_deviation, 0.05, "-",
@@ -379,9 +380,10 @@ def _sw1d_metrics(params, geometry, result):
                                      "max over gauges of the relative difference in arrival time",
                                      justification), model=label)
         else:
-            result.skip(label, f"{name}_vs_exact_peak_thickness", "no gauges.csv rows")
+            for metric in ("peak_thickness", "arrival"):
+                result.missing(label, f"{name}_vs_exact_{metric}", "no gauges.csv rows")
         if not result.has("front", label):
-            result.skip(label, f"{name}_vs_exact_front", "no front.csv rows")
+            result.missing(label, f"{name}_vs_exact_front", "no front.csv rows")
             continue
         front_e = _front_at(result, "sw1d-exact", params.t_end)
         front_c = _front_at(result, label, params.t_end)
@@ -407,8 +409,8 @@ def _sph_metrics(params, geometry, result):
         implicit = params.viscous.integration == "implicit"
         pressure_error = result.diagnostic(label, "relaxed_pressure_error")
         if pressure_error is None:
-            result.skip(label, f"{label}_relaxed_hydrostatic_pressure",
-                        "no diagnostics.csv quantity relaxed_pressure_error")
+            result.missing(label, f"{label}_relaxed_hydrostatic_pressure",
+                        "no diagnostics.csv quantity relaxed_pressure_error", optional=True)
         else:
             result.add_metric(Metric(
                 f"{label}_relaxed_hydrostatic_pressure", pressure_error,
@@ -432,7 +434,7 @@ def _sph_metrics(params, geometry, result):
                     "(the default) 2.2 % at dp = 3 mm.")
         max_x = result.diagnostic(label, "max_x_t_end_m")
         if max_x is None:
-            result.skip(label, f"{label}_stays_in_flume", "no diagnostics.csv quantity max_x_t_end_m")
+            result.missing(label, f"{label}_stays_in_flume", "no diagnostics.csv quantity max_x_t_end_m", optional=True)
         else:
             result.add_metric(Metric(
                 f"{label}_stays_in_flume", max_x, params.flume_length, "m",
@@ -451,11 +453,16 @@ def _sph_metrics(params, geometry, result):
             model="sph-eq14")
 
 
+def _front_max_over_time_tolerance(params) -> float:
+    """15 % where the resolution meets it (dp <= 5 mm); coarser, a regression guard of 18 %."""
+    return 0.15 if params.dp <= 0.005 + 1e-12 else 0.18
+
+
 def _sph_vs_sw1d(params, result, label):
     percent = f"{100 * params.front_volume_fraction:g} %"
     t_v, x_v = _volume_front_series(result, label)
     if t_v.size == 0:
-        result.skip(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv rows")
+        result.missing(label, f"{label}_vs_sw1d_volume_front", "no volume_front.csv rows")
     else:
         x_v_sw = np.interp(t_v, *_volume_front_series(result, "sw1d-exact"))
         late = t_v >= 0.5 * params.t_end - 1e-9
@@ -482,7 +489,8 @@ def _sph_vs_sw1d(params, result, label):
             "threshold that a one-particle sheet passes or not (issue 5)",
             asserted=True), model=label)
     if not result.has("front", label):
-        result.skip(label, f"{label}_vs_sw1d_front", "no front.csv rows")
+        result.missing(label, f"{label}_vs_sw1d_front", "no front.csv rows", asserted=False)
+        result.missing(label, f"{label}_vs_sw1d_front_max_over_time", "no front.csv rows")
     else:
         front_sph = _front_at(result, label, params.t_end)
         front_sw = _front_at(result, "sw1d-exact", params.t_end)
@@ -501,27 +509,32 @@ def _sph_vs_sw1d(params, result, label):
         window = t_s >= min(0.3, 0.5 * params.t_end)
         x_w = np.interp(t_s[window], t_w_all, x_w_all)
         x_s = x_s_all[window]
-        fine = params.dp <= 0.005 + 1e-12
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_front_max_over_time", float(np.max(np.abs(x_s - x_w) / x_w)), 0.15, "-",
+            f"{label}_vs_sw1d_front_max_over_time", float(np.max(np.abs(x_s - x_w) / x_w)),
+            _front_max_over_time_tolerance(params), "-",
             f"max over t in [{t_s[window][0]:.2g}, {params.t_end:g}] s of |x_front(SPH) - x_front(sw1d)| / "
-            f"x_front(sw1d) ({'asserted at dp <= 5 mm' if fine else 'informational at dp > 5 mm'})",
+            f"x_front(sw1d)",
             "the early front (gate removal, not shallow) is where the models differ most; measured "
-            "15.6 / 14.0 / 11.8 % at dp = 8 / 5 / 3 mm (t_end = 1.5 s; 16.4 % at the CI's 8 mm and 1 s), "
-            "falling with dp: 15 %, asserted where the resolution meets it (dp <= 5 mm)",
-            asserted=fine), model=label)
-    if not result.has("gauges", label):
-        result.skip(label, f"{label}_vs_sw1d_peak_gaugeN", "no gauges.csv rows")
-        return
+            "15.6 / 14.0 / 11.8 % at dp = 8 / 5 / 3 mm (t_end = 1.5 s; 16.3 % at the CI's 8 mm and 1 s), "
+            "falling with dp: 15 % at dp <= 5 mm; coarser, a regression guard of 18 % (measured 16.3 %, "
+            "2026-12-24)"), model=label)
     for gauge, station in enumerate(params.gauges):
         t_s, h_s = _gauge_series(result, label, gauge)
         t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
         if h_w.max() <= params.front_threshold:
-            result.notes.append(f"{label}: gauge {gauge + 1} at x = {station:g} m is dry in sw1d up to "
-                                f"t_end = {params.t_end:g} s; not compared")
+            if h_s.size == 0:
+                result.missing(label, f"{label}_dry_gauge{gauge + 1}", f"no gauges.csv rows of gauge {gauge}")
+                continue
+            result.add_metric(Metric(
+                f"{label}_dry_gauge{gauge + 1}", float(h_s.max()), 0.5 * params.dp, "m",
+                f"peak thickness at x = {station:g} m, a gauge sw1d leaves dry up to t_end = {params.t_end:g} s",
+                "SPH trails sw1d (the volume front's model difference), so where sw1d has not arrived SPH "
+                "must not have either: its peak stays below its own arrival threshold dp/2"), model=label)
             continue
         if h_s.size == 0:
-            result.skip(label, f"{label}_vs_sw1d_peak_gauge{gauge + 1}", f"no gauges.csv rows of gauge {gauge}")
+            for metric in ("peak", "arrival"):
+                result.missing(label, f"{label}_vs_sw1d_{metric}_gauge{gauge + 1}",
+                               f"no gauges.csv rows of gauge {gauge}")
             continue
         # a gauge that sw1d wets and SPH leaves dry fails: no reading, both differences inf
         peak = relative_error(h_s.max(), h_w.max()) if h_s.max() > 0.0 else math.inf
@@ -638,8 +651,11 @@ or read with `--reference DIR`.
 * per gauge N that sw1d-exact wets: `MODEL_vs_sw1d_peak_gaugeN` (relative difference of the peak h;
   must be <= max(0.25, 1.5 dp / peak)) and `MODEL_vs_sw1d_arrival_gaugeN` (of the time h first exceeds
   dp/2, sw1d's front_threshold; must be <= {0.2 if params.dp > 0.005 + 1e-12 else 0.13:g}); inf, a failure, if your gauge stays dry.
+* per gauge N that sw1d-exact leaves dry: `MODEL_dry_gaugeN` = your peak h there [m]; must be <= dp / 2.
 * `MODEL_vs_sw1d_front_max_over_time`: max over t >= 0.3 s of the same for the thickness-threshold fronts;
-  must be <= 0.15 ({"asserted" if params.dp <= 0.005 + 1e-12 else "informational at dp > 5 mm"}).
+  must be <= {_front_max_over_time_tolerance(params):g}.
+* A metric above whose table or gauge rows are missing fails (value NaN); only the diagnostics'
+  metrics are listed as not scored when you leave a quantity out.
 * informational: `MODEL_vs_sw1d_front` (at t_end).
 
 `--as sw1d`:

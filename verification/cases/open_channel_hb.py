@@ -92,7 +92,7 @@ from ..compare import Metric, relative_error, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import GRAVITY, SPH_KERNELS, periodic_channel_cells, timed
+from .common import GRAVITY, SPH_KERNELS, periodic_channel_cells, startup_error_vs_fipy, timed
 from .poiseuille_hb import _row_profile
 
 __all__ = ["OpenChannelParameters", "CASE", "run", "simulate", "score"]
@@ -237,7 +237,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
     for label in result.labels("sw1d"):
         rows = result.rows("discharge", model=label)
         if not rows:
-            result.skip(label, f"{label}_uniform_discharge", "no discharge.csv row")
+            result.missing(label, f"{label}_uniform_discharge", "no discharge.csv row")
             continue
         # the row nearest to mid-channel at the latest time
         t_last = max(r[1] for r in rows)
@@ -283,13 +283,8 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "-4.2 %; the Morris rows (cubic, from rho0) 8.9 % at 20 layers: 15 %"),
             model=label)
         if "analytic" in result.models and times:
-            errors = []
-            for t in times:
-                z, u = result.curve_at("velocity_profile", label, t, "velocity profile")
-                z_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
-                errors.append(relative_l2_error(u, np.interp(z, z_fipy, u_fipy)))
             result.add_metric(Metric(
-                f"{label}_startup_vs_fipy_l2", max(errors), startup_tolerance, "-",
+                f"{label}_startup_vs_fipy_l2", startup_error_vs_fipy(result, label, times), startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model (FiPy within 0.05 % of an explicit finite-difference solution at "
                 "100 and 200 cells). Dummy rows, h = 2 dp, hydrostatic damped start: 5.1 / 0.87 / 0.97 % "

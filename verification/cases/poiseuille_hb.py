@@ -37,7 +37,7 @@ from ..compare import Metric, relative_l2_error
 from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousParameters, parameter
 from ..runtime import run_sph
 from .base import Case, CaseResult, ConvergenceCheck
-from .common import SPH_KERNELS, periodic_channel_cells, timed
+from .common import SPH_KERNELS, periodic_channel_cells, startup_error_vs_fipy, timed
 
 __all__ = ["PoiseuilleParameters", "CASE", "run", "simulate", "score", "sph_tolerances", "wall_repulsion"]
 
@@ -196,14 +196,8 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             f"the SPH tolerance above plus the regularisation's own departure, "
             f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"), model=label)
         if "analytic" in result.models and times:
-            worst = 0.0
-            for t in times:
-                y, u = result.curve_at("velocity_profile", label, t, "velocity profile")
-                y_fipy, u_fipy = result.curve_at("velocity_profile", "fipy", t, "FiPy profile")
-                fipy = np.interp(y, y_fipy, u_fipy)
-                worst = max(worst, relative_l2_error(u, fipy))
             result.add_metric(Metric(
-                f"{label}_startup_vs_fipy_l2", worst, startup_tolerance, "-",
+                f"{label}_startup_vs_fipy_l2", startup_error_vs_fipy(result, label, times), startup_tolerance, "-",
                 f"max over t in {times} s of the relative L2 of SPH vs the FiPy start-up",
                 "same regularised model; the early profiles are thin boundary layers near the walls "
                 "(a few dp thick at t = 0.25 s) where SPH's wall treatment matters most. Measured with "

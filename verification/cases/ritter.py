@@ -206,7 +206,7 @@ def score(params: RitterParameters, result: CaseResult) -> CaseResult:
                 "0.7 allows for the pre-asymptotic range at these resolutions",
                 comparison=">="), model=label)
         else:
-            result.skip(label, f"{label}_l1_order", "no coarse_profiles.csv rows (the run at 2 dx)")
+            result.missing(label, f"{label}_l1_order", "no coarse_profiles.csv rows (the run at 2 dx)", optional=True)
         x_front = front_position(x, h, params.front_threshold)
         exact_at_threshold = _ritter_threshold_position(params.t_end, h0, params.front_threshold)
         front_error = abs(x_front - exact_at_threshold) / exact_front
@@ -252,7 +252,7 @@ def _score_sph(params, result, label, x_exact):
         "10 % coarser"), model=label)
     t_match = result.matching_time("front", label, params.t_end)
     if t_match is None:
-        result.skip(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
+        result.missing(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
         return
     front = result.rows("front", model=label, t=t_match)[0][2]
     exact_at_dp = _ritter_threshold_position(params.t_end, h0, dp)

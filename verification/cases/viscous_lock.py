@@ -242,7 +242,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
         dx = params.dp / params.sw1d_refinement
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
-            result.skip(label, f"{label}_front_vs_data", "no front.csv rows")
+            result.missing(label, f"{label}_front_vs_data", "no front.csv rows")
             continue
         deviation = max_relative_deviation(front_times, front_positions, t_data, x_data,
                                            t_min=params.compare_from, t_max=params.t_end)
@@ -271,7 +271,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
         t_sph, x_sph = result.series("front", label, "t", "x_front")
         max_speed = result.diagnostic(label, "max_speed_m_s")
         if max_speed is None:
-            result.skip(label, f"{label}_max_speed", "no diagnostics.csv quantity max_speed_m_s")
+            result.missing(label, f"{label}_max_speed", "no diagnostics.csv quantity max_speed_m_s", optional=True)
         else:
             result.derived[f"{label}_max_speed_m_s"] = max_speed
             speed = max_speed / (2.0 * math.sqrt(GRAVITY * params.gate_depth))
@@ -283,7 +283,9 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
                 "at 2.5-9 m/s (1.4-5x the bound) before the run stopped; the physical maximum here is "
                 "~0.5 m/s"), model=label)
         if t_sph.size == 0:
-            result.skip(label, f"{label}_front_vs_data", "no front.csv rows")
+            result.missing(label, f"{label}_front_vs_data_early", "no front.csv rows")
+            if params.sph_t_end > params.sph_early_until:
+                result.missing(label, f"{label}_front_vs_data", "no front.csv rows")
             continue
         early_end = min(params.sph_early_until, params.sph_t_end)
         deviation = max_relative_deviation(t_sph, x_sph, t_data, x_data,
