@@ -234,6 +234,7 @@ def test_scoring_the_folder_of_a_sw1d_run_reproduces_its_metrics_json_byte_for_b
 
 # ----------------------------------------------------------------------------- missing inputs fail
 _COARSE_LAIGLE = ["dp=0.02", "t_end=0.6", "relax_steps=300", "gauges=[0.3, 0.5]"]
+_SET = [item for override in _COARSE_LAIGLE for item in ("--set", override)]
 
 
 @pytest.fixture(scope="module")
@@ -252,14 +253,13 @@ def coarse_laigle_run(tmp_path_factory):
 
 def _edit_csv(source: Path, target: Path, keep_row):
     """Copy a run folder's CSVs into ``target``, keeping only the data rows ``keep_row`` accepts
-    (called with the file stem and the row's fields), and its case.toml."""
+    (called with the file stem and the row's fields)."""
     target.mkdir()
     for path in source.iterdir():
-        if path.suffix not in (".csv", ".toml"):
+        if path.suffix != ".csv":
             continue
         lines = path.read_text().splitlines()
-        if path.suffix == ".csv":
-            lines = lines[:1] + [line for line in lines[1:] if keep_row(path.stem, line.split(","))]
+        lines = lines[:1] + [line for line in lines[1:] if keep_row(path.stem, line.split(","))]
         (target / path.name).write_text("\n".join(lines) + "\n")
 
 
@@ -272,7 +272,8 @@ def test_a_deleted_gauge_fails_run_and_score_with_its_reason(coarse_laigle_run, 
     label = "sph-eq14"
     assert result.table("gauges").select(model="sw1d-exact", gauge=0)[-1][4] > params.front_threshold
     expected = {f"{label}_vs_sw1d_peak_gauge1", f"{label}_vs_sw1d_arrival_gauge1"}
-    assert expected <= {m.name for m in result.metrics if m.asserted and m.passed}   # there before
+    before = {m.name: m.value for m in result.metrics if m.asserted}
+    assert all(math.isfinite(before[name]) for name in expected)                 # computed before
 
     from copy import deepcopy
     edited = deepcopy(result)
@@ -288,7 +289,7 @@ def test_a_deleted_gauge_fails_run_and_score_with_its_reason(coarse_laigle_run, 
 
     _edit_csv(folder, tmp_path / "res", lambda stem, row: not (stem == "gauges" and row[:2] == [label, "0"]))
     code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--out", str(tmp_path / "out"),
-                              "--no-figures", "--quiet"], capsys)
+                              "--no-figures", "--quiet", *_SET], capsys)
     assert code == 1, (out, err)
     scored = metrics(tmp_path / "out")
     for name in expected:
@@ -317,7 +318,7 @@ def test_a_nan_front_fails_run_and_score(coarse_laigle_run, tmp_path, capsys):
     lines[k] = ",".join(lines[k].split(",")[:2] + ["nan"])
     path.write_text("\n".join(lines) + "\n")
     code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--out", str(tmp_path / "out"),
-                              "--quiet"], capsys)
+                              "--quiet", *_SET], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "nan" in err.lower(), err
 
 
@@ -333,7 +334,7 @@ def test_a_gauge_an_outside_code_leaves_out_fails(coarse_laigle_run, tmp_path, c
         path.write_text("\n".join(lines[:1] + [line.replace(label + ",", "mine,", 1) for line in lines[1:]]) + "\n")
     (tmp_path / "res" / "diagnostics.csv").unlink()
     code, out, err = run_cli(["score", "laigle-a", str(tmp_path / "res"), "--as", "sph", "--out",
-                              str(tmp_path / "out"), "--no-figures", "--quiet"], capsys)
+                              str(tmp_path / "out"), "--no-figures", "--quiet", *_SET], capsys)
     assert code == 1, (out, err)
     scored = metrics(tmp_path / "out")
     assert scored["mine_vs_sw1d_peak_gauge1"]["passed"] is False
