@@ -23,6 +23,10 @@ __all__ = [
 ]
 
 
+BOUND_KINDS = ("accuracy", "regression")
+"""The kinds of tolerance (:attr:`Metric.bound`)."""
+
+
 @dataclass(frozen=True)
 class Metric:
     """One agreement figure: ``value <= tolerance`` (or ``>=`` when ``comparison=">="``,
@@ -30,7 +34,11 @@ class Metric:
 
     ``justification`` says where the tolerance comes from (resolution, expected order
     of convergence, known model differences), ``unit`` is the unit of value/tolerance
-    ("-" for relative errors).
+    ("-" for relative errors). ``bound`` is the kind of tolerance: ``"accuracy"`` (set by
+    an argument that does not use the measured value: round-off, an exact or physical
+    bound, an order times the resolution, one cell or particle, a required accuracy) or
+    ``"regression"`` (a guard: the value measured on a date, and a margin, stated in the
+    justification), so that a reader sees which claims are claims.
     """
 
     name: str
@@ -41,10 +49,13 @@ class Metric:
     justification: str
     asserted: bool = True
     comparison: str = "<="
+    bound: str = "accuracy"
 
     def __post_init__(self):
         if self.comparison not in ("<=", ">="):
             raise ValueError(f"comparison must be '<=' or '>=', got {self.comparison!r}")
+        if self.bound not in BOUND_KINDS:
+            raise ValueError(f"bound must be one of {BOUND_KINDS}, got {self.bound!r}")
 
     @property
     def passed(self) -> bool:
@@ -62,8 +73,9 @@ class Metric:
 
     def line(self) -> str:
         flag = "ok  " if self.passed else ("FAIL" if self.asserted else "info")
+        guard = ", a regression guard" if self.bound == "regression" else ""
         return (f"[{flag}] {self.name}: {self.value:.4g} (must be {self.comparison} "
-                f"{self.tolerance:.3g} {self.unit})"
+                f"{self.tolerance:.3g} {self.unit}{guard})"
                 f" - {self.description}")
 
 

@@ -56,11 +56,11 @@ def write_report(out_dir, full=False, progress=True, log=print, case_names=None,
                   f"{' (' + ', '.join(overrides) + ')' if overrides else ''}; wall time {wall:.1f} s "
                   f"({', '.join(f'{k} {v:.1f} s' for k, v in result.wall_time_s.items())}); "
                   f"{'all metrics passed' if result.passed else 'FAILED'}.", "",
-                  "| metric | value | must be | unit | passed | what |",
-                  "|---|---|---|---|---|---|"]
+                  "| metric | value | must be | unit | passed | bound | what |",
+                  "|---|---|---|---|---|---|---|"]
         for m in result.metrics:
             lines.append(f"| {m.name} | {m.value:.4g} | {m.comparison} {m.tolerance:.3g} | {m.unit} | "
-                         f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | "
+                         f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | {m.bound} | "
                          f"{m.description.replace('|', '&#124;')} |")
         lines.append("")
         for note in result.notes:

@@ -317,14 +317,14 @@ def score_report(case, params, outcome) -> str:
                   + ". Exact solutions and data recomputed from the parameters.", ""]
     changed = [f"{k} = {v!r}" for k, v in _flatten_changed(case, params)]
     lines += [f"Parameters: {'the defaults' if not changed else 'defaults except ' + ', '.join(changed)}.", "",
-              "| model | metric | value | must be | unit | passed | ours | what |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| model | metric | value | must be | unit | passed | bound | ours | what |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for m in outcome.metrics:
         label = result.metric_models[m.name]
         ours = ", ".join(f"{other} {_value(match.value)}" for other, match in _ours(outcome, m)) \
             if OUR_LABELS.get(label) is None else ""
         lines.append(f"| {label} | {m.name} | {_value(m.value)} | {m.comparison} {m.tolerance:.3g} | {m.unit} | "
-                     f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | {ours} | "
+                     f"{'yes' if m.passed else ('no' if m.asserted else 'info')} | {m.bound} | {ours} | "
                      f"{m.description.replace('|', '&#124;')} |")
     lines.append("")
     unscored = [(label, metric, why) for label, metric, why in result.unscored if label in outcome.scored]

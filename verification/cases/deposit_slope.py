@@ -326,7 +326,7 @@ def score(params: DepositParameters, result: CaseResult, case_name="deposit-slop
             "the body of the deposit sits near h_c; inertia lets the tail thin below h_c before it "
             "stops (sw1d's own test measured median 0.90 h_c for this release): >= 0.85; "
             "informational for an inertial release (quasi_static = false)",
-            comparison=">=", asserted=params.quasi_static), model=label)
+            comparison=">=", asserted=params.quasi_static, bound="regression"), model=label)
         x_tip, s, h_model, h_exact = _front_shape(x, h_final, params.front_threshold, params, law,
                                                   theta, scale)
         error = relative_l1_error(s, h_model, s, h_exact)
@@ -451,7 +451,7 @@ def _sph_metrics(params, law, theta, h_c, scale, result, label, reference):
         f"|x_5%(SPH) - x_5%(sw1d)| / |x_5%(sw1d)| at t = {float(t_sw[k]):g} s (informational)",
         "laigle-a's SPH vs sw1d tolerance; informational: the models arrest at different "
         "thicknesses (SPH at h_c + O(dp), sw1d below h_c by inertia) and for a given volume "
-        "the deposit length goes as 1 / thickness", asserted=False), model=label)
+        "the deposit length goes as 1 / thickness", asserted=False, bound="regression"), model=label)
 
 
 def _front_shape(x, h, threshold, params, law, theta, scale):

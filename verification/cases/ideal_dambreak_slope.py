@@ -149,7 +149,7 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
         result.add_metric(Metric(
             f"{label}_max_l1_h", worst(errors.values()), SW1D_MAX_L1_TOLERANCE, "-",
             f"max over Ancey times t/T in {times} of the relative L1 error of h, dx = {1e3 * dx:g} mm",
-            SW1D_MAX_L1_JUSTIFICATION), model=label)
+            SW1D_MAX_L1_JUSTIFICATION, bound="regression"), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
             result.missing(label, f"{label}_front", "no front.csv rows")
@@ -173,7 +173,7 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
             result.add_metric(Metric(
                 f"{label}_max_l1_h", worst(errors[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
                 f"max over the Ancey times t/T in {thick} of the relative L1 error of the SPH "
-                "column thickness", SPH_MAX_L1_JUSTIFICATION), model=label)
+                "column thickness", SPH_MAX_L1_JUSTIFICATION, bound="regression"), model=label)
         fine = params.dp <= 0.005 + 1e-12
         for t in thin:
             result.add_metric(Metric(
@@ -184,7 +184,7 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
                 "2-3 particles), and this error converges: measured (delta = 0.1) at t/T = 2 32.4 / 19.3 / "
                 "13.1 % at dp = 10 / 5 / 2.5 mm (order 0.75 then 0.56; the CI asserts >= 0.3 between 10 "
                 "and 5 mm); 22 %, asserted where the resolution meets it (dp <= 5 mm)",
-                asserted=fine), model=label)
+                asserted=fine, bound="regression"), model=label)
         front_times, front_positions = result.series("front", label, "t", "x_front")
         if front_times.size == 0:
             result.missing(label, f"{label}_front", "no front.csv rows")

@@ -487,7 +487,7 @@ def _sph_vs_sw1d(params, result, label):
             "thick, under-resolved. 13 %: the limit and a margin "
             "(6.8 % at the CI's 8 mm and 1 s). The volume front does not depend on a thickness "
             "threshold that a one-particle sheet passes or not (issue 5)",
-            asserted=True), model=label)
+            asserted=True, bound="regression"), model=label)
     if not result.has("front", label):
         result.missing(label, f"{label}_vs_sw1d_front", "no front.csv rows", asserted=False)
         result.missing(label, f"{label}_vs_sw1d_front_max_over_time", "no front.csv rows")
@@ -517,7 +517,7 @@ def _sph_vs_sw1d(params, result, label):
             "the early front (gate removal, not shallow) is where the models differ most; measured "
             "15.6 / 14.0 / 11.8 % at dp = 8 / 5 / 3 mm (t_end = 1.5 s; 16.3 % at the CI's 8 mm and 1 s), "
             "falling with dp: 15 % at dp <= 5 mm; coarser, a regression guard of 18 % (measured 16.3 %, "
-            "2026-12-24)"), model=label)
+            "2026-12-24)", bound="regression"), model=label)
     for gauge, station in enumerate(params.gauges):
         t_s, h_s = _gauge_series(result, label, gauge)
         t_w, h_w = _gauge_series(result, "sw1d-exact", gauge)
@@ -553,7 +553,7 @@ def _sph_vs_sw1d(params, result, label):
             "SPH arrives later than sw1d (the volume front's model difference). Measured at gauges 1 / "
             "2 / 3 (t_end = 1.5 s): 12.2 / 2.2 / 7.1 % at dp = 8 mm, 11.8 / 1.2 / 10.2 % at 5 mm, "
             "9.1 / 3.1 / 9.6 % at 3 mm (15.1 / 0.5 % at the CI's 8 mm and 1 s): 20 % at dp > 5 mm, "
-            "13 % finer"), model=label)
+            "13 % finer", bound="regression"), model=label)
 
 
 # ----------------------------------------------------------------------------- figures

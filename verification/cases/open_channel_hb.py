@@ -267,7 +267,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             "and a quarter of it, above the 40-layer one (h = 1.3 dp: 2.3 / 1.3 / 2.2 %, not monotone, "
             "the sliding rows' lattice sums: 2.5 %; from rho0 5.4 / 1.9 / 1.3 %; the cubic spline 7.8 / 5.1 / "
             "3.9 %; the Morris rows: cubic, 16.0 / 8.3 / 5.9 %, need sph.wall_model=repulsive and "
-            "12 %)"), model=label)
+            "12 %)", bound="regression"), model=label)
         q_sph = float(np.sum(u_end) * params.dp)
         result.derived[f"{label}_discharge_m2_s"] = q_sph
         result.add_metric(Metric(
@@ -280,7 +280,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
             f"{100 * relative_error(q_regularised, q_exact):.1f} % above the exact one at B = {B:g} s, a model "
             "difference of eq. (16), not an SPH error (the exact discharge is open_channel_discharge; "
             "sw1d's is held to it). From rho0: -5.6 / -2.0 / -1.6 %; the cubic spline -7.2 / -5.3 / "
-            "-4.2 %; the Morris rows (cubic, from rho0) 8.9 % at 20 layers: 15 %"),
+            "-4.2 %; the Morris rows (cubic, from rho0) 8.9 % at 20 layers: 15 %", bound="regression"),
             model=label)
         if "analytic" in result.models and times:
             result.add_metric(Metric(
@@ -293,7 +293,7 @@ def score(params: OpenChannelParameters, result: CaseResult) -> CaseResult:
                 "rows' lattice-sum error is largest: 4 %. From rho0 (h = 1.3 dp) the damped start is "
                 "unfinished and the layer breathes (3.2 / 3.7 / 7.9 %, growing with 1/dp; "
                 "sph2d.Simulation.relax). The cubic spline 16.3 / 12.1 / 9.2 %; Morris rows (cubic, "
-                "from rho0) 21.0 / 12.6 / 9.3 %: 15 %"),
+                "from rho0) 21.0 / 12.6 / 9.3 %: 15 %", bound="regression"),
                 model=label)
     text = f"case open-channel-hb | dp = {params.dp:g} m | models: {', '.join(result.models)}"
 

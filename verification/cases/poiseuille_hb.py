@@ -188,13 +188,13 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
             "(with the exact profile carried by the wall particles, a control at fixed K_b: 0.76 / "
             "0.90 % at 20 / 40 across); with Morris's linear mirror (C2) 8.45 / 2.70 / 0.22 %. 0.9 % "
             "at 20 across (CI; 1.5 % with C2, 3.5 % with the linear mirror), the measured value and a "
-            "quarter of it for run-to-run changes, the order asserted beside it"), model=label)
+            "quarter of it for run-to-run changes, the order asserted beside it", bound="regression"), model=label)
         result.add_metric(Metric(
             f"{label}_steady_vs_exact_hb_l2", relative_l2_error(u_end, hb_rows),
             steady_tolerance + result.derived["regularised_vs_exact_l2"], "-",
             "relative L2 of the SPH steady profile vs exact (unregularised) HB",
             f"the SPH tolerance above plus the regularisation's own departure, "
-            f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s"), model=label)
+            f"{100 * result.derived['regularised_vs_exact_l2']:.1f} % at B = {B:g} s", bound="regression"), model=label)
         if "analytic" in result.models and times:
             result.add_metric(Metric(
                 f"{label}_startup_vs_fipy_l2", startup_error_vs_fipy(result, label, times), startup_tolerance, "-",
@@ -204,7 +204,7 @@ def score(params: PoiseuilleParameters, result: CaseResult) -> CaseResult:
                 "the quadratic no-slip fit, K_b proportional to dp and Wendland C4 2.43 / 0.62 / 0.26 % "
                 "at 10 / 20 / 40 across (order 2.0 then 1.3); with Wendland C2 3.46 / 0.84 / 0.27 %; with "
                 "the linear mirror (C2) 5.60 / 2.06 / 0.55 %. 0.8 % at 20 across (1.1 % with C2, 3.5 % "
-                "with the linear mirror), the measured value and a quarter"), model=label)
+                "with the linear mirror), the measured value and a quarter", bound="regression"), model=label)
     text = f"case poiseuille-hb | dp = {params.dp:g} m ({int(round(2 * b / params.dp))} across) | models: " \
         + ", ".join(result.models)
 

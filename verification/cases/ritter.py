@@ -196,7 +196,7 @@ def score(params: RitterParameters, result: CaseResult) -> CaseResult:
             f"relative L1 error of h at t_end = {params.t_end:g} s, dx = {1e3 * dx:.3g} mm",
             "L1 error ~ C dx / L at first order (kinks, dry front); MUSCL/HLL measured "
             "C = 0.9 (0.23 % at dx = 2.5 mm, L = 1 m, h0 = 0.1 m); the tolerance is 2x that, "
-            "scaled linearly with dx (the order metric below guards the rate)"), model=label)
+            "scaled linearly with dx (the order metric below guards the rate)", bound="regression"), model=label)
         if len(errors) == 2:
             order = observed_order([dx, 2 * dx], errors)
             result.add_metric(Metric(
@@ -215,7 +215,7 @@ def score(params: RitterParameters, result: CaseResult) -> CaseResult:
             f"|x_front - exact| / exact front at t_end, threshold {1e3 * params.front_threshold:g} mm",
             "compared with the exact position where h = threshold; numerical diffusion of the "
             "tip shifts it by a few cells: measured 0.9 % (3 cells) at dx = 2.5 mm; 2 % "
-            "(6 cells, scaled with dx when coarser)"), model=label)
+            "(6 cells, scaled with dx when coarser)", bound="regression"), model=label)
     for label in result.labels("sph"):
         _score_sph(params, result, label, x_exact)
     _figures(params, result)
@@ -249,7 +249,7 @@ def _score_sph(params, result, label, x_exact):
         "smoothing of that kink predicts 5.5 mm) and 7.4 mm above in the upper fan, the 2D flow's own "
         "departure from the long-wave solution (depth-averaged bed-normal acceleration 0.2-0.3 g there at "
         "t <= 0.2 s); downstream of the gate the error still falls with dp. 5 % at dp <= 5 mm (CI), "
-        "10 % coarser"), model=label)
+        "10 % coarser", bound="regression"), model=label)
     t_match = result.matching_time("front", label, params.t_end)
     if t_match is None:
         result.missing(label, f"{label}_front", f"no front.csv row at t_end = {params.t_end:g} s")
@@ -264,7 +264,7 @@ def _score_sph(params, result, label, x_exact):
         "thin and SPH cannot be thinner than dp: compared where Ritter's h = dp. Measured with "
         "delta = 0.1: 31 / 14 / 0.24 / 1.1 % at h0/dp = 5 / 10 / 20 / 40 (the one-particle tip forms "
         "only once the layer is >= 20 particles deep at the gate); the paper's eq. 11: 33 / 12.6 / 12.3 "
-        "%. 5 % with delta at dp <= 5 mm, else 15 %"), model=label)
+        "%. 5 % with delta at dp <= 5 mm, else 15 %", bound="regression"), model=label)
 
 
 def sph_tolerances(params) -> tuple:

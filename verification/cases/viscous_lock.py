@@ -256,7 +256,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             "2.91 % (the data are not the model's exact solution: the distance stays at 2-3 %), "
             "bound 5 %; first order 30.1 / 17.0 / 9.14 / 4.72 % (order 0.8 / 0.9 / 0.95, the front "
             "ahead), bound 11.4 % (dx / 1 mm)^0.9: the 1 mm value and a quarter, along the measured "
-            "order. NOTES.md's first-order HLL (5-14 % at 2 mm, 2-7 % at 1 mm) is another solver"),
+            "order. NOTES.md's first-order HLL (5-14 % at 2 mm, 2-7 % at 1 mm) is another solver", bound="regression"),
             model=label)
         if t_similarity.size:
             result.add_metric(Metric(
@@ -266,7 +266,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
                 f"max |x_front - x_N| / x_N over the data's times in [{params.similarity_from:g}, "
                 f"{params.t_end:g}] s, x_N the lubrication similarity front, dx = {1e3 * dx:g} mm",
                 SW1D_SIMILARITY_JUSTIFICATION,
-                asserted=params.sw1d_scheme == "muscl" and dx <= SW1D_SIMILARITY_MAX_DX), model=label)
+                asserted=params.sw1d_scheme == "muscl" and dx <= SW1D_SIMILARITY_MAX_DX, bound="regression"), model=label)
     for label in result.labels("sph"):
         t_sph, x_sph = result.series("front", label, "t", "x_front")
         max_speed = result.diagnostic(label, "max_speed_m_s")
@@ -294,7 +294,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             f"{label}_front_vs_data_early", deviation, SPH_EARLY_TOLERANCE, "-",
             f"max |x_front(SPH) - data| / data over t in [{params.sph_compare_from:g}, "
             f"{early_end:g}] s (the slumping phase), dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
-            SPH_EARLY_JUSTIFICATION), model=label)
+            SPH_EARLY_JUSTIFICATION, bound="regression"), model=label)
         reached = t_similarity <= params.sph_t_end
         t_late, x_late = t_similarity[reached], x_similarity[reached]
         if t_late.size:
