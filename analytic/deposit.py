@@ -1,7 +1,8 @@
 """Static shape of a Herschel-Bulkley deposit behind its stopped front.
 
 Coussot, Proust & Ancey (1996), "Rheological interpretation of deposits of yield stress
-fluids", J. Non-Newtonian Fluid Mech. 66, 55-70 (NOTES.md section 2).
+fluids", J. Non-Newtonian Fluid Mech. 66, 55-70 (model guide, 'Sources' 3: the deposit
+front profile).
 
 At rest the yield stress alone holds the layer: with x [m] measured *upslope* from the
 tip along a bed inclined at theta, and h(x) the bed-normal thickness, the long-wave

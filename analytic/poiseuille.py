@@ -9,7 +9,7 @@ shear stress, linear across the gap::
 
 Where |tau| <= tau_c the material is rigid: a central plug |y| < y_p = tau_c / G. Outside,
 tau_c + K |du/dy|^n = G |y| (paper eq. 5), integrated from the no-slip walls
-(NOTES.md section 2)::
+(model guide, 'Sources' 2: the plane Poiseuille formulas)::
 
     u(y) = n/(n+1) (G/K)^(1/n) [(b - y_p)^(1+1/n) - (|y| - y_p)^(1+1/n)]   y_p <= |y| <= b
     u(y) = n/(n+1) (G/K)^(1/n) (b - y_p)^(1+1/n)                           |y| < y_p

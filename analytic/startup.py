@@ -32,7 +32,7 @@ Discretisation (FiPy 4, cell-centred finite volumes on a uniform 1D grid):
   linearly: for material A (n = 1/3) its relative change was still 5e-6 after 50
   sweeps of the first steps; the Newton form needs about 2 sweeps per step. Linear solves use
   ``LinearLUSolver(tolerance=1e-12)``: FiPy's default tolerance silently stalls
-  transient runs (NOTES.md section 4).
+  transient runs (model guide, 'Sources' 4: start-up flows).
 
 Accuracy, measured by benchmarks/startup_convergence.py (errors are max|u - ref|
 over the profile divided by the steady maximum velocity):

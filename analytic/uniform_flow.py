@@ -3,7 +3,7 @@
 Geometry and notation (SI units): a layer of depth ``h`` [m] on a bed inclined at
 ``theta`` [rad], ``z`` [m] measured from the bed along the normal, density ``rho``
 [kg/m^3], gravity ``g`` [m/s^2]. The momentum balance of uniform flow gives the shear
-stress profile (NOTES.md section 2)::
+stress profile (model guide, 'Sources' 2: the uniform-flow formulas)::
 
     tau(z) = rho g sin(theta) (h - z),     wall (bed) stress S = tau(0) = rho g sin(theta) h.
 
@@ -47,7 +47,7 @@ The empirical fit of Coussot (1994), used by Laigle & Coussot (1997) for n = 1/3
     tau_b = tau_c (1 + 1.93 G^(-0.9)),      G = (tau_c/K) (h/U)^n,
 
 is ``method="coussot1994"``. It is within ~2 % of the exact inversion for shallow
-(h <= 2 cm) material-A flows and 4-12 % low at 5-14 cm (NOTES.md section 2).
+(h <= 2 cm) material-A flows and 4-12 % low at 5-14 cm (model guide, 'Sources' 2).
 
 The ``*_scalar`` functions are ``numba.njit`` versions for solvers that call them per
 cell per step; :func:`bed_shear_stress` is the validated, vectorised public API.
@@ -95,7 +95,7 @@ def _driving_stress_gradient(slope, rho, g):
 def arrest_depth(*, slope, rho, rheology: HerschelBulkley, g=9.81) -> float:
     """Depth below which a uniform layer cannot flow: h_c = tau_c / (rho g sin(theta)) [m].
 
-    It is also the plug thickness of any flowing uniform layer (NOTES.md section 2);
+    It is also the plug thickness of any flowing uniform layer (model guide, 'Sources' 2);
     ``inf`` on a horizontal bed (theta = 0) when tau_c > 0, and 0 for tau_c = 0.
     """
     slope = check.bed_angle("slope", slope)
@@ -116,7 +116,7 @@ def open_channel_velocity(z, *, depth, slope, rho, rheology: HerschelBulkley, g=
 
         u(z) = n/(n+1) (S/(K h))^(1/n) [h0^(1+1/n) - (h0 - min(z, h0))^(1+1/n)]
 
-    (NOTES.md section 2; paper eq. 5 integrated). Zero everywhere when h <= h_c.
+    (model guide, 'Sources' 2; paper eq. 5 integrated). Zero everywhere when h <= h_c.
     """
     depth = check.positive("depth", depth)
     slope = check.bed_angle("slope", slope)
@@ -139,7 +139,7 @@ def open_channel_discharge(depth, *, slope, rho, rheology: HerschelBulkley, g=9.
     """Discharge per unit width q [m^2/s] of steady uniform HB flow, vectorised over depth.
 
     ``q = n/((n+1)(2n+1)) (rho g sin(theta)/K)^(1/n) h0^(1+1/n) [(2n+1) h - n h0]``,
-    h0 = max(h - h_c, 0) (NOTES.md section 2). Newtonian: rho g sin(theta) h^3/(3 mu).
+    h0 = max(h - h_c, 0) (model guide, 'Sources' 2). Newtonian: rho g sin(theta) h^3/(3 mu).
     """
     depth = check.positive_array("depth", depth)
     slope = check.bed_angle("slope", slope)

@@ -9,8 +9,8 @@ their eq. 3.1 with the shape normalised as in their section 4)::
 with the dimensionless 1D Wendland C4 shape What(q) = (1.77/32)(1 + 2.5 q + 2 q^2)(2 - q)^5
 for q < 2 (What(0) = 1.77, MK 2009 section 4; TrixiParticles uses the same), K_b [m^2/s^2]
 and r [m]: K_b / |r| is an acceleration. The 1/beta compensates the beta-times denser
-wall particles. NOTES.md quotes PySPH's shape without the 1.77/32 factor (18x
-stronger); we keep Monaghan & Kajtar's own normalisation. This shape is the boundary
+wall particles. PySPH writes the shape without the 1.77/32 factor (18x stronger; model
+guide, 'Sources' 6); we keep Monaghan & Kajtar's own normalisation. This shape is the boundary
 force's own and does not change with the SPH kernel.
 
 Viscous interaction: wall particle w carries mass m_w = rho0 V_w, density rho0 and its

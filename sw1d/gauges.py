@@ -5,7 +5,7 @@
 * Front position: the **downstream face** of the downstream-most cell whose depth
   exceeds ``threshold`` [m]; NaN when no cell does. A cell is an average over its width,
   so the front is known to +- dx; the threshold must be stated with any comparison
-  (NOTES.md section 5: 0.1 mm vs 1 mm moves a mud front by a few percent).
+  (model guide, 'Sources' 5: 0.1 mm vs 1 mm moves a mud front by a few percent).
 * Deposit: the final profile, with its length (span of cells above the threshold),
   maximum thickness and volume per unit width.
 """

@@ -225,7 +225,7 @@ class RheologyParameters(ParameterSet):
 
 
 MATERIAL_A = RheologyParameters(tau_c=19.0, K=3.5, n=1.0 / 3.0, B=10.0)
-"""Laigle & Coussot material A (NOTES.md section 1): rho 1410 kg/m3, B = 10 s (paper)."""
+"""Laigle & Coussot material A (model guide, 'Sources' 1): rho 1410 kg/m3, B = 10 s (paper)."""
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,8 @@ def test_profile_satisfies_yield_balance_ode(slope, rho, tau_c, X):
 
 
 def test_material_a_shape_matches_notes():
-    """NOTES.md s.2: length scale 31.8 mm for material A on 21 %; h = 0.9 h_c 4.5 cm behind the tip."""
+    """Model guide, 'Sources' 3: length scale 31.8 mm for material A on 21 %; h = 0.9 h_c
+    4.5 cm behind the tip."""
     slope = slope_from_percent(21.0)
     h_c = arrest_depth(slope=slope, rho=RHO_A, rheology=MATERIAL_A)
     length_scale = MATERIAL_A.tau_c * math.cos(slope) / (RHO_A * G * math.sin(slope) ** 2)

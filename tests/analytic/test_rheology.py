@@ -63,7 +63,7 @@ def test_viscosity_times_rate_is_stress(tau_c, K, n, rate):
 def test_slope_from_percent_21():
     theta = slope_from_percent(21.0)
     assert math.tan(theta) == pytest.approx(0.21, rel=1e-15)
-    assert math.degrees(theta) == pytest.approx(11.86, abs=0.005)  # NOTES.md: 11.86 deg
+    assert math.degrees(theta) == pytest.approx(11.86, abs=0.005)  # model guide, 'Sources': 11.86 deg
 
 
 @pytest.mark.parametrize(

@@ -27,7 +27,7 @@ from analytic import (
 )
 
 G = 9.81
-MATERIAL_A = HerschelBulkley(tau_c=19.0, K=3.5, n=1.0 / 3.0)  # Laigle & Coussot, NOTES.md s.1
+MATERIAL_A = HerschelBulkley(tau_c=19.0, K=3.5, n=1.0 / 3.0)  # model guide, 'Sources' 1
 RHO_A = 1410.0
 SLOPE_21 = slope_from_percent(21.0)
 
@@ -106,7 +106,7 @@ def test_newtonian_discharge_limit(mu, slope, rho, depth):
 def test_arrest_depth_material_a_and_threshold():
     h_c = arrest_depth(slope=SLOPE_21, rho=RHO_A, rheology=MATERIAL_A)
     assert h_c == pytest.approx(19.0 / (RHO_A * G * math.sin(SLOPE_21)), rel=1e-14)
-    assert h_c == pytest.approx(6.68e-3, abs=0.005e-3)  # NOTES.md s.1 quotes 6.68 mm
+    assert h_c == pytest.approx(6.68e-3, abs=0.005e-3)  # model guide, 'Sources' 1, quotes 6.68 mm
     below = open_channel_discharge(0.999 * h_c, slope=SLOPE_21, rho=RHO_A, rheology=MATERIAL_A)
     above = open_channel_discharge(1.001 * h_c, slope=SLOPE_21, rho=RHO_A, rheology=MATERIAL_A)
     assert below == 0.0 and above > 0.0
@@ -139,7 +139,10 @@ def test_bed_shear_stress_round_trip_without_yield_stress(K, n, slope, rho, dept
 
 
 def _bed_stress_by_brentq(U, depth, rheology):
-    """Independent inversion: brentq on the dimensional q(S)/h - U (NOTES.md formula)."""
+    """Independent inversion: brentq on the dimensional q(S)/h - U.
+
+    The discharge formula of the model guide, 'Sources' 2.
+    """
     tau_c, K, n = rheology.tau_c, rheology.K, rheology.n
 
     def mean_velocity_minus_U(log_stress):
@@ -205,7 +208,7 @@ def test_newtonian_bed_stress_is_3_mu_U_over_h():
 def test_coussot_fit_close_to_exact_for_shallow_material_a():
     """Coussot (1994) fit vs exact inversion for uniform flows of material A on 21 %.
 
-    NOTES.md s.2: within ~2 % for h <= 2 cm; 4-12 % low at 5-14 cm. The exact value is
+    Model guide, 'Sources' 2: within ~2 % for h <= 2 cm; 4-12 % low at 5-14 cm. The exact value is
     rho g sin(theta) h (round trip above), so this measures the fit, not our solver.
     """
     depths = np.linspace(0.008, 0.02, 13)

@@ -1,6 +1,6 @@
 """Herschel-Bulkley friction: uniform flow, arrest and deposit shape, no creep, mass.
 
-Material A of Laigle & Coussot (NOTES.md section 1): rho = 1410 kg/m^3, tau_c = 19 Pa,
+Material A of Laigle & Coussot (model guide, 'Sources' 1): rho = 1410 kg/m^3, tau_c = 19 Pa,
 K = 3.5 Pa s^n, n = 1/3, slope 21 % (theta = 11.86 deg); arrest depth
 h_c = tau_c/(rho g sin(theta)) = 6.68 mm, deposit length scale 31.8 mm.
 """
@@ -140,7 +140,7 @@ def test_released_mass_stops_matches_deposit_profile_and_never_creeps():
 
     Why first order stops in finite time: the exact model does not. Its body drains as a
     kinematic wave with q ~ (h - h_c)^(1+1/n), so h - h_c decays like t^-n and never
-    reaches 0 (Matson & Hogg 2007, NOTES.md; verified with MUSCL in
+    reaches 0 (Matson & Hogg 2007, model guide, 'Sources' 7; verified with MUSCL in
     :func:`test_muscl_release_approaches_arrest_like_t_to_the_minus_n`). The first-order
     scheme's numerical diffusion spreads the thinning body below h_c, where every cell
     meets the discrete yield criterion and stops exactly. The front shape of the stopped
@@ -176,8 +176,8 @@ def test_muscl_release_approaches_arrest_like_t_to_the_minus_n():
     Upslope of its front the released body is a layer slightly thicker than h_c that
     drains as a kinematic wave: with q(h) ~ C (h - h_c)^(1+1/n) near h_c (uniform-flow
     discharge law), the rarefaction q'(h) = (x - x_rear)/t gives h - h_c ~ t^-n at any
-    point and u ~ (h - h_c)^(1+1/n) ~ t^-(1+n) (Matson & Hogg 2007; NOTES.md: "deviations
-    decay like t^-n"). So the exact model comes to rest only as t -> infinity, and a
+    point and u ~ (h - h_c)^(1+1/n) ~ t^-(1+n) (Matson & Hogg 2007; model guide,
+    'Sources' 7: "deviations decay like t^(-n)"). So the exact model comes to rest only as t -> infinity, and a
     scheme that resolves the body, as MUSCL does, must not stop in finite time: no
     physically justified change makes it (the first-order scheme stops only through its
     numerical diffusion, see the test above). What is checked instead:
