@@ -50,14 +50,21 @@ class ScoreOutcome:
 
     @property
     def metrics(self) -> list:
+        """The scored models' metrics, then those of the stored references they were compared
+        with (e.g. interFoam against sw1d: the same for every code, so not part of its verdict)."""
+        labels = self.result.metric_models
+        return ([m for m in self.result.metrics if labels.get(m.name) in self.scored]
+                + [m for m in self.result.metrics if labels.get(m.name) in REFERENCE_LABELS])
+
+    def _judged(self) -> list:
         return [m for m in self.result.metrics if self.result.metric_models.get(m.name) in self.scored]
 
     @property
     def passed(self) -> bool:
-        return all(m.passed for m in self.metrics if m.asserted)
+        return all(m.passed for m in self._judged() if m.asserted)
 
     def failures(self) -> list:
-        return [m for m in self.metrics if m.asserted and not m.passed]
+        return [m for m in self._judged() if m.asserted and not m.passed]
 
 
 # ----------------------------------------------------------------------------- reading

@@ -43,11 +43,12 @@ MODEL_NAMES = ("analytic", "sw1d", "sph")
 
 OUR_LABELS = {
     "analytic": "analytic", "analytic-regularised": "analytic", "fipy": "analytic", "data": "analytic",
-    "similarity": "analytic",
+    "similarity": "analytic", "openfoam-ref": "analytic", "openfoam-ref-coarse": "analytic",
     "sw1d": "sw1d", "sw1d-exact": "sw1d", "sw1d-coussot": "sw1d",
     "sph": "sph", "sph-eq12": "sph", "sph-eq14": "sph",
 }
-"""The ``model`` column values our models write -> their ``--models`` key. Any other name
+"""The ``model`` column values our models write -> their ``--models`` key (the stored interFoam
+references, :mod:`verification.cases.reference2d`, count as references). Any other name
 in a results folder is an outside code's."""
 
 REFERENCE_LABELS = tuple(label for label, key in OUR_LABELS.items() if key == "analytic")

@@ -1,7 +1,7 @@
 """``laigle-a``: the paper's mudflow dam break on a 21 % flume (Laigle & Coussot, material A).
 
-Geometry (our stated assumptions, NOTES.md section 1: the flume drawing is not published)
------------------------------------------------------------------------------------------
+Geometry (our stated assumptions, model guide 'Sources' 1: the flume drawing is not published)
+----------------------------------------------------------------------------------------------
 Bed-aligned frame: x along the bed (downstream positive, gate at x = 0), y normal to the
 bed (bed at y = 0); gravity (g sin(theta), -g cos(theta)) with tan(theta) = 0.21.
 
@@ -12,7 +12,7 @@ bed (bed at y = 0); gravity (g sin(theta), -g cos(theta)) with tan(theta) = 0.21
   the reservoir is then the wedge with vertices (-L, 0), (0, 0), (0, h_g) where
   L = H_v / sin(theta) = 0.681 m (along the bed) and h_g = H_v / cos(theta) = 0.143 m is
   the bed-normal depth at the gate; its area is L h_g / 2 = 0.0487 m^2 per unit width
-  (a vertical gate would hold 0.0467 m^2, NOTES.md; the 4 % difference is this choice).
+  (a vertical gate would hold 0.0467 m^2, model guide, 'Sources' 1; the 4 % difference is this choice).
 * The flume runs ``flume_length`` downstream of the gate; the case checks that nothing
   reaches its end before ``t_end``.
 
@@ -97,6 +97,7 @@ from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumeri
 from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
+from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, add_openfoam_references, max_deviation_over
 from .flume import (Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume,
                     sw1d_volume_fronts, wedge_reservoir)
 
@@ -289,8 +290,97 @@ def score(params: LaigleParameters, result: CaseResult) -> CaseResult:
         _sw1d_metrics(params, geometry, result)
     if result.labels("sph"):
         _sph_metrics(params, geometry, result)
+        _openfoam_metrics(params, result)
     _figures(params, result)
     return result
+
+
+OPENFOAM_PHYSICS = ("slope_percent", "gate_depth", "rho", "rheology.tau_c", "rheology.K", "rheology.n",
+                    "rheology.B")
+"""The parameters a stored interFoam run must share with a run to be its reference (the flume
+length does not matter before the front reaches the end; the gauges are matched by station)."""
+
+OPENFOAM_VOLUME_FRONT_TOLERANCE = 0.08
+SW1D_VOLUME_FRONT_TOLERANCE = 0.13
+"""SPH (any 2D model) against sw1d's volume front: the measured model difference and a margin."""
+OPENFOAM_SW1D_TOLERANCE = SW1D_VOLUME_FRONT_TOLERANCE
+
+
+def _arrival_tolerance(params) -> float:
+    """Gauge arrival against sw1d: 20 % at dp > 5 mm, 13 % finer (measured and a margin)."""
+    return 0.2 if params.dp > 0.005 + 1e-12 else 0.13
+
+
+def _peak_tolerance(params, peak: float) -> float:
+    """Gauge peak: SPH's thickness is quantised at dp, max(25 %, 1.5 dp / peak)."""
+    return max(0.25, 1.5 * params.dp / peak)
+
+
+def _openfoam_metrics(params, result):
+    """SPH against the stored interFoam run (SPH's own error as a 2D model) and interFoam against
+    sw1d (the measured size of the shallow-water model difference), where a stored run applies."""
+    if not result.has("volume_front", OPENFOAM_REF):
+        references = add_openfoam_references(result, "laigle-a", params, OPENFOAM_PHYSICS, params.t_end)
+        if not references:
+            for label in result.labels("sph"):
+                result.not_applicable(label, f"{label}_vs_openfoam_volume_front", result.notes[-1])
+            return
+    window = (0.5 * params.t_end, params.t_end)
+    t_o, x_o = _volume_front_series(result, OPENFOAM_REF)
+    cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
+    for label in result.labels("sph"):
+        t_v, x_v = _volume_front_series(result, label)
+        value = max_deviation_over(t_v, x_v, t_o, x_o, *window) if t_v.size else math.nan
+        result.add_metric(Metric(
+            f"{label}_vs_openfoam_volume_front", value, OPENFOAM_VOLUME_FRONT_TOLERANCE, "-",
+            f"max over t in [t_end/2, t_end] of |x_q - x_q(interFoam)| / x_q(interFoam), interFoam at "
+            f"{1e3 * cell:g} mm cells (stored)",
+            "two 2D models of the same flow: SPH's own error (model guide, section 5: the three-way "
+            "table)", bound="regression"), model=label)
+        for gauge, station in enumerate(params.gauges):
+            t_r, h_r = _reference_gauge(result, station)
+            t_s, h_s = result.series("gauges", label, "t", "h", gauge=gauge)
+            if h_r is None or h_r[t_r <= params.t_end + 1e-9].max() <= 0.5 * params.dp:
+                continue        # no stored station here, or interFoam dry there up to t_end
+            h_r, t_r = h_r[t_r <= params.t_end + 1e-9], t_r[t_r <= params.t_end + 1e-9]
+            peak = relative_error(h_s.max(), h_r.max()) if h_s.size and h_s.max() > 0.0 else math.nan
+            arrival_r = arrival_time(t_r, h_r, 0.5 * params.dp)
+            arrival = abs(arrival_time(t_s, h_s, 0.5 * params.dp) - arrival_r) / arrival_r if h_s.size else math.nan
+            result.add_metric(Metric(
+                f"{label}_vs_openfoam_peak_gauge{gauge + 1}", peak, _peak_tolerance(params, h_r.max()), "-",
+                f"relative difference of the peak thickness from interFoam's at x = {station:g} m",
+                "SPH thickness is quantised at dp: max(25 %, 1.5 dp / peak), as against sw1d"), model=label)
+            result.add_metric(Metric(
+                f"{label}_vs_openfoam_arrival_gauge{gauge + 1}", arrival, 0.1, "-",
+                f"relative difference of the arrival time (h > dp/2) from interFoam's at x = {station:g} m",
+                "two 2D models of the same flow (measured at dp = 8 mm and 1 s against 5 mm cells: 4.4 / "
+                "6.7 %, 2026-12-24)", bound="regression"), model=label)
+    if "sw1d-exact" in result.roles:
+        t_w, x_w = _volume_front_series(result, "sw1d-exact")
+        result.add_metric(Metric(
+            f"{OPENFOAM_REF}_vs_sw1d_volume_front", max_deviation_over(t_o, x_o, t_w, x_w, *window),
+            OPENFOAM_SW1D_TOLERANCE, "-",
+            "max over t in [t_end/2, t_end] of |x_q(interFoam) - x_q(sw1d exact)| / x_q(sw1d): the "
+            "shallow-water model difference, measured by a 2D Navier-Stokes code",
+            "the model difference the SPH metric against sw1d allows (13 %) must hold for any 2D "
+            "solution of the flow"), model=OPENFOAM_REF)
+    if result.has("volume_front", OPENFOAM_REF_COARSE):
+        t_c, x_c = _volume_front_series(result, OPENFOAM_REF_COARSE)
+        result.add_metric(Metric(
+            f"{OPENFOAM_REF}_mesh_change_volume_front", max_deviation_over(t_c, x_c, t_o, x_o, *window),
+            OPENFOAM_VOLUME_FRONT_TOLERANCE, "-",
+            f"max over [t_end/2, t_end] of the change of interFoam's x_q from "
+            f"{1e3 * result.derived[f'{OPENFOAM_REF_COARSE}_cell_m']:g} to {1e3 * cell:g} mm cells "
+            "(informational: the reference's own mesh error)",
+            "the reference's own mesh convergence", asserted=False), model=OPENFOAM_REF)
+
+
+def _reference_gauge(result, station):
+    """(t, h) of the stored interFoam run's gauge at ``station`` [m] (None, None if it has none)."""
+    rows = [row for row in result.rows("gauges", model=OPENFOAM_REF) if abs(row[2] - station) <= 1e-9]
+    if not rows:
+        return None, None
+    return np.array([row[3] for row in rows]), np.array([row[4] for row in rows])
 
 
 def _wedge_volume_front(geometry, fraction):
@@ -354,7 +444,7 @@ def _sw1d_metrics(params, geometry, result):
     for label in others:
         if label == "sw1d-coussot":
             justification = ("the Coussot (1994) fit is within ~2 % of the exact uniform-flow bed stress "
-                             "for h <= 2 cm of material A and 4-12 % low at 5-14 cm (NOTES.md section 2); "
+                             "for h <= 2 cm of material A and 4-12 % low at 5-14 cm (model guide, 'Sources' 2); "
                              "the gauges see h <= 3 cm, so the models should agree within 5 %")
         else:
             justification = ("an independent solver of the same shallow-water equations should agree "
@@ -470,7 +560,7 @@ def _sph_vs_sw1d(params, result, label):
         result.derived[f"{label}_volume_front_t_end_m"] = float(x_v[-1])
         result.derived[f"{label}_volume_front_t_end_vs_sw1d"] = float(x_v[-1] / x_v_sw[-1] - 1.0)
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), 0.13, "-",
+            f"{label}_vs_sw1d_volume_front", float(np.max(deviation)), SW1D_VOLUME_FRONT_TOLERANCE, "-",
             f"max over the outputs t in [t_end/2, t_end] of |x_q(SPH) - x_q(sw1d exact)| / "
             f"x_q(sw1d), x_q = the x beyond which {percent} of the volume lies (same definition "
             "for both models: sph2d.gauges.downstream_volume_front on particles and on cells)",
@@ -540,7 +630,7 @@ def _sph_vs_sw1d(params, result, label):
         peak = relative_error(h_s.max(), h_w.max()) if h_s.max() > 0.0 else math.inf
         result.add_metric(Metric(
             f"{label}_vs_sw1d_peak_gauge{gauge + 1}", peak,
-            max(0.25, 1.5 * params.dp / h_w.max()), "-",
+            _peak_tolerance(params, h_w.max()), "-",
             f"relative difference of the peak thickness at x = {station:g} m (inf if SPH stays dry)",
             "SPH thickness is quantised at dp (one particle layer) and the peak at the gauges "
             "is only a few dp thick; tolerance = max(25 %, 1.5 dp / peak)"), model=label)
@@ -548,7 +638,7 @@ def _sph_vs_sw1d(params, result, label):
         arrival_w = arrival_time(t_w, h_w, params.front_threshold)
         arrival = abs(arrival_s - arrival_w) / arrival_w if math.isfinite(arrival_s) else math.inf
         result.add_metric(Metric(
-            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, 0.2 if params.dp > 0.005 + 1e-12 else 0.13, "-",
+            f"{label}_vs_sw1d_arrival_gauge{gauge + 1}", arrival, _arrival_tolerance(params), "-",
             f"relative difference of the arrival time at x = {station:g} m (inf if SPH stays dry)",
             "SPH arrives later than sw1d (the volume front's model difference). Measured at gauges 1 / "
             "2 / 3 (t_end = 1.5 s): 12.2 / 2.2 / 7.1 % at dp = 8 mm, 11.8 / 1.2 / 10.2 % at 5 mm, "
@@ -647,13 +737,19 @@ or read with `--reference DIR`.
 * `MODEL_relaxed_hydrostatic_pressure`: <= 0.05 ({"asserted" if params.viscous.integration == "implicit" else "informational"}).
 * `MODEL_stays_in_flume` = max_x_t_end_m; must be <= flume_length.
 * `MODEL_vs_sw1d_volume_front` = max over your outputs t in [t_end/2, t_end] of |x_q - x_q(sw1d-exact)| /
-  x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= 0.13.
+  x_q(sw1d-exact) (sw1d-exact interpolated onto your times); must be <= {SW1D_VOLUME_FRONT_TOLERANCE:g}.
 * per gauge N that sw1d-exact wets: `MODEL_vs_sw1d_peak_gaugeN` (relative difference of the peak h;
   must be <= max(0.25, 1.5 dp / peak)) and `MODEL_vs_sw1d_arrival_gaugeN` (of the time h first exceeds
-  dp/2, sw1d's front_threshold; must be <= {0.2 if params.dp > 0.005 + 1e-12 else 0.13:g}); inf, a failure, if your gauge stays dry.
+  dp/2, sw1d's front_threshold; must be <= {_arrival_tolerance(params):g}); inf, a failure, if your gauge stays dry.
 * per gauge N that sw1d-exact leaves dry: `MODEL_dry_gaugeN` = your peak h there [m]; must be <= dp / 2.
 * `MODEL_vs_sw1d_front_max_over_time`: max over t >= 0.3 s of the same for the thickness-threshold fronts;
   must be <= {_front_max_over_time_tolerance(params):g}.
+* Against the stored interFoam run (OpenFOAM v1912, a 2D Navier-Stokes reference shipped with the
+  package, where one was run at these physical parameters): `MODEL_vs_openfoam_volume_front` (as
+  against sw1d, over [t_end/2, t_end]; must be <= {OPENFOAM_VOLUME_FRONT_TOLERANCE:g}) and, per gauge
+  interFoam wets, `MODEL_vs_openfoam_peak_gaugeN` (<= max(0.25, 1.5 dp / peak)) and
+  `MODEL_vs_openfoam_arrival_gaugeN` (<= 0.1). The reference's own (not yours): `MODEL_vs_sw1d_volume_front`
+  for MODEL = openfoam-ref (<= {OPENFOAM_SW1D_TOLERANCE:g}) and `MODEL_mesh_change_volume_front` (informational).
 * A metric above whose table or gauge rows are missing fails (value NaN); only the diagnostics'
   metrics are listed as not scored when you leave a quantity out.
 * informational: `MODEL_vs_sw1d_front` (at t_end).

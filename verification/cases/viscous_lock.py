@@ -20,8 +20,8 @@ it at first order: 5.73 / 2.85 / 1.51 / 0.85 % at dx = 4 / 2 / 1 / 0.5 mm), and
 * ``sw1d``: MUSCL/HLL (``sw1d_scheme``; second order in smooth regions, first order at the
   front), exact HB bed stress, cell size dx = dp / sw1d_refinement; front = downstream
   face of the last cell deeper than ``front_threshold`` (0.1 mm by default).
-  Compared: max over data times in [1 s, t_end] of |x_front - data| / data. NOTES.md
-  records what a first-order HLL solver with the exact bed stress achieved: the front
+  Compared: max over data times in [1 s, t_end] of |x_front - data| / data. The model
+  guide ('Sources' 5) records what a first-order HLL solver with the exact bed stress achieved: the front
   overshoots the data by 5-14 % at dx = 2 mm and 2-7 % at dx = 1 mm, converging towards
   the data, and the threshold (0.1 vs 1 mm) moves it by a few percent. Ours, at dx = 4 / 2 /
   1 / 0.5 mm: MUSCL 5.24 / 2.22 / 2.35 / 2.91 % (bound 5 %), first order 30.1 / 17.0 /
@@ -256,7 +256,7 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
             "2.91 % (the data are not the model's exact solution: the distance stays at 2-3 %), "
             "bound 5 %; first order 30.1 / 17.0 / 9.14 / 4.72 % (order 0.8 / 0.9 / 0.95, the front "
             "ahead), bound 11.4 % (dx / 1 mm)^0.9: the 1 mm value and a quarter, along the measured "
-            "order. NOTES.md's first-order HLL (5-14 % at 2 mm, 2-7 % at 1 mm) is another solver", bound="regression"),
+            "order. The first-order HLL of the model guide ('Sources' 5: 5-14 % at 2 mm, 2-7 % at 1 mm) is another solver", bound="regression"),
             model=label)
         if t_similarity.size:
             result.add_metric(Metric(
