@@ -227,8 +227,8 @@ def test_biviscous_profile_tends_to_the_exact_herschel_bulkley_one():
 
 # ----------------------------------------------------------------------------- errors
 def test_cases_the_adapter_cannot_express():
-    with pytest.raises(AdapterError, match="cannot express case 'ritter'"):
-        resolve("ritter", [], cell=0.01)
+    with pytest.raises(AdapterError, match="cannot express case .poiseuille-hb."):
+        resolve("poiseuille-hb", [], cell=0.01)
     with pytest.raises(AdapterError, match="at least 4"):
         resolve("laigle-a", [], cell=0.05)
     with pytest.raises(AdapterError, match="whole rows"):
@@ -254,7 +254,7 @@ def test_missing_interfoam_is_one_line_naming_the_package(tmp_path, monkeypatch,
 
 
 def test_inexpressible_case_and_coarse_mesh_exit_2(tmp_path, capsys):
-    code, err = _main(["run", "ritter", "--out", str(tmp_path / "o")], capsys)
+    code, err = _main(["run", "poiseuille-hb", "--out", str(tmp_path / "o")], capsys)
     assert code == 2 and len(err) == 1 and "cannot express" in err[0]
     code, err = _main(["run", "laigle-a", "--cell", "0.06", "--out", str(tmp_path / "o")], capsys)
     assert code == 2 and len(err) == 1 and "cells across" in err[0]
@@ -355,3 +355,179 @@ def test_interfoam_laigle_a_tiny_through_the_scorer(tmp_path):
     assert code == 0, [m["name"] for m in metrics.values() if m.get("asserted") and not m["passed"]]
     assert metrics["openfoam_initial_volume_front"]["value"] < 1e-4
     assert metrics["openfoam_vs_sw1d_volume_front"]["value"] < 0.03
+
+
+# ----------------------------------------------------------------------------- the new cases' dictionaries
+def _express(case, cell, *overrides):
+    return resolve(case, list(overrides), cell=cell)[3]
+
+
+def _transport_value(text, name):
+    line = next(l for l in text.splitlines() if l.strip().startswith(name + " "))
+    return float(line.split("]")[1].strip(" ;"))
+
+
+NEW_CASES = {
+    # case: (cell, overrides, theta, initial area [m^2], law, walls)
+    "ritter": (0.01, (), 0.0, 1.0 * 0.1, "Newtonian", "slip"),
+    "ideal-dambreak-slope": (0.02, (), math.atan(0.21),
+                             0.5 * (0.14 / math.sin(math.atan(0.21))) * (0.14 / math.cos(math.atan(0.21))),
+                             "Newtonian", "slip"),
+    "viscous-lock": (0.006, (), 0.0, 0.2 * 0.084, "HerschelBulkley", "noSlip"),
+    "deposit-slump": (0.006, ("sph_t_end=4",), math.atan(0.21), 0.252 * 0.06, "HerschelBulkley", "noSlip"),
+    "deposit-slope": (0.002, (), math.atan(0.21), 0.2 * 0.012, "HerschelBulkley", "noSlip"),
+}
+
+
+@pytest.mark.parametrize("case", list(NEW_CASES))
+def test_new_cases_write_their_dictionaries(case, tmp_path):
+    """Each new case: gravity tilted by the case's slope, the initial volume the lock's or the
+    wedge's exact area to round-off (read back from 0/alpha.water), the liquid's law, the walls."""
+    cell, overrides, theta, area, law, walls = NEW_CASES[case]
+    expressed = _express(case, cell, *overrides)
+    setup = expressed.setup
+    files = case_files(setup)
+    g = _vector(files["constant/g"], "value")
+    assert g == pytest.approx([9.81 * math.sin(theta), -9.81 * math.cos(theta), 0.0], rel=1e-15, abs=1e-15)
+    write_case(tmp_path, setup)
+    alpha = read_internal_field(tmp_path / "0" / "alpha.water", setup.n_cells)
+    assert 0.0 <= alpha.min() and alpha.max() <= 1.0
+    assert float(alpha.sum()) * setup.cell ** 2 == pytest.approx(area, rel=1e-12)
+    transport = files["constant/transportProperties"]
+    assert f"transportModel  {law};" in transport
+    params = expressed.params
+    if law == "Newtonian":
+        assert _transport_value(transport, "nu") == pytest.approx(params.sph_viscosity / params.rho, rel=1e-15)
+    else:
+        assert _transport_value(transport, "tau0") == pytest.approx(params.rheology.tau_c / params.rho, rel=1e-15)
+        assert _transport_value(transport, "k") == pytest.approx(params.rheology.K / params.rho, rel=1e-15)
+    assert f"upstream {{ type {walls}; }}" in files["0/U"] and f"bed {{ type {walls}; }}" in files["0/U"]
+    assert setup.x0 <= -params.reservoir_length + 1e-12 if hasattr(params, "reservoir_length") else True
+    assert setup.x1 >= params.flume_length - 1e-12
+    control = files["system/controlDict"]
+    assert f"endTime         {float(params.t_end)!r};" in control
+    assert expressed.tables == CASES[case].tables or set(expressed.tables) <= set(CASES[case].tables)
+
+
+def test_new_cases_sampling_and_resolution():
+    ritter = _express("ritter", 0.01)
+    assert "writeInterval   0.01;" in case_files(ritter.setup)["system/controlDict"]
+    assert ritter.params.dp == 0.01 and ritter.front_threshold == 0.01
+    ideal = _express("ideal-dambreak-slope", 0.02)
+    T = math.sqrt((0.14 / math.sin(math.atan(0.21))) / (9.81 * math.sin(math.atan(0.21))))
+    assert ideal.setup.sample_step == pytest.approx(T / 20.0, rel=1e-12)
+    assert ideal.profile_times == pytest.approx([T * k for k in (0.2, 0.4, 0.6, 0.8, 1.0, 2.0)], rel=1e-12)
+    lock = _express("viscous-lock", 0.006)
+    assert lock.params.dp * lock.params.sph_coarsening == pytest.approx(0.006)
+    assert lock.setup.nu0 == pytest.approx((10.0 * 0.1 + 15.61 * 100.0 ** 0.041) / 1391.0, rel=1e-12)
+    control = case_files(lock.setup)["system/controlDict"]
+    assert "objects         (U);" in control and "timeEnd" in control
+    assert max(lock.setup.velocity_times) == pytest.approx(3.0) and lock.speed == "max_speed_m_s"
+    slope = _express("deposit-slope", 0.002)
+    assert slope.params.sph_dp == 0.002 and slope.params.dp == CASES["deposit-slope"].parameters.dp
+    assert slope.setup.velocity_times == (16.0,) and slope.speed == "max_speed_t_end_m_s"
+    with pytest.raises(AdapterError, match="sph_t_end=4"):
+        resolve("deposit-slump", [], cell=0.006)
+    with pytest.raises(AdapterError, match="must divide the lock length"):
+        resolve("deposit-slope", [], cell=0.003)
+    with pytest.raises(AdapterError, match="at least 4"):
+        resolve("deposit-slope", [], cell=0.004)
+
+
+def test_max_liquid_speed_ignores_the_air():
+    from verification.openfoam.convert import max_liquid_speed
+
+    setup = _laigle(0.02).setup
+    alpha = np.zeros(setup.n_cells)
+    alpha[:5] = 1.0
+    velocity = np.zeros((setup.n_cells, 3))
+    velocity[:5, 0] = [0.1, 0.2, 0.3, 0.2, 0.1]
+    velocity[10, 0] = 50.0          # an air cell
+    assert max_liquid_speed(alpha, velocity, setup) == pytest.approx(0.3)
+
+
+# ----------------------------------------------------------------------------- stored references
+REFERENCE_CASES = {
+    # case: the parameters a reference departs from the defaults in (documented in references.py and
+    # cases.py): the resolution key (= the cell, viscous-lock's dp = cell / sph_coarsening) and
+    # deposit-slump's sph_t_end = t_end (the 2D role's end is the run's end)
+    "laigle-a": ("dp",),
+    "ritter": ("dp",),
+    "ideal-dambreak-slope": ("dp",),
+    "viscous-lock": ("dp",),
+    "deposit-slump": ("sph_dp", "sph_t_end"),
+    "deposit-slope": ("sph_dp",),
+}
+
+
+def test_folder_names():
+    from verification.openfoam.references import folder_name
+
+    assert [folder_name(c) for c in (0.01, 0.005, 0.0025, 0.001)] == ["cell_10mm", "cell_5mm", "cell_2.5mm",
+                                                                       "cell_1mm"]
+
+
+@pytest.mark.parametrize("case", list(REFERENCE_CASES))
+def test_stored_references_load_with_their_provenance(case):
+    from verification.openfoam.references import PROVENANCE_KEYS, available, folder_name
+    from verification.parameters import flatten
+
+    references = available(case)
+    assert len(references) >= 2, f"{case}: {len(references)} stored references"
+    assert [r.cell for r in references] == sorted((r.cell for r in references), reverse=True)
+    defaults = flatten(CASES[case].parameters)
+    for reference in references:
+        assert reference.folder.name == folder_name(reference.cell)
+        assert set(PROVENANCE_KEYS) <= set(reference.provenance)
+        provenance = reference.provenance
+        assert provenance["case"] == case and provenance["cores"] == 1 and provenance["steps"] > 0
+        assert provenance["openfoam_version"].startswith("v")
+        assert provenance["command"].startswith(f"python -m verification.openfoam reference {case} --cell ")
+        assert provenance["cells"] == provenance["mesh"][0] * provenance["mesh"][1]
+        values = flatten(reference.parameters)
+        changed = {k for k in defaults if values[k] != defaults[k]}
+        assert changed <= set(REFERENCE_CASES[case]), f"{reference.folder}: {sorted(changed)}"
+        assert values["t_end"] >= defaults["t_end"]
+        resolution = values["dp"] * values["sph_coarsening"] if case == "viscous-lock" else values[
+            REFERENCE_CASES[case][0]]
+        assert resolution == pytest.approx(reference.cell, rel=1e-12)
+        tables = reference.tables()
+        assert set(tables) == set(CASES[case].tables) - {"volume_gauges", "coarse_profiles"}
+        assert all(set(t.models()) == {MODEL} for t in tables.values())
+        size = sum(p.stat().st_size for p in reference.folder.iterdir())
+        assert size < 2e6, f"{reference.folder}: {size / 1e6:.2f} MB"
+
+
+def _stored_references():
+    from verification.openfoam.references import available
+
+    return [(case, reference) for case in REFERENCE_CASES for reference in available(case)]
+
+
+REFERENCE_FAILURES = {
+    # (case, folder): the asserted metrics that fail when the stored reference is scored --as sph (measured;
+    # every other asserted metric passes). viscous-lock: interFoam's front is 3-5 % ahead of the data
+    # over [1, 3] s (5.7 % at 3 mm, 7.1 % at 6 mm, converging towards it), the 2D role's bound is 5 %.
+    ("viscous-lock", "cell_6mm"): {"openfoam_front_vs_data"},
+    ("viscous-lock", "cell_3mm"): {"openfoam_front_vs_data"},
+    # deposit-slump at 3 mm: the band 0.95-1.05 h_c (SPH's, at sph_dp <= 4 mm) against interFoam's 0.70 h_c
+    # (0.67 at 6 mm, where the band is one smoothing length wide); still moving at 1.1 cm/s at 4 s
+    ("deposit-slump", "cell_3mm"): {"openfoam_at_rest", "openfoam_body_thickness_over_arrest_depth_from_below"},
+    # deposit-slope at 1 mm: 0.77 h_c (0.976 at 2 mm): interFoam is not mesh-converged here
+    ("deposit-slope", "cell_1mm"): {"openfoam_body_thickness_over_arrest_depth_from_below"},
+}
+
+
+@pytest.mark.parametrize("case, reference", _stored_references(),
+                         ids=[f"{c}-{r.folder.name}" for c, r in _stored_references()])
+def test_stored_references_score_as_a_2d_code(case, reference):
+    """Each stored folder scores --as sph at its own case.toml without an input error, and its
+    asserted metrics pass except the measured ones of REFERENCE_FAILURES (see the package doc)."""
+    from verification.score import score_results
+
+    outcome = score_results(CASES[case], reference.parameters, reference.folder, role="sph", log=lambda *a: None)
+    metrics = outcome.metrics
+    assert metrics and all(m.name.startswith("openfoam") for m in metrics)
+    failing = {m.name for m in outcome.failures()}
+    assert failing == REFERENCE_FAILURES.get((case, reference.folder.name), set()), \
+        {m.name: m.value for m in metrics}

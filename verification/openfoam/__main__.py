@@ -1,4 +1,6 @@
-"""``python -m verification.openfoam run CASE [--set key=value ...] [--cell SIZE_M] [--threads N] [--out DIR]``.
+"""``python -m verification.openfoam run CASE [--set key=value ...] [--cell SIZE_M] [--threads N] [--out DIR]``
+and ``python -m verification.openfoam reference CASE --cell SIZE_M`` (a stored reference folder,
+:mod:`~verification.openfoam.references`).
 
 Runs the case in interFoam and writes a results folder that ``python -m verification score
 CASE DIR --as sph`` scores as an outside 2D code. Errors (interFoam missing, a case the
@@ -18,7 +20,7 @@ def _parser() -> argparse.ArgumentParser:
                                                  "verification cases")
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a case in interFoam and write its CSVs + case.toml")
-    run.add_argument("case", help="laigle-a or open-channel-hb")
+    run.add_argument("case", help="one of: " + ", ".join(__import__("verification.openfoam.cases", fromlist=["SUPPORTED"]).SUPPORTED))
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="a case parameter (as for python -m verification run)")
     run.add_argument("--cell", type=float, help="cell size [m] (default: the case's dp)")
@@ -29,19 +31,33 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--overwrite", action="store_true", help="replace a non-empty results folder")
     run.add_argument("--keep-fields", action="store_true", help="keep interFoam's sampled time folders")
     run.add_argument("--quiet", action="store_true", help="no progress line")
+    ref = commands.add_parser("reference", help="run a case at its defaults on one core and write its stored "
+                                                "reference folder (references/CASE/cell_<N>mm)")
+    ref.add_argument("case")
+    ref.add_argument("--cell", type=float, required=True, help="cell size [m]")
+    ref.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="a documented departure from the case's defaults (recorded in PROVENANCE.toml)")
+    ref.add_argument("--root", help="where the references go (default: the package's references/)")
+    ref.add_argument("--quiet", action="store_true", help="no progress line")
     return parser
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     from .adapter import run_case
+    from .references import write_reference
 
-    out = args.out or f"verification-output/openfoam-{args.case}"
+    log = (lambda *a, **k: None) if args.quiet else print
     try:
+        if args.command == "reference":
+            write_reference(args.case, args.cell, overrides=args.set, root=args.root, progress=not args.quiet,
+                            log=log)
+            return 0
+        out = args.out or f"verification-output/openfoam-{args.case}"
         run_case(args.case, out, overrides=args.set, cell=args.cell, nu0_cap=args.nu0,
                  max_courant=args.max_courant, threads=args.threads, overwrite=args.overwrite,
                  keep_fields=args.keep_fields, progress=not args.quiet,
-                 log=(lambda *a, **k: None) if args.quiet else print)
+                 log=log)
     except AdapterError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -47,13 +47,24 @@ def resolve(case_name: str, overrides=(), cell=None, nu0_cap=None, max_courant=0
     return case, params, settings, express(case_name, params, settings)
 
 
+def _nu0_rule(setup, nu0_cap) -> str:
+    if setup.law == "Newtonian":
+        return "Newtonian nu = the case's sph_viscosity / rho"
+    if nu0_cap is not None:
+        return "given"
+    if setup.n > 1.0:
+        return "B tau_c / rho + K gamma^(n-1) / rho at gamma = 100 1/s (shear-thickening)"
+    return "B tau_c / rho (Papanastasiou plateau)"
+
+
 def _tables(expressed, case_dir):
     setup = expressed.setup
     try:
         alphas = fields_at(case_dir, setup, "alpha.water")
         if expressed.kind == "layer":
             return layer_tables(expressed, alphas, fields_at(case_dir, setup, "U"))
-        return flume_tables(expressed, alphas)
+        velocities = fields_at(case_dir, setup, "U", setup.velocity_times) if setup.velocity_times else None
+        return flume_tables(expressed, alphas, velocities)
     except ValueError as error:
         raise AdapterError(f"cannot read interFoam's results: {error}") from None
 
@@ -89,7 +100,8 @@ def run_case(case_name: str, out, overrides=(), cell=None, nu0_cap=None, max_cou
         write_table(partial / f"{stem}.csv", table)
     (partial / "case.toml").write_text(case_file_text(case, expressed.params))
     summary = {"case": case.name, "model": MODEL, "cell_m": settings.cell, "nu0_m2_s": setup.nu0,
-               "nu0_rule": "B tau_c / rho (Papanastasiou plateau)" if nu0_cap is None else "given",
+               "viscosity_model": setup.law, "walls": setup.walls,
+               "nu0_rule": _nu0_rule(setup, nu0_cap),
                "max_courant": settings.max_courant, "threads": threads, "cells": [setup.nx, setup.ny],
                "interFoam_steps": timing["steps"], "interFoam_wall_s": round(timing["wall_s"], 2),
                "convert_wall_s": round(time.monotonic() - started, 2)}

@@ -46,12 +46,159 @@ class Expressed:
     params: object
     setup: FlowSetup
     kind: str
+    tables: tuple = ("volume_front", "front", "gauges", "profiles", "diagnostics")
+    profile_times: tuple = ()
+    front_threshold: float = 1e-3
+    gauges: tuple = ()
+    volume_fraction: float = 0.05
+    speed: str | None = None
+    """Which speed diagnostic the converter writes: ``max_speed_m_s`` (the largest liquid speed
+    over ``setup.velocity_times``), ``max_speed_t_end_m_s`` (at the last of them) or None."""
+
+
+SHEAR_THICKENING_RATE = 100.0
+"""[1/s] For n > 1 the cap adds K gamma^(n-1) / rho at this rate (above the flows' shear rates):
+interFoam's min(nu0, (tau0 + k gamma^n) / gamma) would otherwise cap the power-law part itself
+(viscous-lock's K / rho = 0.0112 m^2/s exceeds B tau_c / rho = 7.2e-4 m^2/s)."""
 
 
 def _nu0(settings, rheology, rho) -> float:
+    """The cap: given, else B tau_c / rho (the Papanastasiou plateau), plus, for a shear-thickening
+    law, K gamma_max^(n-1) / rho at gamma_max = SHEAR_THICKENING_RATE."""
     if settings.nu0_cap is not None:
         return settings.nu0_cap
-    return papanastasiou_plateau(rheology.tau_c, rho, rheology.B)
+    plateau = papanastasiou_plateau(rheology.tau_c, rho, rheology.B)
+    if rheology.n > 1.0:
+        plateau += rheology.K * SHEAR_THICKENING_RATE ** (rheology.n - 1.0) / rho
+    return plateau
+
+
+def _flume_mesh(cell, x0, x_end, depth):
+    """(nx, ny) of the flume from x0 to at least x_end, AIR_ABOVE_GATE depths high."""
+    nx = int(math.ceil((x_end - x0) / cell - 1e-9))
+    ny = int(math.ceil(AIR_ABOVE_GATE * depth / cell - 1e-9))
+    return nx, ny
+
+
+def _lock_setup(params, settings, *, x0, length, depth, theta, t_end, sample_times, sample_step=None,
+                law="HerschelBulkley", walls="noSlip", nu=None, velocity_times=(), max_delta_t=None):
+    """A flume FlowSetup: the upstream wall at x0, the lock [-length, 0] x [0, depth] filled exactly."""
+    cell = settings.cell
+    nx, ny = _flume_mesh(cell, x0, params.flume_length, depth)
+    x_faces = x0 + cell * np.arange(nx + 1)
+    y_faces = cell * np.arange(ny + 1)
+    lock = [(-length, 0.0), (0.0, 0.0), (0.0, depth), (-length, depth)]
+    alpha = cell_fractions(lock, x_faces, y_faces)
+    if law == "Newtonian":
+        tau0, k, n, nu0 = 0.0, nu, 1.0, nu
+    else:
+        rheology = params.rheology
+        tau0, k, n = rheology.tau_c / params.rho, rheology.K / params.rho, rheology.n
+        nu0 = _nu0(settings, rheology, params.rho)
+    step = sample_step if sample_step is not None else None
+    return FlowSetup(boundaries="flume", x0=x0, cell=cell, nx=nx, ny=ny, theta=theta, g=GRAVITY, rho=params.rho,
+                     tau0=tau0, k=k, n=n, nu0=nu0, alpha0=alpha, t_end=t_end, sample_times=tuple(sample_times),
+                     fields=("alpha.water",), max_courant=settings.max_courant,
+                     max_delta_t=max_delta_t if max_delta_t is not None else (step or 0.01),
+                     law=law, walls=walls, sample_step=step, velocity_times=tuple(velocity_times))
+
+
+def _ritter(params, settings: OpenFOAMSettings) -> Expressed:
+    """Ritter: water (Newtonian, nu = sph_viscosity / rho, the case's SPH viscosity) on a
+    frictionless (slip) horizontal bed and back wall; sampled every 0.01 s (front, gauges),
+    profiles at the output times; the front where the column thickness falls below dp (= the
+    cell), the depth at which the case's 2D metric compares with Ritter."""
+    cell = settings.cell
+    _check_across(params.gate_depth / cell, "reservoir depth", cell)
+    step = 0.01
+    profile_times = tuple(sorted({t for t in params.output_times if t <= params.t_end} | {params.t_end}))
+    times = _uniform_times(params.t_end, step, profile_times)
+    setup = _lock_setup(params, settings, x0=-params.reservoir_length, length=params.reservoir_length,
+                        depth=params.gate_depth, theta=0.0, t_end=params.t_end, sample_times=times,
+                        sample_step=step, law="Newtonian", walls="slip", nu=params.sph_viscosity / params.rho)
+    return Expressed("ritter", _with_dp(params, cell), setup, "flume", tables=("profiles", "front", "gauges"),
+                     profile_times=profile_times, front_threshold=cell, gauges=tuple(params.gauges))
+
+
+def _ideal(params, settings: OpenFOAMSettings) -> Expressed:
+    """ideal-dambreak-slope: the wedge (as laigle-a's) of water (Newtonian, nu = sph_viscosity /
+    rho) on a frictionless (slip) 21 % bed; sampled every T / 20 (T Ancey's time scale, so the
+    profile times t/T = 0.2, 0.4, ... are samples) and at t_end; the front where the column
+    thickness falls below dp (= the cell), the depth at which the case's 2D metric compares."""
+    from ..cases.flume import wedge_reservoir
+    from ..cases.ideal_dambreak_slope import _references
+
+    cell = settings.cell
+    geometry = wedge_reservoir(params.slope_percent, params.gate_depth)
+    _check_across(geometry.normal_depth / cell, "depth at the gate", cell)
+    _, scales, _, ancey_times = _references(params)
+    step = scales.time / 20.0
+    profile_times = tuple(t * scales.time for t in ancey_times)
+    times = _uniform_times(params.t_end, step)
+    n_up = int(math.ceil(geometry.length / cell - 1e-9))
+    x0 = -n_up * cell
+    nx, ny = _flume_mesh(cell, x0, params.flume_length, geometry.normal_depth)
+    wedge = [(-geometry.length, 0.0), (0.0, 0.0), (0.0, geometry.normal_depth)]
+    alpha = cell_fractions(wedge, x0 + cell * np.arange(nx + 1), cell * np.arange(ny + 1))
+    nu = params.sph_viscosity / params.rho
+    setup = FlowSetup(boundaries="flume", x0=x0, cell=cell, nx=nx, ny=ny, theta=geometry.theta, g=GRAVITY,
+                      rho=params.rho, tau0=0.0, k=nu, n=1.0, nu0=nu, alpha0=alpha, t_end=params.t_end,
+                      sample_times=times, max_courant=settings.max_courant, max_delta_t=step,
+                      law="Newtonian", walls="slip", sample_step=step)
+    return Expressed("ideal-dambreak-slope", _with_dp(params, cell), setup, "flume", tables=("profiles", "front"),
+                     profile_times=profile_times, front_threshold=cell)
+
+
+def _viscous_lock(params, settings: OpenFOAMSettings) -> Expressed:
+    """viscous-lock: the rectangular lock of Birnbaum's HB suspension on a no-slip horizontal bed,
+    to t_end (25 s, the data's span); the front (threshold front_threshold) every 0.05 s, the
+    largest liquid speed (alpha > 1/2) over the samples of U every 0.05 s to sph_t_end, profiles
+    at 0.5, 1, 3, 10 s and t_end. dp = the cell / sph_coarsening (the 2D role's spacing dp x
+    sph_coarsening is the cell)."""
+    cell = settings.cell
+    _check_across(params.gate_depth / cell, "lock depth", cell)
+    step = 0.05
+    profile_times = tuple(t for t in (0.5, 1.0, params.sph_t_end, 10.0, params.t_end) if t <= params.t_end)
+    times = _uniform_times(params.t_end, step, profile_times)
+    speed_until = min(params.sph_t_end, params.t_end)
+    velocity_times = tuple(t for t in _uniform_times(speed_until, step) if t > 0.0)
+    setup = _lock_setup(params, settings, x0=-params.reservoir_length, length=params.reservoir_length,
+                        depth=params.gate_depth, theta=0.0, t_end=params.t_end, sample_times=times,
+                        sample_step=step, velocity_times=velocity_times)
+    return Expressed("viscous-lock", _with_dp(params, cell / params.sph_coarsening), setup, "flume",
+                     tables=("front", "profiles", "diagnostics"), profile_times=tuple(sorted(set(profile_times))),
+                     front_threshold=params.front_threshold, speed="max_speed_m_s")
+
+
+def _deposit(name):
+    def express_deposit(params, settings: OpenFOAMSettings) -> Expressed:
+        """deposit-slope / deposit-slump: the rectangular lock (bed-normal lock_thickness) on the
+        no-slip 21 % bed to t_end, sampled every t_end / 40; profiles (the column thickness = the
+        volume per bed length) at sph_t_end and t_end, max_speed_t_end_m_s (alpha > 1/2) at t_end,
+        the volume front (q = 5 %). sph_dp = the cell (the 2D role's resolution; the lock's sides
+        must be whole numbers of cells, as the case asks of sph_dp); sph_t_end must be t_end (the
+        speed diagnostic is at the run's end): ``--set sph_t_end=T_END`` for deposit-slump."""
+        cell = settings.cell
+        for what, size in (("lock thickness", params.lock_thickness), ("lock length", params.reservoir_length)):
+            if abs(size / cell - round(size / cell)) > 1e-6:
+                raise AdapterError(f"cell = {cell:g} m must divide the {what} {size:g} m (the case's sph_dp rule)")
+        _check_across(params.lock_thickness / cell, "lock thickness", cell)
+        if abs(params.sph_t_end - params.t_end) > 1e-9:
+            raise AdapterError(f"{name}: sph_t_end = {params.sph_t_end:g} s must equal t_end = {params.t_end:g} s "
+                               f"for interFoam (the speed at rest is read at the run's end): --set "
+                               f"sph_t_end={params.t_end:g}")
+        step = params.t_end / 40.0
+        times = _uniform_times(params.t_end, step)
+        setup = _lock_setup(params, settings, x0=-params.reservoir_length, length=params.reservoir_length,
+                            depth=params.lock_thickness, theta=math.atan(params.slope_percent / 100.0),
+                            t_end=params.t_end, sample_times=times, sample_step=step,
+                            velocity_times=(params.t_end,), max_delta_t=min(step, 0.01))
+        return Expressed(name, _with_dp(params, cell, "sph_dp"), setup, "flume",
+                         tables=("profiles", "volume_front", "front", "diagnostics"),
+                         profile_times=(params.t_end,), front_threshold=params.front_threshold,
+                         speed="max_speed_t_end_m_s")
+
+    return express_deposit
 
 
 def _check_across(cells_across: float, what: str, cell: float) -> None:
@@ -65,10 +212,17 @@ def what_cell(cells_across: float, cell: float) -> str:
     return f"{cells_across * cell / MIN_CELLS_ACROSS:.3g}"
 
 
-def _with_dp(params, cell):
+def _with_dp(params, cell, key="dp"):
     from ..overrides import apply_overrides
 
-    return apply_overrides(params, [f"dp={cell!r}"])
+    return apply_overrides(params, [f"{key}={cell!r}"])
+
+
+def _uniform_times(t_end, step, extra=()):
+    """0, step, 2 step, ... <= t_end, then t_end and ``extra`` (<= t_end), rounded to 1e-10 s."""
+    n = int(math.floor(t_end / step + 1e-9))
+    times = {round(k * step, 10) for k in range(n + 1)} | {round(t_end, 10)}
+    return tuple(sorted(times | {round(t, 10) for t in extra if t <= t_end}))
 
 
 def _laigle(params, settings: OpenFOAMSettings) -> Expressed:
@@ -94,7 +248,10 @@ def _laigle(params, settings: OpenFOAMSettings) -> Expressed:
                       nu0=_nu0(settings, law, params.rho), alpha0=alpha, t_end=params.t_end,
                       sample_times=tuple(times), fields=("alpha.water",), max_courant=settings.max_courant,
                       max_delta_t=params.sample_interval)
-    return Expressed("laigle-a", _with_dp(params, cell), setup, "flume")
+    profile_times = tuple(t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end)
+    return Expressed("laigle-a", _with_dp(params, cell), setup, "flume", profile_times=profile_times,
+                     front_threshold=params.front_threshold, gauges=tuple(params.gauges),
+                     volume_fraction=params.front_volume_fraction)
 
 
 def _open_channel(params, settings: OpenFOAMSettings) -> Expressed:
@@ -116,10 +273,12 @@ def _open_channel(params, settings: OpenFOAMSettings) -> Expressed:
                       nu0=_nu0(settings, law, params.rho), alpha0=alpha, t_end=params.t_end,
                       sample_times=tuple(times), fields=("alpha.water", "U"),
                       max_courant=settings.max_courant, max_delta_t=min(0.01, params.t_end / 100.0))
-    return Expressed("open-channel-hb", _with_dp(params, cell), setup, "layer")
+    return Expressed("open-channel-hb", _with_dp(params, cell), setup, "layer", tables=("velocity_profile",))
 
 
-SUPPORTED = {"laigle-a": _laigle, "open-channel-hb": _open_channel}
+SUPPORTED = {"laigle-a": _laigle, "open-channel-hb": _open_channel, "ritter": _ritter,
+             "ideal-dambreak-slope": _ideal, "viscous-lock": _viscous_lock, "deposit-slump": _deposit("deposit-slump"),
+             "deposit-slope": _deposit("deposit-slope")}
 """Case name -> its translation (the cases the adapter can express)."""
 
 

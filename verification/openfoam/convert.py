@@ -12,7 +12,13 @@ thickness of column i is exactly h_i = sum_j alpha_ij dy (:func:`column_depths`)
 * ``velocity_profile`` (a periodic layer): the row means of u_x at the cell centres below
   the layer's surface;
 * ``diagnostics``: ``max_x_t_end_m`` (the downstream face of the last column holding more
-  than :data:`WET_DEPTH` of mud at t_end) and the mud volumes at 0 and t_end.
+  than :data:`WET_DEPTH` of mud at t_end) and the mud volumes at 0 and t_end; with a speed
+  diagnostic (``Expressed.speed``) the largest |U| over the cells with alpha > 1/2
+  (:func:`max_liquid_speed`) at the velocity samples: ``max_speed_m_s`` (their maximum; sampled,
+  so at most the true maximum) or ``max_speed_t_end_m_s`` (at the last).
+
+Which tables, the profile times, the front threshold, the gauges and the volume fraction
+come from the case's :class:`~verification.openfoam.cases.Expressed`.
 """
 import gzip
 from pathlib import Path
@@ -22,6 +28,7 @@ import numpy as np
 from ..cases.base import CaseResult
 
 __all__ = ["MODEL", "WET_DEPTH", "read_internal_field", "time_folders", "column_depths", "flume_tables",
+           "max_liquid_speed",
            "layer_tables", "fields_at"]
 
 MODEL = "openfoam"
@@ -83,15 +90,16 @@ def time_folders(case_dir) -> dict:
     return dict(sorted(out.items()))
 
 
-def fields_at(case_dir, setup, name: str) -> dict:
-    """{sample time: field} of ``name`` at each of setup.sample_times (matched to the written
-    times to half the smallest sample interval); a missing time raises ValueError."""
+def fields_at(case_dir, setup, name: str, times=None) -> dict:
+    """{sample time: field} of ``name`` at each of ``times`` (default setup.sample_times; matched to
+    the written times to half the smallest sample interval); a missing time raises ValueError."""
+    wanted = setup.sample_times if times is None else tuple(times)
     written = time_folders(case_dir)
     times = np.array(list(written))
-    gaps = np.diff(sorted(setup.sample_times))
+    gaps = np.diff(sorted(wanted))
     tolerance = 0.5 * float(gaps.min()) if gaps.size else 1e-9
     out = {}
-    for t in setup.sample_times:
+    for t in wanted:
         k = int(np.argmin(np.abs(times - t))) if times.size else -1
         if k < 0 or abs(times[k] - t) > tolerance or not (written[times[k]] / name).exists() and not (
                 written[times[k]] / (name + ".gz")).exists():
@@ -111,30 +119,54 @@ def _thickness_front(x_faces, h, threshold) -> float:
     return float(x_faces[wet[-1] + 1]) if wet.size else float(x_faces[0])
 
 
-def flume_tables(expressed, alphas: dict) -> CaseResult:
-    """The tables of a flume case (laigle-a) from {time: alpha.water}."""
+def max_liquid_speed(alpha, velocity, setup, liquid=0.5) -> float:
+    """The largest |U| [m/s] over the cells with alpha > ``liquid`` (the liquid, not the air)."""
+    speed = np.linalg.norm(np.asarray(velocity, float)[:, :2], axis=1)
+    inside = np.asarray(alpha, float).ravel() > liquid
+    return float(speed[inside].max()) if inside.any() else 0.0
+
+
+def flume_tables(expressed, alphas: dict, velocities: dict | None = None) -> CaseResult:
+    """The tables of a flume case (laigle-a, ritter, ...) from {time: alpha.water} (and, for a speed
+    diagnostic, {time: U} at setup.velocity_times); only the stems in ``expressed.tables``."""
     from sph2d.gauges import downstream_volume_front
 
-    setup, params = expressed.setup, expressed.params
+    setup = expressed.setup
+    wanted = set(expressed.tables)
     result = CaseResult()
     faces, centres = setup.x_faces, setup.x_centres
-    profile_times = {t for t in (*params.snapshot_times, params.t_end) if t <= params.t_end}
-    stations = list(params.gauges)
+    profile_times = list(expressed.profile_times)
     for t, alpha in alphas.items():
         h = column_depths(alpha, setup)
-        result.table("volume_front").add(MODEL, float(t), downstream_volume_front(
-            faces[:-1], faces[1:], h * setup.cell, params.front_volume_fraction))
-        result.table("front").add(MODEL, float(t), _thickness_front(faces, h, params.front_threshold))
-        for k, station in enumerate(stations):
-            result.table("gauges").add(MODEL, k, float(station), float(t), float(np.interp(station, centres, h)))
-        if any(abs(t - s) < 1e-9 for s in profile_times):
-            result.table("profiles").extend(MODEL, np.full(centres.size, float(t)), centres, h)
-    first, last = min(alphas), max(alphas)
-    h_end = column_depths(alphas[last], setup)
-    result.add_diagnostic(MODEL, "max_x_t_end_m", _thickness_front(faces, h_end, WET_DEPTH))
-    result.add_diagnostic(MODEL, "volume_t0_m2", float(column_depths(alphas[first], setup).sum() * setup.cell))
-    result.add_diagnostic(MODEL, "volume_t_end_m2", float(h_end.sum() * setup.cell))
+        if "volume_front" in wanted:
+            result.table("volume_front").add(MODEL, float(t), downstream_volume_front(
+                faces[:-1], faces[1:], h * setup.cell, expressed.volume_fraction))
+        if "front" in wanted:
+            result.table("front").add(MODEL, float(t), _thickness_front(faces, h, expressed.front_threshold))
+        if "gauges" in wanted:
+            for k, station in enumerate(expressed.gauges):
+                result.table("gauges").add(MODEL, k, float(station), float(t), float(np.interp(station, centres, h)))
+        matches = [s for s in profile_times if abs(t - s) < 1e-6]
+        if "profiles" in wanted and matches:
+            result.table("profiles").extend(MODEL, np.full(centres.size, float(matches[0])), centres, h)
+    if "diagnostics" in wanted:
+        first, last = min(alphas), max(alphas)
+        h_end = column_depths(alphas[last], setup)
+        result.add_diagnostic(MODEL, "max_x_t_end_m", _thickness_front(faces, h_end, WET_DEPTH))
+        result.add_diagnostic(MODEL, "volume_t0_m2", float(column_depths(alphas[first], setup).sum() * setup.cell))
+        result.add_diagnostic(MODEL, "volume_t_end_m2", float(h_end.sum() * setup.cell))
+        if expressed.speed is not None:
+            if not velocities:
+                raise ValueError(f"{expressed.case}: no U written for {expressed.speed}")
+            speeds = {t: max_liquid_speed(alphas[_nearest(alphas, t)], u, setup) for t, u in velocities.items()}
+            value = speeds[max(speeds)] if expressed.speed == "max_speed_t_end_m_s" else max(speeds.values())
+            result.add_diagnostic(MODEL, expressed.speed, float(value))
     return result
+
+
+def _nearest(fields: dict, t: float) -> float:
+    times = np.array(list(fields))
+    return float(times[int(np.argmin(np.abs(times - t)))])
 
 
 def layer_tables(expressed, alphas: dict, velocities: dict) -> CaseResult:

@@ -10,7 +10,9 @@ PBiCGStab (a diffusion-dominated system).
 
 The mud is the phase ``water`` (so its fraction is ``alpha.water``) with interFoam's
 ``HerschelBulkley`` viscosity, nu = min(nu0, (tau0 + k gamma_dot^n) / gamma_dot), kinematic
-tau0 = tau_c / rho and k = K / rho; the air is Newtonian. No surface tension.
+tau0 = tau_c / rho and k = K / rho, or (a water-like case, ``setup.law``) ``Newtonian`` with
+nu = nu0; the air is Newtonian. No surface tension. The walls (bed, upstream) are ``noSlip``
+or, for a frictionless case, ``slip`` (``setup.walls``).
 
 A periodic layer cannot carry the along-slope gravity in ``g``: interFoam's p_rgh = p - rho
 g.x would then grow along x and not be periodic. There g = (0, -g cos(theta), 0) and the
@@ -114,8 +116,41 @@ boundary
     return _file("dictionary", "system", "blockMeshDict", body)
 
 
+def sample_interval(setup: FlowSetup) -> float:
+    """The interval [s] of the sampled writes: ``setup.sample_step``, else :func:`sampling_step`
+    of the sample times below t_end (t_end itself is written at the end of the run)."""
+    if setup.sample_step is not None:
+        return setup.sample_step
+    times = [t for t in setup.sample_times if t < setup.t_end * (1 - 1e-12)] or [setup.t_end]
+    return sampling_step(times)
+
+
+def _velocity_writes(setup: FlowSetup) -> str:
+    """A second writeObjects for U at the velocity times (until the last of them)."""
+    if not setup.velocity_times or "U" in setup.fields:
+        return ""
+    times = sorted(setup.velocity_times)
+    return f"""
+    velocities
+    {{
+        type            writeObjects;
+        libs            (utilityFunctionObjects);
+        objects         (U);
+        writeOption     anyWrite;
+        writeControl    adjustableRunTime;
+        writeInterval   {_num(sampling_step(times) if len(times) > 1 else times[0])};
+        timeEnd         {_num(times[-1] * (1 + 1e-9))};
+    }}
+"""
+
+
 def control_dict(setup: FlowSetup) -> str:
-    step = sampling_step(setup.sample_times)
+    step = sample_interval(setup)
+    if setup.velocity_times and "U" not in setup.fields:
+        velocity_step = sampling_step(sorted(setup.velocity_times)) if len(setup.velocity_times) > 1 else step
+        step_limit = min(step, velocity_step)
+    else:
+        step_limit = step
     fields = " ".join(setup.fields)
     body = f"""\
 application     interFoam;
@@ -136,7 +171,7 @@ runTimeModifiable no;
 adjustTimeStep  yes;
 maxCo           {_num(setup.max_courant)};
 maxAlphaCo      {_num(setup.max_courant)};
-maxDeltaT       {_num(min(setup.max_delta_t, step))};
+maxDeltaT       {_num(min(setup.max_delta_t, step_limit))};
 
 functions
 {{
@@ -149,7 +184,7 @@ functions
         writeControl    adjustableRunTime;
         writeInterval   {_num(step)};
     }}
-}}
+{_velocity_writes(setup)}}}
 """
     return _file("dictionary", "system", "controlDict", body)
 
@@ -229,11 +264,12 @@ def gravity_field(setup: FlowSetup) -> str:
 
 
 def transport_properties(setup: FlowSetup) -> str:
-    body = f"""\
-phases (water air);
-
-water
-{{
+    if setup.law == "Newtonian":
+        liquid = f"""\
+    transportModel  Newtonian;
+    nu      [0 2 -1 0 0 0 0] {_num(setup.nu0)};"""
+    else:
+        liquid = f"""\
     transportModel  HerschelBulkley;
     HerschelBulkleyCoeffs
     {{
@@ -241,7 +277,13 @@ water
         n       [0 0 0 0 0 0 0] {_num(setup.n)};
         tau0    [0 2 -2 0 0 0 0] {_num(setup.tau0)};
         nu0     [0 2 -1 0 0 0 0] {_num(setup.nu0)};
-    }}
+    }}"""
+    body = f"""\
+phases (water air);
+
+water
+{{
+{liquid}
     rho     [1 -3 0 0 0 0 0] {_num(setup.rho)};
 }}
 
@@ -282,7 +324,7 @@ def fv_options(setup: FlowSetup) -> str:
 def _patches(setup: FlowSetup, kind: str) -> str:
     """The boundaryField of field ``kind`` (U, p_rgh or alpha)."""
     walls = ("bed",) if setup.boundaries == "periodic" else ("bed", "upstream")
-    wall = {"U": "type noSlip;", "p_rgh": "type fixedFluxPressure; value uniform 0;",
+    wall = {"U": f"type {setup.walls};", "p_rgh": "type fixedFluxPressure; value uniform 0;",
             "alpha": "type zeroGradient;"}[kind]
     atmosphere = {"U": "type pressureInletOutletVelocity; value uniform (0 0 0);",
                   "p_rgh": "type totalPressure; p0 uniform 0; value uniform 0;",

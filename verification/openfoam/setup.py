@@ -6,9 +6,13 @@ y = 0), one cell thick in z. blockMesh numbers the cells of a single block x fas
 cell (i, j) is number i + nx j: the converter reads the fields back in that order. Gravity
 is tilted into the frame, g = (g sin(theta), -g cos(theta), 0).
 
-Boundaries: ``flume`` has a no-slip bed (y = 0) and upstream wall (x = x0) and the
-atmosphere (totalPressure, inletOutlet) on top and at the downstream end; ``periodic``
-(a uniform layer) has the no-slip bed, cyclic ends and the atmosphere on top.
+Boundaries: ``flume`` has a bed (y = 0) and upstream wall (x = x0), no-slip or (``walls =
+"slip"``, a frictionless case) slip, and the atmosphere (totalPressure, inletOutlet) on top
+and at the downstream end; ``periodic`` (a uniform layer) has the no-slip bed, cyclic ends
+and the atmosphere on top.
+
+The liquid is ``HerschelBulkley`` (kinematic tau0, k, n, capped at nu0) or, with ``law =
+"Newtonian"``, Newtonian of kinematic viscosity nu0 (tau0 = 0, k = nu0, n = 1 then).
 """
 import math
 from dataclasses import dataclass
@@ -29,8 +33,11 @@ class FlowSetup:
     """A two-phase (mud, air) interFoam problem on a bed-aligned rectangle (see module doc).
 
     ``alpha0``: the initial mud fraction, shape (ny, nx); ``sample_times`` [s]: the times at
-    which ``fields`` are written (t = 0 is the initial state); ``max_delta_t`` [s]: the largest
-    time step (at most the sampling interval). Material: density ``rho`` [kg/m^3], kinematic
+    which ``fields`` are written (t = 0 is the initial state), every ``sample_step`` [s] (None:
+    the largest whole number of microseconds dividing them all) and at t_end;
+    ``velocity_times`` [s]: the times at which U is also written (where ``fields`` lacks it:
+    every interval of them, up to the last); ``max_delta_t`` [s]: the largest time step (at
+    most the sampling interval). ``law``, ``walls``: see the module doc. Material: density ``rho`` [kg/m^3], kinematic
     HB coefficients ``tau0`` = tau_c / rho [m^2/s^2], ``k`` = K / rho [m^2 s^(n-2)], ``n``,
     the cap ``nu0`` [m^2/s].
     """
@@ -53,8 +60,20 @@ class FlowSetup:
     fields: tuple = ("alpha.water",)
     max_courant: float = 0.5
     max_delta_t: float = 0.01
+    law: str = "HerschelBulkley"
+    walls: str = "noSlip"
+    sample_step: float | None = None
+    velocity_times: tuple = ()
 
     def __post_init__(self):
+        if self.law not in ("HerschelBulkley", "Newtonian"):
+            raise ValueError(f"law = {self.law!r} must be 'HerschelBulkley' or 'Newtonian'")
+        if self.walls not in ("noSlip", "slip"):
+            raise ValueError(f"walls = {self.walls!r} must be 'noSlip' or 'slip'")
+        if self.sample_step is not None and not self.sample_step > 0.0:
+            raise ValueError(f"sample_step = {self.sample_step!r} s must be positive")
+        if not all(0.0 < t <= self.t_end * (1 + 1e-12) for t in self.velocity_times):
+            raise ValueError(f"velocity times {self.velocity_times} must lie in (0, t_end = {self.t_end}]")
         if self.boundaries not in ("flume", "periodic"):
             raise ValueError(f"boundaries = {self.boundaries!r} must be 'flume' or 'periodic'")
         if not (self.nx >= 1 and self.ny >= 1 and self.cell > 0.0):
