@@ -511,9 +511,11 @@ REFERENCE_FAILURES = {
     ("viscous-lock", "cell_6mm"): {"openfoam_front_vs_data"},
     ("viscous-lock", "cell_3mm"): {"openfoam_front_vs_data"},
     # deposit-slump at 3 mm: the band 0.95-1.05 h_c (SPH's, at sph_dp <= 4 mm) against interFoam's 0.70 h_c
-    # (0.67 at 6 mm, where the band is one smoothing length wide); still moving at 1.1 cm/s at 4 s
+    # (0.67 at 6 mm, where the band is one smoothing length wide); at 4 s a patch of the body still moves at
+    # 0.5-1 cm/s with a non-monotonic u(y) (the rest creeps at the cap's 0.5 mm/s): not at rest
     ("deposit-slump", "cell_3mm"): {"openfoam_at_rest", "openfoam_body_thickness_over_arrest_depth_from_below"},
-    # deposit-slope at 1 mm: 0.77 h_c (0.976 at 2 mm): interFoam is not mesh-converged here
+    # deposit-slope at 1 mm: 0.77 h_c (0.976 at 2 mm): near its front the layer keeps flowing to ~10 s in
+    # patches of 0.5-1 cm/s, u reversed next to the bed (the body creeps at 0.2 mm/s): suspect, see the doc
     ("deposit-slope", "cell_1mm"): {"openfoam_body_thickness_over_arrest_depth_from_below"},
 }
 
@@ -522,7 +524,15 @@ REFERENCE_FAILURES = {
                          ids=[f"{c}-{r.folder.name}" for c, r in _stored_references()])
 def test_stored_references_score_as_a_2d_code(case, reference):
     """Each stored folder scores --as sph at its own case.toml without an input error, and its
-    asserted metrics pass except the measured ones of REFERENCE_FAILURES (see the package doc)."""
+    asserted metrics pass except the measured ones of REFERENCE_FAILURES (see the package doc).
+    Only each case's two coarsest: the finer ones' on-demand sw1d reference (laigle-a at 2.5 mm:
+    sw1d-exact at dx = 0.6 mm) would take most of this file's time budget; their metrics are in
+    the package doc."""
+    from verification.openfoam.references import available
+
+    if reference.cell < available(case)[1].cell - 1e-12:
+        pytest.skip(f"{case} {reference.folder.name}: finer than the two coarsest stored meshes (scored in the "
+                    f"package doc, not here)")
     from verification.score import score_results
 
     outcome = score_results(CASES[case], reference.parameters, reference.folder, role="sph", log=lambda *a: None)
@@ -531,3 +541,16 @@ def test_stored_references_score_as_a_2d_code(case, reference):
     failing = {m.name for m in outcome.failures()}
     assert failing == REFERENCE_FAILURES.get((case, reference.folder.name), set()), \
         {m.name: m.value for m in metrics}
+
+
+def test_interfoam_ritter_tiny_through_the_scorer(tmp_path):
+    """ritter at 10 mm cells (10 across h0; about 1.5 s of one core): Newtonian water on slip walls
+    through the chain and the scorer as a 2D code (measured: body L1 3.77 %, front 8.8 % at this mesh;
+    3.56 / 1.60 % at 5 mm, the stored reference)."""
+    _require_openfoam()
+    folder = _run(tmp_path, "ritter", "ritter", "--cell", "0.01")
+    summary = json.loads((folder / "openfoam.json").read_text())
+    assert summary["cells"] == [250, 15] and summary["viscosity_model"] == "Newtonian" and summary["walls"] == "slip"
+    code, metrics = _score(tmp_path, "ritter", folder)
+    assert code == 0, [m["name"] for m in metrics.values() if m.get("asserted") and not m["passed"]]
+    assert 0.03 < metrics["openfoam_l1_h_body"]["value"] < 0.045

@@ -7,9 +7,23 @@
   gate depths. Sampled every ``sample_interval``.
 * ``open-channel-hb``: a periodic strip ``depth`` deep, 4 cells long, with 25 % of the depth
   of air above; sampled at the case's ``sample_times`` and ``t_end``.
+* ``ritter`` and ``ideal-dambreak-slope`` (frictionless water dam breaks): the case's SPH
+  viscosity as a ``Newtonian`` liquid, nu = sph_viscosity / rho = 1e-6 m^2/s (the cases' own
+  "inviscid limit"), on **slip** walls (the cases' beds are frictionless; a no-slip wall would
+  add a Stokes layer sqrt(nu t) ~ 0.6 mm that no mesh here resolves). Ritter's rectangle
+  (wall at x = -L, flat bed) and the wedge of laigle-a (on 21 %), each filled exactly; their
+  fronts where the column thickness falls below dp = the cell (the depth at which the cases'
+  2D metrics compare with the exact solutions).
+* ``viscous-lock``: Birnbaum's rectangular lock of HB suspension (n = 1.041 > 1: the cap adds
+  the power-law part, see :func:`_nu0`) on a no-slip flat bed to t_end = 25 s, with the front
+  (front_threshold) every 0.05 s and the largest liquid speed over U every 0.05 s to sph_t_end.
+* ``deposit-slump`` and ``deposit-slope``: the rectangular lock (bed-normal lock_thickness) on
+  a no-slip 21 % bed to rest (t_end; sph_t_end must equal it), sph_dp = the cell.
 
 Everything else raises :class:`~verification.openfoam.errors.AdapterError` (one line), as does
-a mesh with fewer than :data:`MIN_CELLS_ACROSS` cells across the initial depth.
+a mesh with fewer than :data:`MIN_CELLS_ACROSS` cells across the initial depth. Each flume's
+mesh runs from its upstream wall to at least ``flume_length``, :data:`AIR_ABOVE_GATE` initial
+depths high.
 """
 import math
 from dataclasses import dataclass
