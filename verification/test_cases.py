@@ -74,8 +74,10 @@ def assert_scoring_the_csvs_reproduces_the_run(name, result, folder):
 
 
 ASSERTED_AT_CI = {
-    "ritter": {"sph_front", "sph_l1_h_body", "sw1d_front_t_end", "sw1d_l1_h_t_end", "sw1d_l1_order"},
-    "ideal-dambreak-slope": {"sph_front", "sph_l1_h_t2T", "sph_max_l1_h", "sw1d_front", "sw1d_max_l1_h"},
+    "ritter": {"sph_front", "sph_l1_h_body", "sw1d_front_t_end", "sw1d_l1_h_t_end", "sw1d_l1_order",
+               "sph_vs_openfoam_l1_h_body", "openfoam-ref_l1_h_body"},
+    "ideal-dambreak-slope": {"sph_front", "sph_l1_h_t2T", "sph_max_l1_h", "sw1d_front", "sw1d_max_l1_h",
+                             "sph_vs_openfoam_max_l1_h", "openfoam-ref_max_l1_h"},
     "viscous-lock": {"sph_front_vs_data", "sph_front_vs_data_early", "sph_max_speed", "sw1d_front_vs_data",
                      "sw1d_front_vs_similarity"},
     "deposit-slope": {"sw1d_at_rest", "sw1d_front_shape", "sw1d_max_thickness_over_arrest_depth",

@@ -35,6 +35,7 @@ from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
+from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against
 
 __all__ = ["IdealDamBreakParameters", "CASE", "run", "simulate", "score"]
 
@@ -203,6 +204,8 @@ def score(params: IdealDamBreakParameters, result: CaseResult) -> CaseResult:
             "with where the exact h = dp; loose (20 %): the tip is only one to two particles thick"),
             model=label)
 
+    if result.labels("sph"):
+        _openfoam_metrics(params, result, scales, times, compare_profiles)
     text = caption("ideal-dambreak-slope", params, result.models)
 
     def draw_profiles(path):
@@ -247,6 +250,55 @@ SPH_MAX_L1_JUSTIFICATION = (
     "CI also asserts its order >= 0.3 from 10 mm")
 
 SPH_LATE_L1_TOLERANCE = 0.22
+
+
+OPENFOAM_PHYSICS = ("rho", "slope_percent", "gate_depth", "sph_viscosity")
+"""The parameters a stored interFoam run must share with a run to be its reference."""
+
+
+def _openfoam_metrics(params, result, scales, times, compare_profiles):
+    """SPH's profiles against the stored interFoam run (SPH's error as a 2D model) and interFoam's
+    against Ancey et al. (the 2D collapse's own departure from the long-wave solution)."""
+    if not ensure_openfoam_references(result, "ideal-dambreak-slope", params, OPENFOAM_PHYSICS, params.t_end):
+        for label in result.labels("sph"):
+            result.not_applicable(label, f"{label}_vs_openfoam_max_l1_h", result.notes[-1])
+        return
+    thick = [t for t in times if t <= 1.0]
+    cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
+    for label in result.labels("sph"):
+        errors = [profile_l1_against(result, label, OPENFOAM_REF, t * scales.time) for t in thick]
+        result.derived[f"{label}_vs_openfoam_l1_by_dimensionless_time"] = dict(zip(thick, errors))
+        result.add_metric(Metric(
+            f"{label}_vs_openfoam_max_l1_h", worst(errors), sph_vs_openfoam_tolerance(params), "-",
+            f"max over the Ancey times t/T in {thick} of the relative L1 of the SPH column thickness vs "
+            f"interFoam's ({1e3 * cell:g} mm cells, stored)",
+            SPH_VS_OPENFOAM_JUSTIFICATION, bound="regression"), model=label)
+    reference = compare_profiles(OPENFOAM_REF)
+    result.add_metric(Metric(
+        f"{OPENFOAM_REF}_max_l1_h", worst(reference[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
+        f"max over the Ancey times t/T in {thick} of the relative L1 of interFoam's depth vs Ancey et al.: "
+        "the 2D collapse's own departure from the long-wave solution",
+        "a 2D solution of the flow must stay within the model difference the SPH tolerance allows"),
+        model=OPENFOAM_REF)
+    if result.has("profiles", OPENFOAM_REF_COARSE):
+        change = [profile_l1_against(result, OPENFOAM_REF_COARSE, OPENFOAM_REF, t * scales.time) for t in thick]
+        result.add_metric(Metric(
+            f"{OPENFOAM_REF}_mesh_change_max_l1_h", worst(change), sph_vs_openfoam_tolerance(params), "-",
+            f"max over t/T in {thick} of the relative L1 change of interFoam's depth from "
+            f"{1e3 * result.derived[f'{OPENFOAM_REF_COARSE}_cell_m']:g} to {1e3 * cell:g} mm cells "
+            "(informational: the reference's own mesh error)", "the reference's own mesh convergence",
+            asserted=False), model=OPENFOAM_REF)
+
+
+def sph_vs_openfoam_tolerance(params) -> float:
+    """SPH against interFoam: 8.5 % at dp <= 5 mm (measured 6.7 % and a quarter), first order coarser."""
+    return 0.085 * max(1.0, params.dp / 0.005)
+
+
+SPH_VS_OPENFOAM_JUSTIFICATION = (
+    "two 2D models of the same flow, so SPH's own error: measured 13.1 / 6.7 % at dp = 10 / 5 mm against "
+    "the 5 mm interFoam run (largest at t/T = 1; order 0.97, asserted beside; 2026-12-24), while both are "
+    "12-14 % from Ancey's long-wave solution: 8.5 % at dp <= 5 mm, scaled with dp coarser")
 
 
 def _threshold_position(profile, threshold):
@@ -314,6 +366,11 @@ profile linearly interpolated between his points, yours between yours, 0 outside
 * `MODEL_l1_h_tNT` at each later t/T = N: must be <= {SPH_LATE_L1_TOLERANCE:g} ({"asserted" if params.dp <= 0.005 + 1e-12
   else "informational at dp > 5 mm"}).
 * `MODEL_front` = |x_front - x_dp| / x_dp at the last Ancey time, x_dp where Ancey's h = dp; <= 0.2.
+* `MODEL_vs_openfoam_max_l1_h`: the same L1 over t/T <= 1 against the stored interFoam run (a 2D
+  Navier-Stokes reference shipped with the package, where one was run at these physical
+  parameters) instead of Ancey's profiles; must be <= {sph_vs_openfoam_tolerance(params):g}. The
+  reference's own: `MODEL_max_l1_h` for MODEL = openfoam-ref (<= {SPH_MAX_L1_TOLERANCE:g}) and
+  `MODEL_mesh_change_max_l1_h` (informational).
 
 `--as sw1d` (cell size dx = dp / sw1d_refinement):
 * `MODEL_max_l1_h`: max over all the Ancey times <= t_end; must be <= {SW1D_MAX_L1_TOLERANCE:g}.
@@ -339,7 +396,11 @@ CASE = Case(
         coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_l1_h_t2T", "sph_max_l1_h"), min_order=0.3,
         justification="measured (delta = 0.1) from dp = 10 to 5 mm: at t/T = 2 32.4 -> 19.3 % (order 0.75; "
                       "13.1 % at 2.5 mm), max over t/T <= 1 18.3 -> 13.7 % (0.42; 12.4 % at 2.5 mm, towards "
-                      "a model difference of ~12 %)"),),
+                      "a model difference of ~12 %)"),
+                 ConvergenceCheck(
+        coarse=(("dp=0.01",),), refinement=2.0, metrics=("sph_vs_openfoam_max_l1_h",), min_order=0.7,
+        justification="against the stored 5 mm interFoam run, the same 2D flow: 13.1 -> 6.7 % from dp = 10 to "
+                      "5 mm (order 0.97): SPH's own error falls at first order")),
     tables=("profiles", "front"),
     roles=("sph", "sw1d"),
     spec=spec,

@@ -19,8 +19,8 @@ import numpy as np
 
 from ..parameters import flatten
 
-__all__ = ["OPENFOAM_REF", "OPENFOAM_REF_COARSE", "add_openfoam_references", "matching_references",
-           "max_deviation_over"]
+__all__ = ["OPENFOAM_REF", "OPENFOAM_REF_COARSE", "add_openfoam_references", "ensure_openfoam_references",
+           "matching_references", "max_deviation_over", "profile_l1_against"]
 
 OPENFOAM_REF = "openfoam-ref"
 """Label of the finest stored interFoam mesh that matches the run."""
@@ -85,3 +85,25 @@ def max_deviation_over(times, values, reference_times, reference_values, t_from:
         return math.nan
     reference = np.interp(times[window], np.asarray(reference_times, float), np.asarray(reference_values, float))
     return float(np.max(np.abs(np.asarray(values, float)[window] - reference) / np.abs(reference)))
+
+
+def ensure_openfoam_references(result, case_name: str, params, physics, t_end: float) -> bool:
+    """Load the stored interFoam runs into ``result`` unless they are there already (a result
+    scored twice); True when a reference applies."""
+    if any(result.has(stem, OPENFOAM_REF) for stem in ("profiles", "volume_front", "front")):
+        return True
+    return bool(add_openfoam_references(result, case_name, params, physics, t_end))
+
+
+def profile_l1_against(result, label: str, reference: str, t: float, x_max: float = math.inf) -> float:
+    """Relative L1 difference of ``label``'s profile h(x) at time ``t`` from ``reference``'s, on
+    the reference's points at x <= ``x_max`` (:func:`verification.compare.relative_l1_error`);
+    NaN where either has no profile at ``t``."""
+    from ..compare import relative_l1_error
+
+    if result.matching_time("profiles", label, t) is None or result.matching_time("profiles", reference, t) is None:
+        return math.nan
+    x, h = result.curve_at("profiles", label, t)
+    x_ref, h_ref = result.curve_at("profiles", reference, t)
+    keep = x_ref <= x_max
+    return relative_l1_error(x, h, x_ref[keep], h_ref[keep])

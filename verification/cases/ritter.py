@@ -38,6 +38,7 @@ from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_walls, run_release, run_sw1d_flume
+from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against
 
 __all__ = ["RitterParameters", "CASE", "run", "simulate", "score"]
 
@@ -218,8 +219,60 @@ def score(params: RitterParameters, result: CaseResult) -> CaseResult:
             "(6 cells, scaled with dx when coarser)", bound="regression"), model=label)
     for label in result.labels("sph"):
         _score_sph(params, result, label, x_exact)
+    if result.labels("sph"):
+        _openfoam_metrics(params, result, x_exact)
     _figures(params, result)
     return result
+
+
+OPENFOAM_PHYSICS = ("rho", "gate_depth", "reservoir_length", "sph_viscosity")
+"""The parameters a stored interFoam run must share with a run to be its reference."""
+
+
+def _openfoam_metrics(params, result, x_exact):
+    """SPH's body against the stored interFoam run at t_end (SPH's error as a 2D model), and the
+    interFoam body against Ritter (the 2D flow's own departure from the long-wave solution)."""
+    from analytic import ritter_depth
+
+    if not ensure_openfoam_references(result, "ritter", params, OPENFOAM_PHYSICS, params.t_end):
+        for label in result.labels("sph"):
+            result.not_applicable(label, f"{label}_vs_openfoam_l1_h_body", result.notes[-1])
+        return
+    x_body = params.sph_compare_front_fraction * 2.0 * math.sqrt(GRAVITY * params.gate_depth) * params.t_end
+    cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
+    for label in result.labels("sph"):
+        result.add_metric(Metric(
+            f"{label}_vs_openfoam_l1_h_body", profile_l1_against(result, label, OPENFOAM_REF, params.t_end, x_body),
+            openfoam_body_tolerance(params), "-",
+            f"relative L1 of the SPH column thickness vs interFoam's ({1e3 * cell:g} mm cells, stored) at "
+            f"t_end over x <= {params.sph_compare_front_fraction:g} x_front",
+            "two 2D models of the same flow, so SPH's own error, first order towards interFoam (5.72 / "
+            "3.02 / 1.59 / 1.06 % at dp = 20 / 10 / 5 / 2.5 mm, 2026-12-24; the order is asserted "
+            "beside): 2 % at dp <= 5 mm, scaled with dp coarser", bound="regression"), model=label)
+    if result.matching_time("profiles", OPENFOAM_REF, params.t_end) is None:
+        result.missing(OPENFOAM_REF, f"{OPENFOAM_REF}_l1_h_body", f"no stored profile at t_end = {params.t_end:g} s")
+        return
+    body = x_exact <= x_body
+    x_of, h_of = result.curve_at("profiles", OPENFOAM_REF, params.t_end)
+    exact = ritter_depth(x_exact[body], params.t_end, h0=params.gate_depth, g=GRAVITY)
+    result.add_metric(Metric(
+        f"{OPENFOAM_REF}_l1_h_body", relative_l1_error(x_of, h_of, x_exact[body], exact), 0.05, "-",
+        "relative L1 of interFoam's depth vs Ritter at t_end over the same body: the 2D flow's own "
+        "departure from the long-wave solution",
+        "SPH's limit against Ritter is 3.0-3.7 % (Richardson), which this measures independently; "
+        "within the SPH tolerance of 5 %"), model=OPENFOAM_REF)
+    if result.matching_time("profiles", OPENFOAM_REF_COARSE, params.t_end) is not None:
+        result.add_metric(Metric(
+            f"{OPENFOAM_REF}_mesh_change_l1_h_body",
+            profile_l1_against(result, OPENFOAM_REF_COARSE, OPENFOAM_REF, params.t_end, x_body), 0.05, "-",
+            f"relative L1 change of interFoam's body from {1e3 * result.derived[f'{OPENFOAM_REF_COARSE}_cell_m']:g} "
+            f"to {1e3 * cell:g} mm cells (informational: the reference's own mesh error)",
+            "the reference's own mesh convergence", asserted=False), model=OPENFOAM_REF)
+
+
+def openfoam_body_tolerance(params) -> float:
+    """SPH's body against interFoam: 2 % at dp <= 5 mm (measured 1.59 %), first order coarser."""
+    return 0.02 * max(1.0, params.dp / 0.005)
 
 
 def _ritter_threshold_position(t, h0, threshold):
@@ -346,6 +399,11 @@ Exact solution (Ritter 1892): h = (2 sqrt(g h0) - x/t)^2 / (9 g) for -sqrt(g h0)
   onto 1201 points from -L to the flume end, 0 outside its range); must be <= {sph_tolerances(params)[0]:g}.
 * `MODEL_front` = |x_front(t_end) - x_R| / x_R with x_R = t (2 sqrt(g h0) - 3 sqrt(g dp)),
   where Ritter's depth is dp; must be <= {sph_tolerances(params)[1]:g}.
+* `MODEL_vs_openfoam_l1_h_body`: the same L1 over the same body against the stored interFoam
+  run (a 2D Navier-Stokes reference shipped with the package, where one was run at these
+  physical parameters) instead of Ritter; must be <= {openfoam_body_tolerance(params):g}. The
+  reference's own: `MODEL_l1_h_body` for MODEL = openfoam-ref (<= 0.05) and
+  `MODEL_mesh_change_l1_h_body` (informational).
 
 `--as sw1d` (a depth-averaged code of cell size dx = (L + flume_length) / round((L +
 flume_length) sw1d_refinement / dp) = {1e3 * total / n_cells:.4g} mm; set dp and
@@ -375,7 +433,13 @@ CASE = Case(
         min_order=0.5, max_limit=0.05,
         justification="measured (delta = 0.1) 7.48 / 5.55 / 4.59 % at dp = 20 / 10 / 5 mm: order 1.01 "
                       "towards 3.65 % (the 2D flow's departure from Ritter; 3.99 % at 2.5 mm, 2.97 % "
-                      "extrapolated from 10 / 5 / 2.5 mm)"),),
+                      "extrapolated from 10 / 5 / 2.5 mm)"),
+                 ConvergenceCheck(
+        coarse=(("dp=0.02",), ("dp=0.01",)), refinement=2.0, metrics=("sph_vs_openfoam_l1_h_body",),
+        min_order=0.7, max_limit=0.01,
+        justification="against the stored interFoam run (2.5 mm cells) 5.72 / 3.02 / 1.59 % at dp = 20 / 10 / "
+                      "5 mm: order 0.92 towards -0.02 %, the same 2D flow (1.06 % at 2.5 mm; interFoam's own "
+                      "mesh change from 5 to 2.5 mm cells 0.36 %)")),
     tables=("profiles", "front", "gauges", "coarse_profiles"),
     roles=("sph", "sw1d"),
     spec=spec,
