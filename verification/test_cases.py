@@ -79,7 +79,7 @@ ASSERTED_AT_CI = {
     "ideal-dambreak-slope": {"sph_front", "sph_l1_h_t2T", "sph_max_l1_h", "sw1d_front", "sw1d_max_l1_h",
                              "sph_vs_openfoam_max_l1_h", "openfoam-ref_max_l1_h"},
     "viscous-lock": {"sph_front_vs_data", "sph_front_vs_data_early", "sph_max_speed", "sw1d_front_vs_data",
-                     "sw1d_front_vs_similarity"},
+                     "sw1d_front_vs_similarity", "sph_vs_openfoam_front", "openfoam-ref_front_vs_data"},
     "deposit-slope": {"sw1d_at_rest", "sw1d_front_shape", "sw1d_max_thickness_over_arrest_depth",
                       "sw1d_median_thickness_over_arrest_depth"},
     "deposit-slump": {"sph_at_rest", "sph_body_thickness_over_arrest_depth",

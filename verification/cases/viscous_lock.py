@@ -100,6 +100,7 @@ from ..parameters import ParameterSet, RheologyParameters, SPHNumerics, ViscousP
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import RectangularLock, Sampling, add_sph_samples, lock_walls, run_release, run_sw1d_flume
+from .reference2d import OPENFOAM_REF, ensure_openfoam_references
 
 __all__ = ["ViscousLockParameters", "CASE", "run", "simulate", "score", "load_front_data", "build_sph",
            "sph_output_times"]
@@ -314,6 +315,8 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
                 f"{params.sph_t_end:g}] s, dp = {1e3 * params.dp * params.sph_coarsening:g} mm",
                 SPH_LATE_JUSTIFICATION), model=label)
 
+    if result.labels("sph"):
+        _openfoam_metrics(params, result, t_data, x_data, t_similarity, x_similarity)
     text = caption("viscous-lock", params, result.models)
 
     def draw_front(path):
@@ -327,6 +330,45 @@ def score(params: ViscousLockParameters, result: CaseResult) -> CaseResult:
 
     result.figures.update(front=draw_front, profiles=draw_profiles)
     return result
+
+
+OPENFOAM_PHYSICS = ("rho", "rheology.tau_c", "rheology.K", "rheology.n", "rheology.B", "reservoir_length",
+                    "gate_depth")
+"""The parameters a stored interFoam run must share with a run to be its reference."""
+
+
+def _openfoam_metrics(params, result, t_data, x_data, t_similarity, x_similarity):
+    """SPH's front against the stored interFoam run over SPH's window, and interFoam's against the
+    data over [1 s, t_end] and the similarity front: a 2D Navier-Stokes code on the experiment."""
+    if not ensure_openfoam_references(result, "viscous-lock", params, OPENFOAM_PHYSICS, params.t_end):
+        for label in result.labels("sph"):
+            result.not_applicable(label, f"{label}_vs_openfoam_front", result.notes[-1])
+        return
+    t_o, x_o = result.series("front", OPENFOAM_REF, "t", "x_front")
+    cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
+    for label in result.labels("sph"):
+        t_s, x_s = result.series("front", label, "t", "x_front")
+        value = max_relative_deviation(t_s, x_s, t_o, x_o, t_min=params.sph_early_until,
+                                       t_max=params.sph_t_end) if t_s.size else math.nan
+        result.add_metric(Metric(
+            f"{label}_vs_openfoam_front", value, SPH_LATE_TOLERANCE, "-",
+            f"max |x_front(SPH) - x_front(interFoam)| / x_front(interFoam) over t in [{params.sph_early_until:g}, "
+            f"{params.sph_t_end:g}] s, interFoam at {1e3 * cell:g} mm cells (stored)",
+            "two 2D models of the same flow; the 5 % SPH is held to against the data"), model=label)
+    result.add_metric(Metric(
+        f"{OPENFOAM_REF}_front_vs_data", max_relative_deviation(t_o, x_o, t_data, x_data, t_min=params.sph_early_until,
+                                                                 t_max=params.t_end), 0.065, "-",
+        f"max |x_front(interFoam) - data| / data over t in [{params.sph_early_until:g}, {params.t_end:g}] s",
+        "a 2D Navier-Stokes code with the authors' HB fit on their experiment: measured 7.08 / 5.72 % at 6 / 3 "
+        "mm cells (2026-12-24), first order towards ~4.3 %; SPH at dp = 2 mm 4.21 %, sw1d 2.2 %",
+        bound="regression"), model=OPENFOAM_REF)
+    if t_similarity.size:
+        result.add_metric(Metric(
+            f"{OPENFOAM_REF}_front_vs_similarity", max_relative_deviation(t_o, x_o, t_similarity, x_similarity),
+            SPH_LATE_TOLERANCE, "-",
+            f"max |x_front(interFoam) - x_N| / x_N over the data's times in [{params.similarity_from:g}, "
+            f"{params.t_end:g}] s", "the late-time limit every model of the flow must approach (informational)",
+            asserted=False), model=OPENFOAM_REF)
 
 
 SPH_EARLY_TOLERANCE = 0.16
@@ -489,6 +531,11 @@ The data: the measured front of MVI_4776 (`muddy_data/birnbaum2021_dambreak_MVI4
   interpolated); must be <= {SPH_EARLY_TOLERANCE:g}.
 * `MODEL_front_vs_data`: the same over [{params.sph_early_until:g}, {params.sph_t_end:g}] s (only where
   sph_t_end > {params.sph_early_until:g} s); must be <= {SPH_LATE_TOLERANCE:g}.
+* `MODEL_vs_openfoam_front`: the same window against the stored interFoam run's front (a 2D
+  Navier-Stokes reference shipped with the package, where one was run at these physical
+  parameters); must be <= {SPH_LATE_TOLERANCE:g}. The reference's own, against the data over
+  [{params.sph_early_until:g}, {params.t_end:g}] s and the similarity front: `MODEL_front_vs_data` and
+  `MODEL_front_vs_similarity` for MODEL = openfoam-ref.
 
 * `MODEL_front_vs_similarity` (informational): max over the data's times in
   [{params.similarity_from:g}, sph_t_end] s of |x_front(t) - x_N(t)| / x_N(t), x_N the
