@@ -67,8 +67,15 @@ shared cores, another interFoam running beside it):
   the front patches move at 0.5-1 cm/s with u reversed next to the bed (-7.8 mm/s in the bed cell at
   x = 0.15 m): most likely a numerical artefact of the thin (5-cell), strongly capped layer, not a
   yield. The same in deposit-slump at 3 mm at 4 s (x = 0.10-0.14 m, 5-7 mm/s). Treat the finer
-  deposit references as suspect until that is understood (more PIMPLE outer correctors, which
-  re-evaluate the viscosity within a step, are the first thing to try; not tried).
+  deposit references as suspect.
+
+Sensitivity to the viscosity's lag (scratch runs with nOuterCorrectors 2, which re-evaluates the HB
+viscosity within each step; the stored runs use 1): laigle-a at 10 mm unchanged (volume front at
+1.5 s 2.4926 against 2.4896 m, gauge peaks within 1 %); viscous-lock at 6 mm front vs data 8.6 / 8.3 %
+against 6.7 / 7.1 % ([0.3, 1] / [1, 3] s); deposit-slump at 3 mm changes completely (body 0.84 against
+0.70 h_c, volume front 3.5 % from sw1d against 23 %, but the whole deposit still moving at 1-6 cm/s
+at 4 s with u reversed in the bed cells). The flowing cases' references stand; the deposits' stopping
+phase is not time-converged in interFoam at one outer corrector, and not settled at two.
 """
 from .errors import INSTALL_HINT, AdapterError
 from .settings import OpenFOAMSettings, papanastasiou_plateau
