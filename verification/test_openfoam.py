@@ -538,7 +538,9 @@ def test_stored_references_score_as_a_2d_code(case, reference):
     outcome = score_results(CASES[case], reference.parameters, reference.folder, role="sph", log=lambda *a: None)
     metrics = outcome.metrics
     assert metrics and all(m.name.startswith("openfoam") for m in metrics)
-    failing = {m.name for m in outcome.failures()}
+    # the cases' comparisons with the stored references themselves (MODEL_vs_openfoam_*, cases/reference2d.py)
+    # compare a folder with the finest stored mesh: a coarse folder's mesh error, not what is pinned here
+    failing = {m.name for m in outcome.failures() if "_vs_openfoam_" not in m.name}
     assert failing == REFERENCE_FAILURES.get((case, reference.folder.name), set()), \
         {m.name: m.value for m in metrics}
 

@@ -38,6 +38,12 @@ Measured (2 shared cores, one used; interFoam v1912 of Debian bookworm; nu0 = B 
   28.8 / 23.1 / 23.6 mm at 5 mm). Like SPH, interFoam moves away from sw1d as the bed's shear
   layer is resolved: a 2D-vs-shallow-water difference, not yet a converged one.
 
+* laigle-a at 2.5 mm (the stored reference; 1920 s of interFoam, 3189 steps, 1873 x 86 cells, nice 5 beside
+  other runs): volume front at t_end 2.350 m (7.3 % from sw1d-exact, max over [0.75, 1.5] s; the mesh change
+  from 5 mm 2.3 %, from 10 to 5 mm 7.3 %), gauge peaks 27.5 / 22.2 / 20.4 mm (5.3 / 5.9 / 7.3 % from
+  sw1d's): every asserted metric of the 2D role passes at all three meshes (laigle-a's own comparison with
+  the finest stored mesh, openfoam_vs_openfoam_volume_front, gives 8.3 % for the 10 mm folder, above its 8 %).
+
 The stored references, scored ``--as sph`` at their own case.toml (interFoam wall time on one of 2
 shared cores, another interFoam running beside it):
 
