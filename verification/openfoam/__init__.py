@@ -80,7 +80,9 @@ viscosity within each step; the stored runs use 1): laigle-a at 10 mm unchanged 
 1.5 s 2.4926 against 2.4896 m, gauge peaks within 1 %); viscous-lock at 6 mm front vs data 8.6 / 8.3 %
 against 6.7 / 7.1 % ([0.3, 1] / [1, 3] s); deposit-slump at 3 mm changes completely (body 0.84 against
 0.70 h_c, volume front 3.5 % from sw1d against 23 %, but the whole deposit still moving at 1-6 cm/s
-at 4 s with u reversed in the bed cells). The flowing cases' references stand; the deposits' stopping
+at 4 s with u reversed in the bed cells); deposit-slope at 2 mm moves less (body 1.021 against 0.976
+h_c, at rest, but front shape 0.121 against 0.045 and volume front 21.5 % from sw1d against 11 %).
+The flowing cases' references stand; the deposits' stopping
 phase is not time-converged in interFoam at one outer corrector, and not settled at two.
 """
 from .errors import INSTALL_HINT, AdapterError
