@@ -254,7 +254,7 @@ def test_laigle_sph_eq12_agrees_with_sw1d_at_ci_time_but_its_sheet_wets_a_dry_ga
     it leads sw1d's volume front by ~21 %, the test after next), so its fronts, peaks and
     arrivals against sw1d pass, but the sheet's tip, one particle thick (8.6 mm measured),
     already stands at the 2 m gauge that sw1d leaves dry, and the stored interFoam run, whose
-    front trails sw1d's as eq. (14)'s does, puts the sheet 15 % ahead: known failures, pinned
+    front trails sw1d's as eq. (14)'s does, puts the sheet 18 % ahead: known failures, pinned
     from both sides."""
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, list(case.ci_overrides) + ["momentum=eq12",
@@ -267,7 +267,7 @@ def test_laigle_sph_eq12_agrees_with_sw1d_at_ci_time_but_its_sheet_wets_a_dry_ga
             "sw1d-exact_initial_volume_front"} <= asserted
     assert "sph-eq12_vs_sw1d_front" not in asserted     # the 1-dp thickness front is informational
     assert_fails_exactly(result, {"sph-eq12_dry_gauge3": (0.004, 0.011),            # measured 0.00858
-                                  "sph-eq12_vs_openfoam_volume_front": (0.08, 0.19)})  # measured 0.1524
+                                  "sph-eq12_vs_openfoam_volume_front": (0.08, 0.23)})  # measured 0.1793
 
 
 LAIGLE_EQ12_TO_1_5_S = ["dp=0.008", "t_end=1.5", "relax_steps=1000", "momentum=eq12",
@@ -287,14 +287,14 @@ def test_laigle_eq12_with_the_paper_wall_term_runs_ahead_at_1_5_s():
     """A known failure: the paper's eq. (12) with its Cleary wall term. The leading 5 % of the
     volume is a sheet one particle thick floating ~1.6 dp above the bed line that receives only
     ~0.18 of the wall shear stress, so it runs ahead: volume front 21 % ahead of sw1d over
-    [0.75, 1.5] s at dp = 8 mm (tolerance 13 %), 29 % ahead of the stored interFoam run, and
-    it reaches the 2 m gauge 23 % early; everything else passes."""
+    [0.75, 1.5] s at dp = 8 mm (tolerance 13 %), 28 % ahead of the stored interFoam run, and
+    it reaches the 2 m gauge 22 % early; everything else passes."""
     case = CASES["laigle-a"]
     params = apply_overrides(case.parameters, LAIGLE_EQ12_TO_1_5_S)
     result = case.run(params, ("sw1d", "sph"), progress=False)
     assert_fails_exactly(result, {"sph-eq12_vs_sw1d_volume_front": (0.13, 0.26),       # measured 0.2106
-                                  "sph-eq12_vs_openfoam_volume_front": (0.08, 0.36),   # measured 0.2852
-                                  "sph-eq12_vs_openfoam_arrival_gauge3": (0.1, 0.28)})  # measured 0.2262
+                                  "sph-eq12_vs_openfoam_volume_front": (0.08, 0.35),   # measured 0.2772
+                                  "sph-eq12_vs_openfoam_arrival_gauge3": (0.1, 0.28)})  # measured 0.2223
 
 
 def test_deposit_slope_sph_deposit_at_2mm_stops_thick_by_a_known_amount():

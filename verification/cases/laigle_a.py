@@ -335,8 +335,9 @@ def _openfoam_metrics(params, result):
             f"{label}_vs_openfoam_volume_front", value, OPENFOAM_VOLUME_FRONT_TOLERANCE, "-",
             f"max over t in [t_end/2, t_end] of |x_q - x_q(interFoam)| / x_q(interFoam), interFoam at "
             f"{1e3 * cell:g} mm cells (stored)",
-            "two 2D models of the same flow: SPH's own error (model guide, section 5: the three-way "
-            "table)", bound="regression"), model=label)
+            "two 2D models of the same flow, so SPH's own error: measured against 2.5 mm cells 3.4 % at dp = "
+            "8 mm to 1 s, 4.5 / 5.2 % at 5 / 3 mm to 1.5 s (2026-12-24; the two 2D models tend to limits "
+            "~3.5 % apart, model guide, section 6): 8 %", bound="regression"), model=label)
         for gauge, station in enumerate(params.gauges):
             t_r, h_r = _reference_gauge(result, station)
             t_s, h_s = result.series("gauges", label, "t", "h", gauge=gauge)
@@ -353,8 +354,8 @@ def _openfoam_metrics(params, result):
             result.add_metric(Metric(
                 f"{label}_vs_openfoam_arrival_gauge{gauge + 1}", arrival, 0.1, "-",
                 f"relative difference of the arrival time (h > dp/2) from interFoam's at x = {station:g} m",
-                "two 2D models of the same flow (measured at dp = 8 mm and 1 s against 5 mm cells: 4.4 / "
-                "6.7 %, 2026-12-24)", bound="regression"), model=label)
+                "two 2D models of the same flow (measured at dp = 8 mm and 1 s against 2.5 mm cells: 3.7 / "
+                "5.3 %; at 5 and 3 mm to 1.5 s <= 4.8 %, 2026-12-24)", bound="regression"), model=label)
     if "sw1d-exact" in result.roles:
         t_w, x_w = _volume_front_series(result, "sw1d-exact")
         result.add_metric(Metric(
@@ -363,7 +364,8 @@ def _openfoam_metrics(params, result):
             "max over t in [t_end/2, t_end] of |x_q(interFoam) - x_q(sw1d exact)| / x_q(sw1d): the "
             "shallow-water model difference, measured by a 2D Navier-Stokes code",
             "the model difference the SPH metric against sw1d allows (13 %) must hold for any 2D "
-            "solution of the flow"), model=OPENFOAM_REF)
+            "solution of the flow (measured 1.0 / 6.4 / 7.3 % at 10 / 5 / 2.5 mm cells to 1.5 s)"),
+            model=OPENFOAM_REF)
     if result.has("volume_front", OPENFOAM_REF_COARSE):
         t_c, x_c = _volume_front_series(result, OPENFOAM_REF_COARSE)
         result.add_metric(Metric(
