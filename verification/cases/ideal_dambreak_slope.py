@@ -26,6 +26,7 @@ Tables: ``profiles`` at the Ancey times t <= t_end, ``front`` (sw1d: every step,
 metric reads the front at the last Ancey time, between samples). An outside code is scored
 like ``sph`` (a 2D code) or like ``sw1d`` (a depth-averaged one).
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +36,8 @@ from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume, wedge_reservoir
-from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against
+from .reference2d import (OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against,
+                          three_way_note)
 
 __all__ = ["IdealDamBreakParameters", "CASE", "run", "simulate", "score"]
 
@@ -274,6 +276,12 @@ def _openfoam_metrics(params, result, scales, times, compare_profiles):
             f"interFoam's ({1e3 * cell:g} mm cells, stored)",
             SPH_VS_OPENFOAM_JUSTIFICATION, bound="regression"), model=label)
     reference = compare_profiles(OPENFOAM_REF)
+    values = {m.name: m.value for m in result.metrics}
+    for label in result.labels("sph"):
+        three_way_note(result, f"{label} profiles over t/T <= 1", {
+            (label, "Ancey"): values.get(f"{label}_max_l1_h", math.nan),
+            (label, "interFoam"): values[f"{label}_vs_openfoam_max_l1_h"],
+            ("interFoam", "Ancey"): worst(reference[t] for t in thick)})
     result.add_metric(Metric(
         f"{OPENFOAM_REF}_max_l1_h", worst(reference[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
         f"max over the Ancey times t/T in {thick} of the relative L1 of interFoam's depth vs Ancey et al.: "

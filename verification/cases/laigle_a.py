@@ -97,7 +97,8 @@ from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumeri
 from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, add_openfoam_references, max_deviation_over
+from .reference2d import (OPENFOAM_REF, OPENFOAM_REF_COARSE, add_openfoam_references, max_deviation_over,
+                          three_way_note)
 from .flume import (Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume,
                     sw1d_volume_fronts, wedge_reservoir)
 
@@ -358,6 +359,12 @@ def _openfoam_metrics(params, result):
                 "5.3 %; at 5 and 3 mm to 1.5 s <= 4.8 %, 2026-12-24)", bound="regression"), model=label)
     if "sw1d-exact" in result.roles:
         t_w, x_w = _volume_front_series(result, "sw1d-exact")
+        values = {m.name: m.value for m in result.metrics}
+        for label in result.labels("sph"):
+            three_way_note(result, f"{label} volume front", {
+                (label, "sw1d"): values.get(f"{label}_vs_sw1d_volume_front", math.nan),
+                (label, "interFoam"): values[f"{label}_vs_openfoam_volume_front"],
+                ("interFoam", "sw1d"): max_deviation_over(t_o, x_o, t_w, x_w, *window)})
         result.add_metric(Metric(
             f"{OPENFOAM_REF}_vs_sw1d_volume_front", max_deviation_over(t_o, x_o, t_w, x_w, *window),
             OPENFOAM_SW1D_TOLERANCE, "-",

@@ -20,7 +20,7 @@ import numpy as np
 from ..parameters import flatten
 
 __all__ = ["OPENFOAM_REF", "OPENFOAM_REF_COARSE", "add_openfoam_references", "ensure_openfoam_references",
-           "matching_references", "max_deviation_over", "profile_l1_against"]
+           "matching_references", "max_deviation_over", "profile_l1_against", "three_way_note"]
 
 OPENFOAM_REF = "openfoam-ref"
 """Label of the finest stored interFoam mesh that matches the run."""
@@ -107,3 +107,16 @@ def profile_l1_against(result, label: str, reference: str, t: float, x_max: floa
     x_ref, h_ref = result.curve_at("profiles", reference, t)
     keep = x_ref <= x_max
     return relative_l1_error(x, h, x_ref[keep], h_ref[keep])
+
+
+def three_way_note(result, what: str, differences: dict) -> None:
+    """A note naming the pair of models that agree best, from ``differences`` {(a, b): value}
+    (e.g. SPH against sw1d, SPH against interFoam, interFoam against sw1d), so that where the
+    three disagree a reader sees which two agree."""
+    finite = {pair: value for pair, value in differences.items() if math.isfinite(value)}
+    if len(finite) < len(differences) or not finite:
+        return
+    a, b = min(finite, key=finite.get)
+    listed = ", ".join(f"{x}-{y} {100 * value:.3g} %" for (x, y), value in finite.items())
+    result.notes.append(f"three-way ({what}): {listed}: {a} and {b} agree best")
+    result.derived[f"three_way_{what.replace(' ', '_')}"] = {f"{x}-{y}": value for (x, y), value in finite.items()}

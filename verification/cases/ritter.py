@@ -38,7 +38,8 @@ from ..parameters import ParameterSet, SPHNumerics, ViscousParameters, parameter
 from .base import Case, CaseResult, ConvergenceCheck
 from .common import GRAVITY, add_sw1d_run, caption, timed
 from .flume import RectangularLock, Sampling, add_sph_samples, damped_start, lock_walls, run_release, run_sw1d_flume
-from .reference2d import OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against
+from .reference2d import (OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, profile_l1_against,
+                          three_way_note)
 
 __all__ = ["RitterParameters", "CASE", "run", "simulate", "score"]
 
@@ -255,6 +256,12 @@ def _openfoam_metrics(params, result, x_exact):
     body = x_exact <= x_body
     x_of, h_of = result.curve_at("profiles", OPENFOAM_REF, params.t_end)
     exact = ritter_depth(x_exact[body], params.t_end, h0=params.gate_depth, g=GRAVITY)
+    values = {m.name: m.value for m in result.metrics}
+    for label in result.labels("sph"):
+        three_way_note(result, f"{label} body at t_end", {
+            (label, "Ritter"): values.get(f"{label}_l1_h_body", math.nan),
+            (label, "interFoam"): values[f"{label}_vs_openfoam_l1_h_body"],
+            ("interFoam", "Ritter"): relative_l1_error(x_of, h_of, x_exact[body], exact)})
     result.add_metric(Metric(
         f"{OPENFOAM_REF}_l1_h_body", relative_l1_error(x_of, h_of, x_exact[body], exact), 0.05, "-",
         "relative L1 of interFoam's depth vs Ritter at t_end over the same body: the 2D flow's own "
