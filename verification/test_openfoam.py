@@ -19,7 +19,8 @@ from verification.cases import CASES
 from verification.overrides import apply_overrides
 from verification.openfoam import cases as of_cases
 from verification.openfoam.adapter import resolve
-from verification.openfoam.biviscous import biviscous_open_channel_velocity, crossover_shear_rate
+from verification.openfoam.biviscous import (biviscous_open_channel_velocity, biviscous_poiseuille_velocity,
+                                            crossover_shear_rate)
 from verification.openfoam.convert import (MODEL, column_depths, flume_tables, read_internal_field,
                                            time_folders)
 from verification.openfoam.dictionaries import case_files, sampling_step, write_case
@@ -225,10 +226,55 @@ def test_biviscous_profile_tends_to_the_exact_herschel_bulkley_one():
     assert 3.0 * gamma_c == pytest.approx(0.3 + 0.5 * math.sqrt(gamma_c), rel=1e-12)
 
 
+def test_biviscous_channel_is_the_layer_twice_and_tends_to_the_exact_poiseuille_profile():
+    from analytic import poiseuille_velocity
+
+    law = CASES["poiseuille-hb"].parameters.rheology.law()
+    y = np.linspace(-1.0, 1.0, 41)
+    exact = poiseuille_velocity(y, G=1.0, half_width=1.0, rheology=law)
+    for nu0, bound in ((3.0, 0.08), (3e3, 1e-4), (3e6, 1e-7)):
+        capped = biviscous_poiseuille_velocity(y, G=1.0, half_width=1.0, rho=1.0, tau_c=law.tau_c, K=law.K,
+                                               n=law.n, nu0=nu0)
+        assert np.max(np.abs(capped - exact)) / exact.max() < bound
+        assert capped == pytest.approx(capped[::-1], abs=1e-15) and capped[0] == 0.0
+    # each half is the open-channel layer of depth b on a slope whose g sin(theta) = body force
+    half = biviscous_open_channel_velocity(1.0 - np.abs(y), depth=1.0, slope=math.asin(1.0 / 9.81), rho=1.0,
+                                           tau_c=law.tau_c, K=law.K, n=law.n, nu0=3.0)
+    assert biviscous_poiseuille_velocity(y, G=1.0, half_width=1.0, rho=1.0, tau_c=law.tau_c, K=law.K, n=law.n,
+                                         nu0=3.0) == pytest.approx(half, rel=1e-12)
+
+
+def test_channel_dictionaries():
+    """poiseuille-hb: the liquid alone between two no-slip walls, cyclic ends, no atmosphere, g = 0 and
+    the drive rho body_force over all cells, p_rgh referenced (a closed domain)."""
+    expressed = resolve("poiseuille-hb", [], cell=0.1)[3]
+    setup = expressed.setup
+    assert (setup.nx, setup.ny, setup.y1) == (4, 20, pytest.approx(2.0)) and setup.alpha0.min() == 1.0
+    assert expressed.params.dp == 0.1 and expressed.kind == "channel"
+    files = case_files(setup)
+    assert _vector(files["constant/g"], "value") == [0.0, 0.0, 0.0]
+    options = files["constant/fvOptions"]
+    assert "selectionMode   all;" in options and "cellZone" not in options
+    assert [float(l.split("((")[1].split()[0]) for l in options.splitlines() if "((" in l] == [1.0]
+    for field in ("0/U", "0/p_rgh", "0/alpha.water"):
+        assert "atmosphere" not in files[field] and "top {" in files[field] and "left { type cyclic; }" in files[field]
+    assert "bed { type noSlip; }" in files["0/U"] and "top { type noSlip; }" in files["0/U"]
+    assert "pRefCell            0;" in files["system/fvSolution"]
+    assert "pRefCell" not in case_files(_laigle().setup)["system/fvSolution"]
+    assert "top { type wall; faces ((3 7 6 2)); }" in files["system/blockMeshDict"]
+    assert "writeInterval   0.25;" in files["system/controlDict"]
+    assert "transportModel  HerschelBulkley;" in files["constant/transportProperties"]
+    assert _transport_value(files["constant/transportProperties"], "nu0") == pytest.approx(3.0)
+
+
 # ----------------------------------------------------------------------------- errors
 def test_cases_the_adapter_cannot_express():
-    with pytest.raises(AdapterError, match="cannot express case .poiseuille-hb."):
-        resolve("poiseuille-hb", [], cell=0.01)
+    with pytest.raises(AdapterError, match="cannot express case .no-such-case."):
+        of_cases.express("no-such-case", None, OpenFOAMSettings(cell=0.01))
+    with pytest.raises(AdapterError, match="whole rows"):
+        resolve("poiseuille-hb", [], cell=0.3)
+    with pytest.raises(AdapterError, match="at least 4"):
+        resolve("poiseuille-hb", [], cell=0.6)
     with pytest.raises(AdapterError, match="at least 4"):
         resolve("laigle-a", [], cell=0.05)
     with pytest.raises(AdapterError, match="whole rows"):
@@ -253,7 +299,8 @@ def test_missing_interfoam_is_one_line_naming_the_package(tmp_path, monkeypatch,
     assert not (tmp_path / "out").exists()
 
 
-def test_inexpressible_case_and_coarse_mesh_exit_2(tmp_path, capsys):
+def test_inexpressible_case_and_coarse_mesh_exit_2(tmp_path, capsys, monkeypatch):
+    monkeypatch.delitem(of_cases.SUPPORTED, "poiseuille-hb")     # every case is expressible now
     code, err = _main(["run", "poiseuille-hb", "--out", str(tmp_path / "o")], capsys)
     assert code == 2 and len(err) == 1 and "cannot express" in err[0]
     code, err = _main(["run", "laigle-a", "--cell", "0.06", "--out", str(tmp_path / "o")], capsys)
@@ -340,6 +387,42 @@ def test_interfoam_layer_converges_to_the_exact_capped_herschel_bulkley_profile(
     code, metrics = _score(tmp_path, "open-channel-hb", folder)
     steady = metrics["openfoam_steady_vs_regularised_l2"]["value"]
     assert code == 1 and 0.015 < steady < 0.035   # the two regularisations differ by ~2.5 % (module doc)
+
+
+# Measured (python -m verification.openfoam.layer_convergence --case poiseuille-hb --t-end 16: relative L2
+# of u at t_end against biviscous_poiseuille_velocity at nu0 = B tau_c / rho = 3 m^2/s): 4.978 / 0.691 /
+# 0.276 % at 10 / 20 / 40 cells across (0.2 / 0.1 / 0.05 m), orders 2.85 then 1.32; 4.979 / 0.691 / 0.276 %
+# at t_end = 32 s (steady); at t_end = 8 s (the case's) 4.825 / 0.737 / 0.420 % (40 across not yet steady).
+CHANNEL_TOLERANCES = {0.2: 0.075, 0.1: 0.010}
+"""The measured errors and about half of them again (deterministic runs; a loss of accuracy fails)."""
+
+
+def test_interfoam_channel_converges_to_the_exact_capped_herschel_bulkley_profile(tmp_path):
+    """poiseuille-hb at 10 and 20 cells across to t = 16 s (about 5 s of one core): the error against
+    the exact steady profile of interFoam's own capped law falls at order >= 2 and is within the
+    measured tolerance; against the exact HB profile it is the cap's model difference (3.7 % at 20
+    across; the capped law itself is 3.6 % from it). Scored --as sph: the steady profile is 2.5 % from
+    Papanastasiou's (the two regularisations differ) and the start-up 7.1 % from FiPy's (8.1 % at
+    40 across: Papanastasiou's viscosity is unbounded at rest, K gamma^(n-1) with n = 0.5, the cap's
+    is 3 m^2/s), so the case's SPH bounds fail, as measured."""
+    _require_openfoam()
+    from verification.compare import observed_order
+    from verification.openfoam.layer_convergence import channel_errors
+
+    errors = {}
+    for cell, tolerance in CHANNEL_TOLERANCES.items():
+        folder = _run(tmp_path, f"channel-{cell:g}", "poiseuille-hb", "--cell", str(cell), "--set", "t_end=16")
+        measured = channel_errors(folder, t=16.0)
+        assert measured["cells_across"] == round(2.0 / cell)
+        errors[cell] = measured["biviscous"]
+        assert errors[cell] <= tolerance, f"cell {cell}: {errors[cell]:.4%} > {tolerance:.2%}"
+    assert 0.03 < measured["exact"] < 0.045
+    assert observed_order(list(errors), list(errors.values())) >= 2.0
+    code, metrics = _score(tmp_path, "poiseuille-hb", folder)
+    assert code == 1
+    assert 0.02 < metrics["openfoam_steady_vs_regularised_l2"]["value"] < 0.03
+    assert metrics["openfoam_steady_vs_exact_hb_l2"]["passed"]
+    assert 0.05 < metrics["openfoam_startup_vs_fipy_l2"]["value"] < 0.09
 
 
 def test_interfoam_laigle_a_tiny_through_the_scorer(tmp_path):

@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 from .cases import express
-from .convert import MODEL, fields_at, flume_tables, layer_tables
+from .convert import MODEL, channel_tables, fields_at, flume_tables, layer_tables
 from .dictionaries import write_case
 from .errors import AdapterError
 from .runner import openfoam_environment, run_openfoam
@@ -60,6 +60,8 @@ def _nu0_rule(setup, nu0_cap) -> str:
 def _tables(expressed, case_dir):
     setup = expressed.setup
     try:
+        if expressed.kind == "channel":
+            return channel_tables(expressed, fields_at(case_dir, setup, "U"))
         alphas = fields_at(case_dir, setup, "alpha.water")
         if expressed.kind == "layer":
             return layer_tables(expressed, alphas, fields_at(case_dir, setup, "U"))

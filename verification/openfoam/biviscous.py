@@ -11,12 +11,18 @@ on a slope (stress sigma(z) = G (H - z), G = rho g sin(theta)) has the closed-fo
 which :func:`biviscous_open_channel_velocity` evaluates exactly. It is what interFoam's
 discretisation converges to (the mesh-convergence reference of the adapter's test); as
 nu0 -> infinity it tends to ``analytic.open_channel_velocity``, the exact HB profile.
+
+The plane channel |y| < b driven by G = rho body_force (poiseuille-hb) is the same problem
+twice: the stress is sigma(y) = G |y|, zero on the centre line and G b at the walls, so each
+half is the layer above with depth b and the bed at the wall, z = b - |y|:
+:func:`biviscous_poiseuille_velocity`, exact too; as nu0 -> infinity it tends to
+``analytic.poiseuille_velocity``.
 """
 import math
 
 import numpy as np
 
-__all__ = ["crossover_shear_rate", "biviscous_open_channel_velocity"]
+__all__ = ["crossover_shear_rate", "biviscous_open_channel_velocity", "biviscous_poiseuille_velocity"]
 
 
 def crossover_shear_rate(mu0: float, tau_c: float, K: float, n: float) -> float:
@@ -60,7 +66,23 @@ def biviscous_open_channel_velocity(z, *, depth, slope, rho, tau_c, K, n, nu0, g
     mu0 = rho * nu0
     gamma_c = crossover_shear_rate(mu0, tau_c, K, n)
     sigma_c = mu0 * gamma_c
-    G = rho * g * math.sin(slope)
+    return _wall_layer(z, depth, rho * g * math.sin(slope), mu0, tau_c, K, n, sigma_c)
+
+
+def _wall_layer(z, depth, G, mu0, tau_c, K, n, sigma_c):
+    """u(z) of the stress G (depth - z), no slip at z = 0, z clipped to [0, depth]."""
     z = np.clip(np.asarray(z, float), 0.0, depth)
     sigma = G * (depth - z)
     return (_primitive(G * depth, mu0, tau_c, K, n, sigma_c) - _primitive(sigma, mu0, tau_c, K, n, sigma_c)) / G
+
+
+def biviscous_poiseuille_velocity(y, *, G, half_width, rho, tau_c, K, n, nu0):
+    """u(y) [m/s] of the steady channel |y| < ``half_width`` [m] driven by the pressure-gradient
+    equivalent ``G`` = rho body_force [Pa/m] for interFoam's law (kinematic cap ``nu0`` [m^2/s]);
+    y [m] from the centre line, |y| clipped to half_width."""
+    if not G > 0.0:
+        raise ValueError(f"G = {G!r} Pa/m must be positive")
+    mu0 = rho * nu0
+    sigma_c = mu0 * crossover_shear_rate(mu0, tau_c, K, n)
+    z = half_width - np.abs(np.asarray(y, float))
+    return _wall_layer(z, half_width, G, mu0, tau_c, K, n, sigma_c)

@@ -7,6 +7,10 @@
   gate depths. Sampled every ``sample_interval``.
 * ``open-channel-hb``: a periodic strip ``depth`` deep, 4 cells long, with 25 % of the depth
   of air above; sampled at the case's ``sample_times`` and ``t_end``.
+* ``poiseuille-hb``: the channel |y| < half_width as the mesh's [0, 2 b] (the table's y = mesh
+  y - b), 4 cells along with cyclic ends, the liquid alone (alpha = 1 everywhere) between two
+  no-slip walls, driven by rho body_force as a momentum source (g = 0); HerschelBulkley with
+  the cap; U sampled at the case's sample_times and t_end (``velocity_profile``: the row means).
 * ``ritter`` and ``ideal-dambreak-slope`` (frictionless water dam breaks): the case's SPH
   viscosity as a ``Newtonian`` liquid, nu = sph_viscosity / rho = 1e-6 m^2/s (the cases' own
   "inviscid limit"), on **slip** walls (the cases' beds are frictionless; a no-slip wall would
@@ -54,7 +58,7 @@ GRAVITY = 9.81
 class Expressed:
     """A case as interFoam sees it: the ``setup``, the case ``params`` it came from (with dp set
     to the cell size, the resolution the scorer's tolerances read) and the ``kind`` of tables
-    the converter writes (``flume`` or ``layer``)."""
+    the converter writes (``flume``, ``layer`` or ``channel``)."""
 
     case: str
     params: object
@@ -290,7 +294,27 @@ def _open_channel(params, settings: OpenFOAMSettings) -> Expressed:
     return Expressed("open-channel-hb", _with_dp(params, cell), setup, "layer", tables=("velocity_profile",))
 
 
-SUPPORTED = {"laigle-a": _laigle, "open-channel-hb": _open_channel, "ritter": _ritter,
+def _poiseuille(params, settings: OpenFOAMSettings) -> Expressed:
+    cell = settings.cell
+    width = 2.0 * params.half_width
+    rows = width / cell
+    _check_across(rows, "channel width", cell)
+    if abs(rows - round(rows)) > 1e-9:
+        raise AdapterError(f"cell = {cell:g} m must divide the channel width {width:g} m into whole rows "
+                           f"(the case scores rows dp apart)")
+    rows = int(round(rows))
+    times = sorted({round(t, 10) for t in params.sample_times if t < params.t_end} | {0.0, params.t_end})
+    law = params.rheology
+    setup = FlowSetup(boundaries="channel", x0=0.0, cell=cell, nx=LAYER_CELLS_ALONG, ny=rows, theta=0.0,
+                      g=GRAVITY, rho=params.rho, tau0=law.tau_c / params.rho, k=law.K / params.rho, n=law.n,
+                      nu0=_nu0(settings, law, params.rho), alpha0=np.ones((rows, LAYER_CELLS_ALONG)),
+                      t_end=params.t_end, sample_times=tuple(times), fields=("alpha.water", "U"),
+                      max_courant=settings.max_courant, max_delta_t=min(0.01, params.t_end / 100.0),
+                      body_force=params.body_force)
+    return Expressed("poiseuille-hb", _with_dp(params, cell), setup, "channel", tables=("velocity_profile",))
+
+
+SUPPORTED = {"laigle-a": _laigle, "open-channel-hb": _open_channel, "poiseuille-hb": _poiseuille, "ritter": _ritter,
              "ideal-dambreak-slope": _ideal, "viscous-lock": _viscous_lock, "deposit-slump": _deposit("deposit-slump"),
              "deposit-slope": _deposit("deposit-slope")}
 """Case name -> its translation (the cases the adapter can express)."""

@@ -10,7 +10,8 @@ thickness of column i is exactly h_i = sum_j alpha_ij dy (:func:`column_depths`)
 * ``gauges``: h linearly interpolated between column centres at the stations;
 * ``profiles``: h at the column centres;
 * ``velocity_profile`` (a periodic layer): the row means of u_x at the cell centres below
-  the layer's surface;
+  the layer's surface; (a channel, :func:`channel_tables`) the row means of every row, at
+  y = the row centre - half the channel width (the case's frame, |y| < b);
 * ``diagnostics``: ``max_x_t_end_m`` (the downstream face of the last column holding more
   than :data:`WET_DEPTH` of mud at t_end) and the mud volumes at 0 and t_end; with a speed
   diagnostic (``Expressed.speed``) the largest |U| over the cells with alpha > 1/2
@@ -29,7 +30,7 @@ from ..cases.base import CaseResult
 
 __all__ = ["MODEL", "WET_DEPTH", "read_internal_field", "time_folders", "column_depths", "flume_tables",
            "max_liquid_speed",
-           "layer_tables", "fields_at"]
+           "layer_tables", "channel_tables", "fields_at"]
 
 MODEL = "openfoam"
 """The ``model`` column of every row the adapter writes (an outside code to ``score``)."""
@@ -179,4 +180,16 @@ def layer_tables(expressed, alphas: dict, velocities: dict) -> CaseResult:
         rows = setup.y_centres < surface
         result.table("velocity_profile").extend(MODEL, np.full(int(rows.sum()), float(t)),
                                                 setup.y_centres[rows], ux[rows])
+    return result
+
+
+def channel_tables(expressed, velocities: dict) -> CaseResult:
+    """The velocity_profile table of a channel (poiseuille-hb) from {time: U}: the row means of u_x
+    at y = the row centres - y1 / 2 (the channel's centre line at y = 0)."""
+    setup = expressed.setup
+    result = CaseResult()
+    y = setup.y_centres - 0.5 * setup.y1
+    for t in sorted(t for t in velocities if t > 0.0):   # t = 0: the channel at rest
+        ux = np.asarray(velocities[t])[:, 0].reshape(setup.ny, setup.nx).mean(axis=1)
+        result.table("velocity_profile").extend(MODEL, np.full(setup.ny, float(t)), y, ux)
     return result

@@ -2,7 +2,7 @@
 
 :func:`write_case` writes ``system/`` (blockMeshDict, controlDict, fvSchemes, fvSolution,
 decomposeParDict), ``constant/`` (g, transportProperties, turbulenceProperties and, for a
-periodic layer, fvOptions) and ``0/`` (U, p_rgh and alpha.water with the exact initial
+periodic layer or channel, fvOptions) and ``0/`` (U, p_rgh and alpha.water with the exact initial
 fractions). The numerics follow the interFoam/laminar/damBreak tutorial (MULES, vanLeer on
 alpha, PIMPLE with 3 pressure correctors) with two changes for a viscoplastic mud: the
 momentum predictor is on, so the large capped viscosity is implicit, and U is solved with
@@ -18,6 +18,10 @@ A periodic layer cannot carry the along-slope gravity in ``g``: interFoam's p_rg
 g.x would then grow along x and not be periodic. There g = (0, -g cos(theta), 0) and the
 drive rho g sin(theta) is a momentum source (vectorSemiImplicitSource) in each phase's cell
 zone (the mesh's lower block is the mud, the upper the air: a flat interface that stays flat).
+
+A ``channel`` (plane Poiseuille) is the liquid alone (alpha = 1 everywhere) between two no-slip
+walls with cyclic ends: g = 0, the drive rho body_force a momentum source over all cells, and,
+the domain being closed, p_rgh referenced to 0 in cell 0 (PIMPLE's pRefCell / pRefValue).
 """
 from pathlib import Path
 
@@ -85,6 +89,16 @@ def block_mesh_dict(setup: FlowSetup) -> str:
     right { type cyclic; neighbourPatch left; faces ((1 2 6 5) (2 8 10 6)); }
     atmosphere { type patch; faces ((9 11 10 8)); }
     frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7) (3 9 8 2) (7 6 10 11)); }"""
+    elif setup.boundaries == "channel":
+        vertices = [(x0, 0, 0), (x1, 0, 0), (x1, y1, 0), (x0, y1, 0),
+                    (x0, 0, dz), (x1, 0, dz), (x1, y1, dz), (x0, y1, dz)]
+        blocks = f"    hex (0 1 2 3 4 5 6 7) ({setup.nx} {setup.ny} 1) simpleGrading (1 1 1)"
+        boundary = """\
+    bed { type wall; faces ((0 1 5 4)); }
+    top { type wall; faces ((3 7 6 2)); }
+    left { type cyclic; neighbourPatch right; faces ((0 4 7 3)); }
+    right { type cyclic; neighbourPatch left; faces ((1 2 6 5)); }
+    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
     else:
         vertices = [(x0, 0, 0), (x1, 0, 0), (x1, y1, 0), (x0, y1, 0),
                     (x0, 0, dz), (x1, 0, dz), (x1, y1, dz), (x0, y1, dz)]
@@ -207,12 +221,14 @@ snGradSchemes { default corrected; }
     return _file("dictionary", "system", "fvSchemes", body)
 
 
-def fv_solution() -> str:
-    body = """\
+def fv_solution(closed: bool = False) -> str:
+    """``closed`` (a channel: no pressure boundary): p_rgh is referenced to 0 in cell 0."""
+    reference = "\n    pRefCell            0;\n    pRefValue           0;" if closed else ""
+    body = f"""\
 solvers
-{
+{{
     "alpha.water.*"
-    {
+    {{
         nAlphaCorr      2;
         nAlphaSubCycles 1;
         cAlpha          1;
@@ -222,22 +238,22 @@ solvers
         smoother        symGaussSeidel;
         tolerance       1e-8;
         relTol          0;
-    }
-    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
-    p_rgh { solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }
-    p_rghFinal { $p_rgh; relTol 0; }
-    "U.*" { solver PBiCGStab; preconditioner DILU; tolerance 1e-8; relTol 0; }
-}
+    }}
+    "pcorr.*" {{ solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }}
+    p_rgh {{ solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }}
+    p_rghFinal {{ $p_rgh; relTol 0; }}
+    "U.*" {{ solver PBiCGStab; preconditioner DILU; tolerance 1e-8; relTol 0; }}
+}}
 
 PIMPLE
-{
+{{
     momentumPredictor   yes;
     nOuterCorrectors    1;
     nCorrectors         3;
-    nNonOrthogonalCorrectors 0;
-}
+    nNonOrthogonalCorrectors 0;{reference}
+}}
 
-relaxationFactors { equations { ".*" 1; } }
+relaxationFactors {{ equations {{ ".*" 1; }} }}
 """
     return _file("dictionary", "system", "fvSolution", body)
 
@@ -259,6 +275,8 @@ def gravity_field(setup: FlowSetup) -> str:
     gx, gy, gz = setup.gravity
     if setup.boundaries == "periodic":
         gx = 0.0          # the along-slope drive is a momentum source (module doc)
+    elif setup.boundaries == "channel":
+        gx = gy = gz = 0.0   # the drive is a momentum source; no weight across the closed channel
     body = f"dimensions      [0 1 -2 0 0 0 0];\nvalue           ({_num(gx)} {_num(gy)} {_num(gz)});\n"
     return _file("uniformDimensionedVectorField", "constant", "g", body)
 
@@ -300,17 +318,21 @@ sigma   [1 0 -2 0 0 0 0] 0;
 
 
 def fv_options(setup: FlowSetup) -> str:
-    """Periodic layer: rho g sin(theta) [N/m^3] along x in the mud zone, rho_air g sin(theta) in the air."""
-    gx = setup.gravity[0]
+    """Periodic layer: rho g sin(theta) [N/m^3] along x in the mud zone, rho_air g sin(theta) in the air;
+    channel: rho body_force over all cells."""
+    if setup.boundaries == "channel":
+        drives = (("channel", setup.rho, setup.body_force, "selectionMode   all;"),)
+    else:
+        drives = tuple((zone, rho, setup.gravity[0], f"selectionMode   cellZone;\n    cellZone        {zone};")
+                       for zone, rho in (("mud", setup.rho), ("air", setup.rho_air)))
     sources = []
-    for zone, rho in (("mud", setup.rho), ("air", setup.rho_air)):
+    for zone, rho, gx, selection in drives:
         sources.append(f"""\
 {zone}Drive
 {{
     type            vectorSemiImplicitSource;
     active          yes;
-    selectionMode   cellZone;
-    cellZone        {zone};
+    {selection}
     volumeMode      specific;
     injectionRateSuSp
     {{
@@ -323,15 +345,16 @@ def fv_options(setup: FlowSetup) -> str:
 
 def _patches(setup: FlowSetup, kind: str) -> str:
     """The boundaryField of field ``kind`` (U, p_rgh or alpha)."""
-    walls = ("bed",) if setup.boundaries == "periodic" else ("bed", "upstream")
+    walls = {"periodic": ("bed",), "channel": ("bed", "top")}.get(setup.boundaries, ("bed", "upstream"))
     wall = {"U": f"type {setup.walls};", "p_rgh": "type fixedFluxPressure; value uniform 0;",
             "alpha": "type zeroGradient;"}[kind]
     atmosphere = {"U": "type pressureInletOutletVelocity; value uniform (0 0 0);",
                   "p_rgh": "type totalPressure; p0 uniform 0; value uniform 0;",
                   "alpha": "type inletOutlet; inletValue uniform 0; value uniform 0;"}[kind]
     lines = [f"    {name} {{ {wall} }}" for name in walls]
-    lines.append(f"    atmosphere {{ {atmosphere} }}")
-    if setup.boundaries == "periodic":
+    if setup.boundaries != "channel":
+        lines.append(f"    atmosphere {{ {atmosphere} }}")
+    if setup.boundaries in ("periodic", "channel"):
         lines += ["    left { type cyclic; }", "    right { type cyclic; }"]
     lines.append("    frontAndBack { type empty; }")
     return "boundaryField\n{\n" + "\n".join(lines) + "\n}\n"
@@ -362,7 +385,7 @@ def case_files(setup: FlowSetup, processes: int = 1) -> dict:
         "system/blockMeshDict": block_mesh_dict(setup),
         "system/controlDict": control_dict(setup),
         "system/fvSchemes": fv_schemes(),
-        "system/fvSolution": fv_solution(),
+        "system/fvSolution": fv_solution(closed=setup.boundaries == "channel"),
         "system/decomposeParDict": decompose_par_dict(setup, processes),
         "constant/g": gravity_field(setup),
         "constant/transportProperties": transport_properties(setup),
@@ -372,7 +395,7 @@ def case_files(setup: FlowSetup, processes: int = 1) -> dict:
         "0/p_rgh": pressure_field(setup),
         "0/alpha.water": alpha_field(setup),
     }
-    if setup.boundaries == "periodic":
+    if setup.boundaries in ("periodic", "channel"):
         files["constant/fvOptions"] = fv_options(setup)
     return files
 

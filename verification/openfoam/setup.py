@@ -9,7 +9,8 @@ is tilted into the frame, g = (g sin(theta), -g cos(theta), 0).
 Boundaries: ``flume`` has a bed (y = 0) and upstream wall (x = x0), no-slip or (``walls =
 "slip"``, a frictionless case) slip, and the atmosphere (totalPressure, inletOutlet) on top
 and at the downstream end; ``periodic`` (a uniform layer) has the no-slip bed, cyclic ends
-and the atmosphere on top.
+and the atmosphere on top; ``channel`` (plane Poiseuille, the liquid filling it) has no-slip
+walls at y = 0 (``bed``) and y = y1 (``top``) and cyclic ends, no atmosphere.
 
 The liquid is ``HerschelBulkley`` (kinematic tau0, k, n, capped at nu0) or, with ``law =
 "Newtonian"``, Newtonian of kinematic viscosity nu0 (tau0 = 0, k = nu0, n = 1 then).
@@ -64,6 +65,8 @@ class FlowSetup:
     walls: str = "noSlip"
     sample_step: float | None = None
     velocity_times: tuple = ()
+    body_force: float = 0.0
+    """[m/s^2] ``channel``: the drive along x, a momentum source rho body_force (g is then 0)."""
 
     def __post_init__(self):
         if self.law not in ("HerschelBulkley", "Newtonian"):
@@ -74,8 +77,8 @@ class FlowSetup:
             raise ValueError(f"sample_step = {self.sample_step!r} s must be positive")
         if not all(0.0 < t <= self.t_end * (1 + 1e-12) for t in self.velocity_times):
             raise ValueError(f"velocity times {self.velocity_times} must lie in (0, t_end = {self.t_end}]")
-        if self.boundaries not in ("flume", "periodic"):
-            raise ValueError(f"boundaries = {self.boundaries!r} must be 'flume' or 'periodic'")
+        if self.boundaries not in ("flume", "periodic", "channel"):
+            raise ValueError(f"boundaries = {self.boundaries!r} must be 'flume', 'periodic' or 'channel'")
         if not (self.nx >= 1 and self.ny >= 1 and self.cell > 0.0):
             raise ValueError(f"a mesh needs nx, ny >= 1 and cell > 0, got {self.nx}, {self.ny}, {self.cell}")
         if np.shape(self.alpha0) != (self.ny, self.nx):
