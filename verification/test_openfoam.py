@@ -9,14 +9,12 @@ import json
 import math
 import os
 import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from verification.cases import CASES
-from verification.overrides import apply_overrides
+from verification.compare import observed_order
 from verification.openfoam import cases as of_cases
 from verification.openfoam.adapter import resolve
 from verification.openfoam.biviscous import (biviscous_open_channel_velocity, biviscous_poiseuille_velocity,
@@ -365,24 +363,31 @@ LAYER_TOLERANCES = {0.1: 0.010, 0.05: 0.004}
 scheme or solver that loses accuracy fails)."""
 
 
+def _mesh_convergence(tmp_path, case, tolerances, errors_of, width):
+    """Run ``case`` to t = 16 s at each cell size of ``tolerances`` (a flow ``width`` m across):
+    each error against the capped law's exact profile (``errors_of``) within its tolerance.
+    Returns ({cell: error}, the finest run's errors, its folder)."""
+    _require_openfoam()
+    errors = {}
+    for cell, tolerance in tolerances.items():
+        folder = _run(tmp_path, f"{case}-{cell:g}", case, "--cell", str(cell), "--set", "t_end=16")
+        measured = errors_of(folder, t=16.0)
+        assert measured["cells_across"] == round(width / cell)
+        errors[cell] = measured["biviscous"]
+        assert errors[cell] <= tolerance, f"cell {cell}: {errors[cell]:.4%} > {tolerance:.2%}"
+    return errors, measured, folder
+
+
 def test_interfoam_layer_converges_to_the_exact_capped_herschel_bulkley_profile(tmp_path):
     """open-channel-hb at 10 and 20 cells across to t = 16 s (about 10 s of one core): the error
     against the exact steady profile of interFoam's own law falls at order >= 1.2 and is within
     the measured tolerance; against the exact (uncapped) HB profile it is the cap's model
     difference, 3.7 % (biviscous_open_channel_velocity at nu0 = 3 m^2/s is 3.6 % from it). The
     scorer reads the folder as an outside 2D code."""
-    _require_openfoam()
-    from verification.compare import observed_order
     from verification.openfoam.layer_convergence import layer_errors
 
-    errors = {}
-    for cell, tolerance in LAYER_TOLERANCES.items():
-        folder = _run(tmp_path, f"layer-{cell:g}", "open-channel-hb", "--cell", str(cell), "--set", "t_end=16")
-        measured = layer_errors(folder, t=16.0)
-        assert measured["cells_across"] == round(1.0 / cell)
-        errors[cell] = measured["biviscous"]
-        assert errors[cell] <= tolerance, f"cell {cell}: {errors[cell]:.4%} > {tolerance:.2%}"
-        assert 0.025 < measured["exact"] < 0.05
+    errors, measured, folder = _mesh_convergence(tmp_path, "open-channel-hb", LAYER_TOLERANCES, layer_errors, 1.0)
+    assert 0.025 < measured["exact"] < 0.05
     assert observed_order(list(errors), list(errors.values())) >= 1.2
     code, metrics = _score(tmp_path, "open-channel-hb", folder)
     steady = metrics["openfoam_steady_vs_regularised_l2"]["value"]
@@ -405,17 +410,9 @@ def test_interfoam_channel_converges_to_the_exact_capped_herschel_bulkley_profil
     Papanastasiou's (the two regularisations differ) and the start-up 7.1 % from FiPy's (8.1 % at
     40 across: Papanastasiou's viscosity is unbounded at rest, K gamma^(n-1) with n = 0.5, the cap's
     is 3 m^2/s), so the case's SPH bounds fail, as measured."""
-    _require_openfoam()
-    from verification.compare import observed_order
     from verification.openfoam.layer_convergence import channel_errors
 
-    errors = {}
-    for cell, tolerance in CHANNEL_TOLERANCES.items():
-        folder = _run(tmp_path, f"channel-{cell:g}", "poiseuille-hb", "--cell", str(cell), "--set", "t_end=16")
-        measured = channel_errors(folder, t=16.0)
-        assert measured["cells_across"] == round(2.0 / cell)
-        errors[cell] = measured["biviscous"]
-        assert errors[cell] <= tolerance, f"cell {cell}: {errors[cell]:.4%} > {tolerance:.2%}"
+    errors, measured, folder = _mesh_convergence(tmp_path, "poiseuille-hb", CHANNEL_TOLERANCES, channel_errors, 2.0)
     assert 0.03 < measured["exact"] < 0.045
     assert observed_order(list(errors), list(errors.values())) >= 2.0
     code, metrics = _score(tmp_path, "poiseuille-hb", folder)

@@ -29,56 +29,57 @@ import numpy as np
 __all__ = ["layer_errors", "channel_errors", "main"]
 
 
-def layer_errors(folder, t=None) -> dict:
-    """{"biviscous", "exact", "t", "cells_across"} of an open-channel-hb results folder of the adapter."""
+def _profile_at(folder, t):
+    """(case parameters, nu0, t, heights, u) of an adapter results folder's velocity profile at
+    ``t`` (default: its last time)."""
     import json
 
-    from analytic import open_channel_velocity
-
     from ..casefile import load_case_file
-    from ..compare import relative_l2_error
     from ..tables import read_table
-    from .biviscous import biviscous_open_channel_velocity
 
     folder = Path(folder)
     params = load_case_file(folder / "case.toml").parameters
     nu0 = json.loads((folder / "openfoam.json").read_text())["nu0_m2_s"]
     rows = read_table(folder / "velocity_profile.csv").rows
     t = max(r[1] for r in rows) if t is None else t
-    z = np.array([r[2] for r in rows if r[1] == t])
+    heights = np.array([r[2] for r in rows if r[1] == t])
     u = np.array([r[3] for r in rows if r[1] == t])
+    return params, nu0, t, heights, u
+
+
+def _errors(u, capped, exact, t) -> dict:
+    from ..compare import relative_l2_error
+
+    return {"biviscous": relative_l2_error(u, capped), "exact": relative_l2_error(u, exact), "t": t,
+            "cells_across": u.size}
+
+
+def layer_errors(folder, t=None) -> dict:
+    """{"biviscous", "exact", "t", "cells_across"} of an open-channel-hb results folder of the adapter."""
+    from analytic import open_channel_velocity
+
+    from .biviscous import biviscous_open_channel_velocity
+
+    params, nu0, t, z, u = _profile_at(folder, t)
     law, theta = params.rheology.law(), math.atan(params.slope_percent / 100.0)
     capped = biviscous_open_channel_velocity(z, depth=params.depth, slope=theta, rho=params.rho, tau_c=law.tau_c,
                                              K=law.K, n=law.n, nu0=nu0)
     exact = open_channel_velocity(z, depth=params.depth, slope=theta, rho=params.rho, rheology=law)
-    return {"biviscous": relative_l2_error(u, capped), "exact": relative_l2_error(u, exact), "t": t,
-            "cells_across": z.size}
+    return _errors(u, capped, exact, t)
 
 
 def channel_errors(folder, t=None) -> dict:
     """{"biviscous", "exact", "t", "cells_across"} of a poiseuille-hb results folder of the adapter."""
-    import json
-
     from analytic import poiseuille_velocity
 
-    from ..casefile import load_case_file
-    from ..compare import relative_l2_error
-    from ..tables import read_table
     from .biviscous import biviscous_poiseuille_velocity
 
-    folder = Path(folder)
-    params = load_case_file(folder / "case.toml").parameters
-    nu0 = json.loads((folder / "openfoam.json").read_text())["nu0_m2_s"]
-    rows = read_table(folder / "velocity_profile.csv").rows
-    t = max(r[1] for r in rows) if t is None else t
-    y = np.array([r[2] for r in rows if r[1] == t])
-    u = np.array([r[3] for r in rows if r[1] == t])
+    params, nu0, t, y, u = _profile_at(folder, t)
     law, G, b = params.rheology.law(), params.rho * params.body_force, params.half_width
     capped = biviscous_poiseuille_velocity(y, G=G, half_width=b, rho=params.rho, tau_c=law.tau_c, K=law.K,
                                            n=law.n, nu0=nu0)
     exact = poiseuille_velocity(y, G=G, half_width=b, rheology=law)
-    return {"biviscous": relative_l2_error(u, capped), "exact": relative_l2_error(u, exact), "t": t,
-            "cells_across": y.size}
+    return _errors(u, capped, exact, t)
 
 
 _DEFAULT_CELLS = {"open-channel-hb": "0.1,0.05,0.025", "poiseuille-hb": "0.2,0.1,0.05"}
