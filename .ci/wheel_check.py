@@ -20,6 +20,7 @@ Any failure prints ``wheel check FAILED: <step>`` with the command, its exit sta
 the end of its output, and exits 1. The temporary folder is removed in every case.
 """
 import hashlib
+import json
 import os
 import subprocess
 import sys
@@ -127,6 +128,11 @@ def check_cases(python: Path, empty: Path, env: dict) -> None:
             cwd=empty, env=env)
         if not (empty / case / "metrics.json").is_file():
             raise CheckFailed(f"python -m verification run {case} --ci: no metrics.json in {empty / case}")
+        # the stored interFoam references come with the wheel: the case compares with them
+        names = {metric["name"] for metric in json.loads((empty / case / "metrics.json").read_text())}
+        if "sph_vs_openfoam_" not in " ".join(names):
+            raise CheckFailed(f"python -m verification run {case} --ci: no metric against the stored interFoam "
+                              f"run (verification/openfoam/references missing from the wheel?)")
     # the shipped sweep specs and their packaged sample file come with the wheel
     completed = run("python -m verification sweep viscous-lock-uncertainty --dry-run",
                     [python, "-m", "verification", "sweep", "viscous-lock-uncertainty", "--dry-run"],
