@@ -97,7 +97,7 @@ from ..parameters import MATERIAL_A, ParameterSet, RheologyParameters, SPHNumeri
 from ..runtime import LOGGER
 from .base import Case, CaseResult
 from .common import GRAVITY, add_sw1d_run, caption, timed
-from .reference2d import (OPENFOAM_REF, OPENFOAM_REF_COARSE, add_openfoam_references, max_deviation_over,
+from .reference2d import (OPENFOAM_REF, OPENFOAM_REF_COARSE, ensure_openfoam_references, max_deviation_over,
                           three_way_note)
 from .flume import (Sampling, add_sph_samples, build_sph_flume, damped_start, run_release, run_sw1d_flume,
                     sw1d_volume_fronts, wedge_reservoir)
@@ -320,12 +320,10 @@ def _peak_tolerance(params, peak: float) -> float:
 def _openfoam_metrics(params, result):
     """SPH against the stored interFoam run (SPH's own error as a 2D model) and interFoam against
     sw1d (the measured size of the shallow-water model difference), where a stored run applies."""
-    if not result.has("volume_front", OPENFOAM_REF):
-        references = add_openfoam_references(result, "laigle-a", params, OPENFOAM_PHYSICS, params.t_end)
-        if not references:
-            for label in result.labels("sph"):
-                result.not_applicable(label, f"{label}_vs_openfoam_volume_front", result.notes[-1])
-            return
+    if not ensure_openfoam_references(result, "laigle-a", params, OPENFOAM_PHYSICS, params.t_end):
+        for label in result.labels("sph"):
+            result.not_applicable(label, f"{label}_vs_openfoam_volume_front", result.notes[-1])
+        return
     window = (0.5 * params.t_end, params.t_end)
     t_o, x_o = _volume_front_series(result, OPENFOAM_REF)
     cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
@@ -359,15 +357,15 @@ def _openfoam_metrics(params, result):
                 "5.3 %; at 5 and 3 mm to 1.5 s <= 4.8 %, 2026-12-24)", bound="regression"), model=label)
     if "sw1d-exact" in result.roles:
         t_w, x_w = _volume_front_series(result, "sw1d-exact")
+        reference_vs_sw1d = max_deviation_over(t_o, x_o, t_w, x_w, *window)
         values = {m.name: m.value for m in result.metrics}
         for label in result.labels("sph"):
             three_way_note(result, f"{label} volume front", {
                 (label, "sw1d"): values.get(f"{label}_vs_sw1d_volume_front", math.nan),
                 (label, "interFoam"): values[f"{label}_vs_openfoam_volume_front"],
-                ("interFoam", "sw1d"): max_deviation_over(t_o, x_o, t_w, x_w, *window)})
+                ("interFoam", "sw1d"): reference_vs_sw1d})
         result.add_metric(Metric(
-            f"{OPENFOAM_REF}_vs_sw1d_volume_front", max_deviation_over(t_o, x_o, t_w, x_w, *window),
-            OPENFOAM_SW1D_TOLERANCE, "-",
+            f"{OPENFOAM_REF}_vs_sw1d_volume_front", reference_vs_sw1d, OPENFOAM_SW1D_TOLERANCE, "-",
             "max over t in [t_end/2, t_end] of |x_q(interFoam) - x_q(sw1d exact)| / x_q(sw1d): the "
             "shallow-water model difference, measured by a 2D Navier-Stokes code",
             "the model difference the SPH metric against sw1d allows (13 %) must hold for any 2D "
