@@ -26,6 +26,8 @@ MODEL_STYLE = {
     "sph-eq14": dict(color="tab:orange", linestyle=":", linewidth=1.6),
     "fipy": dict(color="tab:green", linestyle=":", linewidth=1.6),
     "similarity": dict(color="tab:gray", linestyle="-.", linewidth=1.4),
+    "openfoam-ref": dict(color="tab:green", linestyle="-", linewidth=1.6),
+    "openfoam-ref-coarse": dict(color="tab:green", linestyle="-", linewidth=0.8, alpha=0.5),
 }
 
 
