@@ -408,8 +408,9 @@ def test_interfoam_channel_converges_to_the_exact_capped_herschel_bulkley_profil
     measured tolerance; against the exact HB profile it is the cap's model difference (3.7 % at 20
     across; the capped law itself is 3.6 % from it). Scored --as sph: the steady profile is 2.5 % from
     Papanastasiou's (the two regularisations differ) and the start-up 7.1 % from FiPy's (8.1 % at
-    40 across: Papanastasiou's viscosity is unbounded at rest, K gamma^(n-1) with n = 0.5, the cap's
-    is 3 m^2/s), so the case's SPH bounds fail, as measured."""
+    40 across, so not a mesh error; likely the two laws at rest, untested: Papanastasiou's K
+    gamma^(n-1) with n = 0.5 is unbounded there, the cap is 3 m^2/s), so the case's SPH bounds fail,
+    as measured."""
     from verification.openfoam.layer_convergence import channel_errors
 
     errors, measured, folder = _mesh_convergence(tmp_path, "poiseuille-hb", CHANNEL_TOLERANCES, channel_errors, 2.0)
