@@ -73,11 +73,27 @@ def _mud_rows(setup: FlowSetup) -> int:
     return rows
 
 
+_CHANNEL_PATCHES = """\
+    bed { type wall; faces ((0 1 5 4)); }
+    top { type wall; faces ((3 7 6 2)); }
+    left { type cyclic; neighbourPatch right; faces ((0 4 7 3)); }
+    right { type cyclic; neighbourPatch left; faces ((1 2 6 5)); }
+    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
+"""The plane channel's single block: no-slip bed and top, periodic ends."""
+
+_FLUME_PATCHES = """\
+    bed { type wall; faces ((0 1 5 4)); }
+    upstream { type wall; faces ((0 4 7 3)); }
+    atmosphere { type patch; faces ((3 7 6 2) (1 2 6 5)); }
+    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
+"""The flume's single block: no-slip bed and upstream wall, open top and downstream end."""
+
+
 def block_mesh_dict(setup: FlowSetup) -> str:
     x0, x1, y1, dz = setup.x0, setup.x1, setup.y1, setup.cell
     if setup.boundaries == "periodic":
-        ym = _mud_rows(setup) * setup.cell
         ny_mud = _mud_rows(setup)
+        ym = ny_mud * setup.cell
         vertices = [(x0, 0, 0), (x1, 0, 0), (x1, ym, 0), (x0, ym, 0),
                     (x0, 0, dz), (x1, 0, dz), (x1, ym, dz), (x0, ym, dz),
                     (x1, y1, 0), (x0, y1, 0), (x1, y1, dz), (x0, y1, dz)]
@@ -89,25 +105,11 @@ def block_mesh_dict(setup: FlowSetup) -> str:
     right { type cyclic; neighbourPatch left; faces ((1 2 6 5) (2 8 10 6)); }
     atmosphere { type patch; faces ((9 11 10 8)); }
     frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7) (3 9 8 2) (7 6 10 11)); }"""
-    elif setup.boundaries == "channel":
-        vertices = [(x0, 0, 0), (x1, 0, 0), (x1, y1, 0), (x0, y1, 0),
-                    (x0, 0, dz), (x1, 0, dz), (x1, y1, dz), (x0, y1, dz)]
-        blocks = f"    hex (0 1 2 3 4 5 6 7) ({setup.nx} {setup.ny} 1) simpleGrading (1 1 1)"
-        boundary = """\
-    bed { type wall; faces ((0 1 5 4)); }
-    top { type wall; faces ((3 7 6 2)); }
-    left { type cyclic; neighbourPatch right; faces ((0 4 7 3)); }
-    right { type cyclic; neighbourPatch left; faces ((1 2 6 5)); }
-    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
     else:
         vertices = [(x0, 0, 0), (x1, 0, 0), (x1, y1, 0), (x0, y1, 0),
                     (x0, 0, dz), (x1, 0, dz), (x1, y1, dz), (x0, y1, dz)]
         blocks = f"    hex (0 1 2 3 4 5 6 7) ({setup.nx} {setup.ny} 1) simpleGrading (1 1 1)"
-        boundary = """\
-    bed { type wall; faces ((0 1 5 4)); }
-    upstream { type wall; faces ((0 4 7 3)); }
-    atmosphere { type patch; faces ((3 7 6 2) (1 2 6 5)); }
-    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"""
+        boundary = _CHANNEL_PATCHES if setup.boundaries == "channel" else _FLUME_PATCHES
     points = "\n".join(f"    ({_num(x)} {_num(y)} {_num(z)})" for x, y, z in vertices)
     body = f"""\
 scale 1;
