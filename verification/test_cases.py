@@ -355,3 +355,14 @@ def test_the_cases_kernel_choices_are_sph2d_kernels():
     from verification.cases.common import SPH_KERNELS
 
     assert sorted(SPH_KERNELS) == sorted(KERNELS)
+
+
+def test_the_interfoam_comparison_is_declared_not_applicable_at_other_physics():
+    """ritter with another gate depth has no stored interFoam run: its SPH-vs-interFoam metric
+    is listed as not applicable, with the reason naming the parameter, and nothing fails."""
+    case = CASES["ritter"]
+    params = apply_overrides(case.parameters, ["dp=0.02", "gate_depth=0.12"])
+    result = case.run(params, ("analytic", "sph"), progress=False)
+    assert not any("openfoam" in m.name for m in result.metrics)
+    (label, metric, reason), = [u for u in result.unscored if "openfoam" in u[1]]
+    assert (label, metric) == ("sph", "sph_vs_openfoam_l1_h_body") and "gate_depth" in reason

@@ -261,9 +261,8 @@ OPENFOAM_PHYSICS = ("rho", "slope_percent", "gate_depth", "sph_viscosity")
 def _openfoam_metrics(params, result, scales, times, compare_profiles):
     """SPH's profiles against the stored interFoam run (SPH's error as a 2D model) and interFoam's
     against Ancey et al. (the 2D collapse's own departure from the long-wave solution)."""
-    if not ensure_openfoam_references(result, "ideal-dambreak-slope", params, OPENFOAM_PHYSICS, params.t_end):
-        for label in result.labels("sph"):
-            result.not_applicable(label, f"{label}_vs_openfoam_max_l1_h", result.notes[-1])
+    if not ensure_openfoam_references(result, "ideal-dambreak-slope", params, OPENFOAM_PHYSICS, params.t_end,
+                                      "_vs_openfoam_max_l1_h"):
         return
     thick = [t for t in times if t <= 1.0]
     cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
@@ -276,14 +275,15 @@ def _openfoam_metrics(params, result, scales, times, compare_profiles):
             f"interFoam's ({1e3 * cell:g} mm cells, stored)",
             SPH_VS_OPENFOAM_JUSTIFICATION, bound="regression"), model=label)
     reference = compare_profiles(OPENFOAM_REF)
+    reference_vs_ancey = worst(reference[t] for t in thick)
     values = {m.name: m.value for m in result.metrics}
     for label in result.labels("sph"):
         three_way_note(result, f"{label} profiles over t/T <= 1", {
             (label, "Ancey"): values.get(f"{label}_max_l1_h", math.nan),
             (label, "interFoam"): values[f"{label}_vs_openfoam_max_l1_h"],
-            ("interFoam", "Ancey"): worst(reference[t] for t in thick)})
+            ("interFoam", "Ancey"): reference_vs_ancey})
     result.add_metric(Metric(
-        f"{OPENFOAM_REF}_max_l1_h", worst(reference[t] for t in thick), SPH_MAX_L1_TOLERANCE, "-",
+        f"{OPENFOAM_REF}_max_l1_h", reference_vs_ancey, SPH_MAX_L1_TOLERANCE, "-",
         f"max over the Ancey times t/T in {thick} of the relative L1 of interFoam's depth vs Ancey et al.: "
         "the 2D collapse's own departure from the long-wave solution",
         "a 2D solution of the flow must stay within the model difference the SPH tolerance allows"),

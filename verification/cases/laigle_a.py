@@ -320,9 +320,8 @@ def _peak_tolerance(params, peak: float) -> float:
 def _openfoam_metrics(params, result):
     """SPH against the stored interFoam run (SPH's own error as a 2D model) and interFoam against
     sw1d (the measured size of the shallow-water model difference), where a stored run applies."""
-    if not ensure_openfoam_references(result, "laigle-a", params, OPENFOAM_PHYSICS, params.t_end):
-        for label in result.labels("sph"):
-            result.not_applicable(label, f"{label}_vs_openfoam_volume_front", result.notes[-1])
+    if not ensure_openfoam_references(result, "laigle-a", params, OPENFOAM_PHYSICS, params.t_end,
+                                      "_vs_openfoam_volume_front"):
         return
     window = (0.5 * params.t_end, params.t_end)
     t_o, x_o = _volume_front_series(result, OPENFOAM_REF)

@@ -87,12 +87,17 @@ def max_deviation_over(times, values, reference_times, reference_values, t_from:
     return float(np.max(np.abs(np.asarray(values, float)[window] - reference) / np.abs(reference)))
 
 
-def ensure_openfoam_references(result, case_name: str, params, physics, t_end: float) -> bool:
+def ensure_openfoam_references(result, case_name: str, params, physics, t_end: float, metric: str) -> bool:
     """Load the stored interFoam runs into ``result`` unless they are there already (a result
-    scored twice); True when a reference applies."""
+    scored twice); True when a reference applies. When none does, each sph-role model's
+    ``{label}{metric}`` is declared not applicable here, with the reason."""
     if any(result.has(stem, OPENFOAM_REF) for stem in ("profiles", "volume_front", "front")):
         return True
-    return bool(add_openfoam_references(result, case_name, params, physics, t_end))
+    if add_openfoam_references(result, case_name, params, physics, t_end):
+        return True
+    for label in result.labels("sph"):
+        result.not_applicable(label, f"{label}{metric}", result.notes[-1])
+    return False
 
 
 def profile_l1_against(result, label: str, reference: str, t: float, x_max: float = math.inf) -> float:

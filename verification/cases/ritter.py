@@ -235,9 +235,8 @@ def _openfoam_metrics(params, result, x_exact):
     interFoam body against Ritter (the 2D flow's own departure from the long-wave solution)."""
     from analytic import ritter_depth
 
-    if not ensure_openfoam_references(result, "ritter", params, OPENFOAM_PHYSICS, params.t_end):
-        for label in result.labels("sph"):
-            result.not_applicable(label, f"{label}_vs_openfoam_l1_h_body", result.notes[-1])
+    if not ensure_openfoam_references(result, "ritter", params, OPENFOAM_PHYSICS, params.t_end,
+                                      "_vs_openfoam_l1_h_body"):
         return
     x_body = params.sph_compare_front_fraction * 2.0 * math.sqrt(GRAVITY * params.gate_depth) * params.t_end
     cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
@@ -256,14 +255,15 @@ def _openfoam_metrics(params, result, x_exact):
     body = x_exact <= x_body
     x_of, h_of = result.curve_at("profiles", OPENFOAM_REF, params.t_end)
     exact = ritter_depth(x_exact[body], params.t_end, h0=params.gate_depth, g=GRAVITY)
+    reference_vs_ritter = relative_l1_error(x_of, h_of, x_exact[body], exact)
     values = {m.name: m.value for m in result.metrics}
     for label in result.labels("sph"):
         three_way_note(result, f"{label} body at t_end", {
             (label, "Ritter"): values.get(f"{label}_l1_h_body", math.nan),
             (label, "interFoam"): values[f"{label}_vs_openfoam_l1_h_body"],
-            ("interFoam", "Ritter"): relative_l1_error(x_of, h_of, x_exact[body], exact)})
+            ("interFoam", "Ritter"): reference_vs_ritter})
     result.add_metric(Metric(
-        f"{OPENFOAM_REF}_l1_h_body", relative_l1_error(x_of, h_of, x_exact[body], exact), 0.05, "-",
+        f"{OPENFOAM_REF}_l1_h_body", reference_vs_ritter, 0.05, "-",
         "relative L1 of interFoam's depth vs Ritter at t_end over the same body: the 2D flow's own "
         "departure from the long-wave solution",
         "SPH's limit against Ritter is 3.0-3.7 % (Richardson), which this measures independently; "

@@ -340,9 +340,8 @@ OPENFOAM_PHYSICS = ("rho", "rheology.tau_c", "rheology.K", "rheology.n", "rheolo
 def _openfoam_metrics(params, result, t_data, x_data, t_similarity, x_similarity):
     """SPH's front against the stored interFoam run over SPH's window, and interFoam's against the
     data over [1 s, t_end] and the similarity front: a 2D Navier-Stokes code on the experiment."""
-    if not ensure_openfoam_references(result, "viscous-lock", params, OPENFOAM_PHYSICS, params.t_end):
-        for label in result.labels("sph"):
-            result.not_applicable(label, f"{label}_vs_openfoam_front", result.notes[-1])
+    if not ensure_openfoam_references(result, "viscous-lock", params, OPENFOAM_PHYSICS, params.t_end,
+                                      "_vs_openfoam_front"):
         return
     t_o, x_o = result.series("front", OPENFOAM_REF, "t", "x_front")
     cell = result.derived[f"{OPENFOAM_REF}_cell_m"]
