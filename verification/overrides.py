@@ -117,9 +117,10 @@ def apply_overrides(params: ParameterSet, overrides) -> ParameterSet:
     known = parameter_fields(params)
     nested = to_nested_dict(params)
     applied = []
+    from_case_file = _case_file_path_to_key(known)
     for text in overrides:
         key, raw = parse_override(text)
-        key = _case_file_path_to_key(known).get(key, key)
+        key = from_case_file.get(key, key)
         if key not in known:
             raise OverrideError(f"unknown parameter {key!r} for this case{_suggest(key, known)} "
                                 f"(see `python -m verification show CASE`)")

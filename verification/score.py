@@ -53,8 +53,7 @@ class ScoreOutcome:
         """The scored models' metrics, then those of the stored references they were compared
         with (e.g. interFoam against sw1d: the same for every code, so not part of its verdict)."""
         labels = self.result.metric_models
-        return ([m for m in self.result.metrics if labels.get(m.name) in self.scored]
-                + [m for m in self.result.metrics if labels.get(m.name) in REFERENCE_LABELS])
+        return self._judged() + [m for m in self.result.metrics if labels.get(m.name) in REFERENCE_LABELS]
 
     def _judged(self) -> list:
         return [m for m in self.result.metrics if self.result.metric_models.get(m.name) in self.scored]
